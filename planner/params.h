@@ -1,0 +1,92 @@
+// Parameters of the risk-aware MPPI planner (SPEC §3, §4). SI units.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace sigmaplan {
+
+/// How agents are predicted inside each rollout (SPEC §3).
+enum class PredictionVariant {
+  kEcutAware,      ///< ECUT, mode per sigma point (proposed)
+  kEcutMean,       ///< ECUT, mode and velocity from the sigma points' mean
+  kEcutUnaware,    ///< ECUT, never attentive
+  kMonteCarlo,     ///< K sampled particles per rollout (RA-MPPI inspired)
+  kConstVelocity,  ///< mean moves with the estimated velocity
+};
+
+/// Parses "ecut-aware", "ecut-mean", "ecut-unaware", "mc-K", "const-velocity".
+/// Throws std::invalid_argument with the accepted names otherwise.
+struct PredictionConfig;
+PredictionConfig ParsePredictionVariant(const std::string& name);
+std::string VariantName(const PredictionConfig& config);
+
+/// Julier's scaled unscented transform parameters.
+struct UtParams {
+  double alpha{1.0};
+  double beta{0.0};
+  double kappa{1.0};
+};
+
+struct PredictionConfig {
+  PredictionVariant variant{PredictionVariant::kEcutAware};
+  int mc_particles{20};             ///< K for kMonteCarlo, > 0
+  UtParams ut{};
+  bool diagonal_covariance{false};  ///< reference code: keep only the diagonal
+  /// const-velocity: position variance growth per step [m²] (per axis).
+  double cv_variance_per_step{0.01};
+};
+
+enum class RiskForm {
+  kMin,  ///< paper: gamma2 / max(min_p LCB_p, floor)
+  kSum,  ///< reference code: sum_p (gamma2 / N) / max(LCB_p, floor)
+};
+
+struct CostParams {
+  Eigen::Vector2d goal{Eigen::Vector2d::Zero()};  ///< [m]
+  double goal_weight{0.2};       ///< gamma1, stage and terminal
+  double agent_weight{10.0};     ///< gamma2
+  double obstacle_weight{10.0};  ///< gamma3
+  double risk_alpha{1.96};       ///< LCB = mu - alpha sigma
+  RiskForm risk_form{RiskForm::kMin};
+  double robot_radius{0.0};      ///< [m] subtracted from every distance
+  double agent_radius{0.0};      ///< [m]
+  double barrier_floor{0.01};    ///< [m] denominators floored here
+  bool obstacle_center_distance{false};  ///< reference variant: centre distance
+  double control_weight{0.0};    ///< gamma: weight of v' Sigma^-1 u
+};
+
+enum class RobotKind { kSingleIntegrator, kUnicycle };
+
+struct RobotParams {
+  RobotKind kind{RobotKind::kSingleIntegrator};
+  Eigen::Vector2d u_max{4.0, 4.0};  ///< per-control bound: [m/s, m/s] or [m/s, rad/s]
+};
+
+struct MppiParams {
+  int samples{500};               ///< M, > 0
+  int horizon{40};                ///< H, steps, > 0
+  double dt{0.05};                ///< [s]
+  double noise_variance{4.0};     ///< Sigma_eps = noise_variance * I
+  bool clip_noise{false};         ///< reference code: clip each draw
+  double noise_clip{1.0};         ///< bound of the clipped draw
+  double lambda{0.03};            ///< temperature
+  bool normalize_costs{true};     ///< (S - min) / (max - min) before the softmax
+  Eigen::Vector2d initial_control{-1.0, -1.0};
+  std::uint64_t seed{1};
+  int threads{1};                 ///< rollout threads, >= 1
+};
+
+/// Everything the planner needs. Throws std::invalid_argument naming the
+/// field if a value is out of range.
+struct PlannerParams {
+  MppiParams mppi{};
+  CostParams cost{};
+  RobotParams robot{};
+  PredictionConfig prediction{};
+};
+void ValidatePlannerParams(const PlannerParams& params);
+
+}  // namespace sigmaplan

@@ -1,0 +1,62 @@
+// One closed-loop episode: planner + ground-truth agents + metrics.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "simulator/scenario.h"
+
+namespace sigmaplan {
+
+/// What happened at one step (after applying the command of that step).
+struct StepMetrics {
+  int step{0};
+  double time{0.0};                      ///< [s] after the step
+  Eigen::Vector3d robot{Eigen::Vector3d::Zero()};  ///< robot state after the step
+  Eigen::Vector2d command{Eigen::Vector2d::Zero()};  ///< applied control
+  std::vector<Eigen::Vector2d> agents;   ///< true agent positions after the step
+  double stage_cost{0.0};   ///< Q_c + Q_h of the true state (agents as points)
+  double stage_qc{0.0};     ///< Q_c alone
+  double cumulative_cost{0.0};
+  double cumulative_qc{0.0};
+  double min_agent_distance{0.0};     ///< [m] centre to centre
+  double min_obstacle_distance{0.0};  ///< [m] to the boundary (negative inside)
+  double planner_ms{0.0};             ///< wall time of the planner call
+  double predicted_min_lcb{0.0};      ///< planner's LCB along its chosen plan [m]
+};
+
+struct EpisodeSummary {
+  bool goal_reached{false};
+  double time_to_goal{0.0};  ///< [s]; valid when goal_reached
+  double min_agent_distance{0.0};
+  double min_obstacle_distance{0.0};
+  int agent_collision_steps{0};     ///< steps with agent distance < threshold
+  int obstacle_collision_steps{0};  ///< steps with obstacle distance < 0
+  double cumulative_cost{0.0};
+  double cumulative_qc{0.0};
+  double mean_planner_ms{0.0};
+  double max_planner_ms{0.0};
+};
+
+struct EpisodeOptions {
+  PredictionConfig prediction{};   ///< variant to plan with
+  std::uint64_t seed{1};           ///< drives planner samples and agent noise
+  double collision_distance{0.0};  ///< [m] agent "collision" below this
+};
+
+struct EpisodeResult {
+  std::vector<StepMetrics> steps;
+  EpisodeSummary summary;
+  std::vector<Circle> obstacles;
+  Eigen::Vector2d goal{Eigen::Vector2d::Zero()};
+};
+
+/// Runs one episode. `on_step` (optional) sees each step as it happens.
+/// Throws std::invalid_argument for an invalid scenario.
+EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options,
+                         const std::function<void(const StepMetrics&)>& on_step = {});
+
+}  // namespace sigmaplan

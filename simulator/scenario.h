@@ -1,0 +1,45 @@
+// A scenario: world, robot task, agents, planner and ground truth (SPEC §5).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/params.h"
+#include "predictor/agent_model.h"
+
+namespace sigmaplan {
+
+struct AgentStart {
+  Eigen::Vector2d position{Eigen::Vector2d::Zero()};  ///< true start [m]
+};
+
+/// Ground-truth agents: the §1 model with its own parameters (mismatch).
+struct TruthParams {
+  AgentModelParams model{};
+};
+
+struct Scenario {
+  std::string name;
+  double dt{0.05};                 ///< [s] simulation and planning step
+  int episode_steps{70};           ///< steps per episode
+  Eigen::Vector3d robot_start{2.7, 1.3, 0.0};  ///< [x m, y m, theta rad]
+  double goal_tolerance{0.2};      ///< [m] goal reached within this distance
+  /// Belief handed to the planner at every step: mean = observed position,
+  /// covariance = belief_variance * I [m²] (SPEC §5: 0.05 per axis).
+  double belief_variance{0.05};
+  std::vector<Circle> obstacles;
+  std::vector<AgentStart> agents;
+  AgentModelParams predictor_model{};  ///< what the planner believes
+  TruthParams truth{};                 ///< how the agents really move
+  PlannerParams planner{};
+};
+
+/// The built-in case-1 scenario with the paper's values.
+Scenario Case1PaperScenario();
+
+/// Throws std::invalid_argument naming the field if a value is out of range.
+void ValidateScenario(const Scenario& scenario);
+
+}  // namespace sigmaplan
