@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "predictor/unscented.h"  // UtParams
+
 namespace sigmaplan {
 
 /// How agents are predicted inside each rollout (SPEC §3).
@@ -22,13 +24,6 @@ enum class PredictionVariant {
 struct PredictionConfig;
 PredictionConfig ParsePredictionVariant(const std::string& name);
 std::string VariantName(const PredictionConfig& config);
-
-/// Julier's scaled unscented transform parameters.
-struct UtParams {
-  double alpha{1.0};
-  double beta{0.0};
-  double kappa{1.0};
-};
 
 struct PredictionConfig {
   PredictionVariant variant{PredictionVariant::kEcutAware};

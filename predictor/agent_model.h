@@ -79,6 +79,18 @@ Eigen::Vector2d RobotField(const AgentModelParams& params, const Eigen::Vector2d
 Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
                               const std::vector<Circle>& obstacles);
 
+/// Velocity of an agent ignoring the robot: u_nom + PF_obstacle (+ agent
+/// repulsion from `others` if enabled), not clipped. Its direction is the
+/// agent's heading for field-of-view activations.
+Eigen::Vector2d PassiveVelocity(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
+                                const std::vector<Circle>& obstacles,
+                                const std::vector<Eigen::Vector2d>& others);
+
+/// Each axis clipped to +-u_max.
+inline Eigen::Vector2d ClipVelocity(const AgentModelParams& params, const Eigen::Vector2d& v) {
+  return v.cwiseMax(-params.u_max).cwiseMin(params.u_max);
+}
+
 /// Deterministic velocity of one agent: u_nom + PF_obstacle + [attentive] PF_robot
 /// (+ agent repulsion from `others` if enabled), each axis clipped to u_max.
 /// Writes the active mode to *mode if not null.

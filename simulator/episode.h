@@ -1,6 +1,7 @@
 // One closed-loop episode: planner + ground-truth agents + metrics.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -28,13 +29,17 @@ struct StepMetrics {
   double predicted_min_lcb{0.0};      ///< planner's LCB along its chosen plan [m]
 };
 
+/// Distances [m] below which a step counts as a violation in the summaries.
+inline constexpr std::array<double, 3> kViolationThresholds{0.0, 0.25, 0.5};
+
 struct EpisodeSummary {
   bool goal_reached{false};
   double time_to_goal{0.0};  ///< [s]; valid when goal_reached
   double min_agent_distance{0.0};
   double min_obstacle_distance{0.0};
-  int agent_collision_steps{0};     ///< steps with agent distance < threshold
-  int obstacle_collision_steps{0};  ///< steps with obstacle distance < 0
+  /// Steps whose agent (obstacle) distance is below kViolationThresholds[i].
+  std::array<int, 3> agent_steps_below{};
+  std::array<int, 3> obstacle_steps_below{};
   double cumulative_cost{0.0};
   double cumulative_qc{0.0};
   double mean_planner_ms{0.0};
@@ -44,7 +49,6 @@ struct EpisodeSummary {
 struct EpisodeOptions {
   PredictionConfig prediction{};   ///< variant to plan with
   std::uint64_t seed{1};           ///< drives planner samples and agent noise
-  double collision_distance{0.0};  ///< [m] agent "collision" below this
 };
 
 struct EpisodeResult {
@@ -53,6 +57,12 @@ struct EpisodeResult {
   std::vector<Circle> obstacles;
   Eigen::Vector2d goal{Eigen::Vector2d::Zero()};
 };
+
+/// One ground-truth step of all agents reacting to the actual robot at
+/// p_robot, with noise keyed by (seed, step, agent).
+std::vector<Eigen::Vector2d> StepTruthAgents(const Scenario& scenario, std::uint64_t seed,
+                                             int step, const Eigen::Vector2d& p_robot,
+                                             const std::vector<Eigen::Vector2d>& agents);
 
 /// Runs one episode. `on_step` (optional) sees each step as it happens.
 /// Throws std::invalid_argument for an invalid scenario.

@@ -1,0 +1,7 @@
+sigmaplan_add_library(sigmaplan_planner
+  SOURCES params.cc rollout.cc mppi.cc
+  DEPS sigmaplan_predictor Eigen3::Eigen)
+
+sigmaplan_add_test(planner_test
+  SOURCES test/counter_rng_test.cc test/rollout_test.cc test/mppi_test.cc
+  DEPS sigmaplan_planner)

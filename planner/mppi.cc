@@ -1,0 +1,74 @@
+#include "planner/mppi.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sigmaplan {
+
+double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
+                   std::vector<double>* weights) {
+  const auto [lo, hi] = std::minmax_element(costs.begin(), costs.end());
+  const double min_cost = *lo;
+  const double range = *hi - *lo;
+  const double scale = params.normalize_costs ? (range > 0.0 ? 1.0 / range : 0.0) : 1.0;
+  weights->resize(costs.size());
+  double sum = 0.0;
+  for (size_t m = 0; m < costs.size(); ++m) {
+    (*weights)[m] = std::exp(-(costs[m] - min_cost) * scale / params.lambda);
+    sum += (*weights)[m];
+  }
+  return sum;  // >= 1: the best sample has weight exp(0)
+}
+
+MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& model,
+                         std::vector<Circle> obstacles)
+    : params_(params), evaluator_(params, model, std::move(obstacles)), goal_(params.cost.goal) {
+  samples_.ux.resize(params_.mppi.samples, params_.mppi.horizon);
+  samples_.uy.resize(params_.mppi.samples, params_.mppi.horizon);
+  costs_.resize(params_.mppi.samples);
+  Reset();
+}
+
+void MppiPlanner::Reset() {
+  nominal_ = params_.mppi.initial_control.replicate(1, params_.mppi.horizon);
+}
+
+PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
+                             const std::vector<AgentBelief>& agents) {
+  const MppiParams& mppi = params_.mppi;
+  PlanResult result;
+  result.iteration = iteration_++;
+  evaluator_.SetInput({robot, agents, nominal_, goal_, mppi.seed, result.iteration});
+  SampleControls(params_, nominal_, mppi.seed, result.iteration, 0, mppi.samples, &samples_);
+  evaluator_.Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
+
+  const double sum = MppiWeights(mppi, costs_, &weights_);
+  const Eigen::Map<const Eigen::VectorXd> w(weights_.data(), mppi.samples);
+  result.plan.resize(2, mppi.horizon);
+  result.plan.row(0) = (samples_.ux.matrix().transpose() * w).transpose() / sum;
+  result.plan.row(1) = (samples_.uy.matrix().transpose() * w).transpose() / sum;
+  result.min_cost = *std::min_element(costs_.begin(), costs_.end());
+  result.effective_samples = sum * sum / w.squaredNorm();
+  result.command = result.plan.col(0);
+
+  // Warm start: shift one step, repeat the last control.
+  const int h = mppi.horizon;
+  nominal_.leftCols(h - 1) = result.plan.rightCols(h - 1);
+  nominal_.col(h - 1) = result.plan.col(h - 1);
+  return result;
+}
+
+RolloutTrace MppiPlanner::Predict(const Eigen::Vector3d& robot,
+                                  const std::vector<AgentBelief>& agents,
+                                  const Eigen::Matrix2Xd& controls) const {
+  RolloutEvaluator evaluator = evaluator_;
+  evaluator.SetInput({robot, agents, controls, goal_, params_.mppi.seed, iteration_});
+  ControlSamples one;
+  one.ux = controls.row(0).array();
+  one.uy = controls.row(1).array();
+  RolloutTrace trace;
+  evaluator.EvaluateSample(one, 0, &trace, nullptr);
+  return trace;
+}
+
+}  // namespace sigmaplan

@@ -1,0 +1,67 @@
+// Risk-aware MPPI (SPEC §4): sample, evaluate with agents predicted inside
+// every rollout, weight, update, warm start.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/params.h"
+#include "planner/rollout.h"
+
+namespace sigmaplan {
+
+/// The outcome of one MPPI iteration.
+struct PlanResult {
+  Eigen::Vector2d command{Eigen::Vector2d::Zero()};  ///< control to apply now
+  Eigen::Matrix2Xd plan;          ///< 2 x H updated sequence (before the shift)
+  std::uint32_t iteration{0};
+  double min_cost{0.0};           ///< min_m S_m
+  double effective_samples{0.0};  ///< (sum w)^2 / sum w^2
+  RepairStats repairs{};          ///< covariance repairs during the iteration
+};
+
+class MppiPlanner {
+ public:
+  /// Throws std::invalid_argument on invalid parameters.
+  MppiPlanner(const PlannerParams& params, const AgentModelParams& model,
+              std::vector<Circle> obstacles);
+
+  /// One MPPI iteration from the current robot state and agent beliefs.
+  /// Afterwards the nominal sequence is warm-started (shifted by one step).
+  PlanResult Plan(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents);
+
+  /// Predicted rollout of a control sequence (e.g. the plan) with the
+  /// current beliefs: for forecasts, plots and the predicted LCB.
+  RolloutTrace Predict(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+                       const Eigen::Matrix2Xd& controls) const;
+
+  /// Back to the initial guess; the iteration counter keeps counting.
+  void Reset();
+  void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }
+  const Eigen::Vector2d& goal() const { return goal_; }
+
+  const Eigen::Matrix2Xd& nominal() const { return nominal_; }
+  const std::vector<double>& costs() const { return costs_; }
+  const ControlSamples& samples() const { return samples_; }
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  PlannerParams params_;
+  RolloutEvaluator evaluator_;
+  Eigen::Matrix2Xd nominal_;
+  ControlSamples samples_;
+  std::vector<double> costs_;
+  std::vector<double> weights_;
+  Eigen::Vector2d goal_;
+  std::uint32_t iteration_{0};
+};
+
+/// Softmax weights of MPPI: exp(-(S - min)/lambda), after optional
+/// normalisation of S to [0, 1]. Writes weights (not normalised) and returns
+/// their sum.
+double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
+                   std::vector<double>* weights);
+
+}  // namespace sigmaplan

@@ -1,0 +1,96 @@
+#include "planner/params.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace sigmaplan {
+namespace {
+
+template <typename T>
+void Require(bool ok, const char* field, const char* what, T got) {
+  if (!ok) {
+    std::ostringstream os;
+    os << field << " must be " << what << ", got " << got;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+bool Positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool NonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+}  // namespace
+
+PredictionConfig ParsePredictionVariant(const std::string& name) {
+  PredictionConfig c;
+  if (name == "ecut-aware") {
+    c.variant = PredictionVariant::kEcutAware;
+  } else if (name == "ecut-mean") {
+    c.variant = PredictionVariant::kEcutMean;
+  } else if (name == "ecut-unaware") {
+    c.variant = PredictionVariant::kEcutUnaware;
+  } else if (name == "const-velocity") {
+    c.variant = PredictionVariant::kConstVelocity;
+  } else if (name.rfind("mc-", 0) == 0 && name.size() > 3 &&
+             name.find_first_not_of("0123456789", 3) == std::string::npos && name.size() < 10 &&
+             std::stoi(name.substr(3)) > 0) {
+    c.variant = PredictionVariant::kMonteCarlo;
+    c.mc_particles = std::stoi(name.substr(3));
+  } else {
+    throw std::invalid_argument("unknown prediction variant '" + name +
+                                "': expected ecut-aware, ecut-mean, ecut-unaware, "
+                                "const-velocity or mc-K with K a positive integer");
+  }
+  return c;
+}
+
+std::string VariantName(const PredictionConfig& c) {
+  switch (c.variant) {
+    case PredictionVariant::kEcutAware:
+      return "ecut-aware";
+    case PredictionVariant::kEcutMean:
+      return "ecut-mean";
+    case PredictionVariant::kEcutUnaware:
+      return "ecut-unaware";
+    case PredictionVariant::kMonteCarlo:
+      return "mc-" + std::to_string(c.mc_particles);
+    case PredictionVariant::kConstVelocity:
+      return "const-velocity";
+  }
+  return "unknown";
+}
+
+void ValidatePlannerParams(const PlannerParams& p) {
+  const MppiParams& m = p.mppi;
+  Require(m.samples > 0, "mppi.samples", "> 0", m.samples);
+  Require(m.horizon > 0, "mppi.horizon", "> 0", m.horizon);
+  Require(Positive(m.dt), "mppi.dt", "> 0", m.dt);
+  Require(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
+  Require(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
+  Require(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
+  Require(m.initial_control.allFinite(), "mppi.initial_control", "finite",
+          m.initial_control.norm());
+  Require(m.threads >= 1, "mppi.threads", ">= 1", m.threads);
+  const CostParams& c = p.cost;
+  Require(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
+  Require(NonNegative(c.goal_weight), "cost.goal_weight", ">= 0", c.goal_weight);
+  Require(NonNegative(c.agent_weight), "cost.agent_weight", ">= 0", c.agent_weight);
+  Require(NonNegative(c.obstacle_weight), "cost.obstacle_weight", ">= 0", c.obstacle_weight);
+  Require(NonNegative(c.risk_alpha), "cost.risk_alpha", ">= 0", c.risk_alpha);
+  Require(NonNegative(c.robot_radius), "cost.robot_radius", ">= 0", c.robot_radius);
+  Require(NonNegative(c.agent_radius), "cost.agent_radius", ">= 0", c.agent_radius);
+  Require(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
+  Require(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
+  Require(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
+          "finite and > 0", p.robot.u_max.minCoeff());
+  const PredictionConfig& pr = p.prediction;
+  Require(pr.mc_particles > 0 && pr.mc_particles < (1 << 20), "prediction.mc_particles",
+          "in [1, 2^20)", pr.mc_particles);
+  Require(NonNegative(pr.cv_variance_per_step), "prediction.cv_variance_per_step", ">= 0",
+          pr.cv_variance_per_step);
+  Require(Positive(pr.ut.alpha), "prediction.ut.alpha", "> 0", pr.ut.alpha);
+  Require(std::isfinite(pr.ut.beta), "prediction.ut.beta", "finite", pr.ut.beta);
+  Require(std::isfinite(pr.ut.kappa), "prediction.ut.kappa", "finite", pr.ut.kappa);
+}
+
+}  // namespace sigmaplan

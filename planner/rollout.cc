@@ -1,0 +1,244 @@
+#include "planner/rollout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "planner/counter_rng.h"
+#include "planner/robot_model.h"
+
+namespace sigmaplan {
+namespace {
+
+Switching SwitchingOf(PredictionVariant v) {
+  switch (v) {
+    case PredictionVariant::kEcutMean:
+      return Switching::kMean;
+    case PredictionVariant::kEcutUnaware:
+      return Switching::kNever;
+    default:
+      return Switching::kPerSigmaPoint;
+  }
+}
+
+/// Normal draws per agent for K particles, rounded up to whole Philox blocks.
+int IndicesPerAgent(int particles) { return (2 * particles + 3) / 4; }
+
+Eigen::Vector2d ParticleMean(const std::vector<Eigen::Vector2d>& cloud) {
+  return std::accumulate(cloud.begin(), cloud.end(), Eigen::Vector2d(Eigen::Vector2d::Zero())) /
+         static_cast<double>(cloud.size());
+}
+
+}  // namespace
+
+void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
+                    std::uint64_t seed, std::uint32_t iteration, int begin, int end,
+                    ControlSamples* out) {
+  const MppiParams& mppi = params.mppi;
+  const double sd = std::sqrt(mppi.noise_variance);
+  for (int k = 0; k < mppi.horizon; ++k) {
+    for (int m = begin; m < end; ++m) {
+      const auto n = Normals4({seed, iteration, static_cast<std::uint32_t>(m),
+                               static_cast<std::uint32_t>(k), RngPurpose::kControl, 0});
+      Eigen::Vector2d eps(sd * n[0], sd * n[1]);
+      if (mppi.clip_noise) eps = eps.cwiseMax(-mppi.noise_clip).cwiseMin(mppi.noise_clip);
+      const Eigen::Vector2d u = ClipControl(params.robot, nominal.col(k) + eps);
+      out->ux(m, k) = u(0);
+      out->uy(m, k) = u(1);
+    }
+  }
+}
+
+double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
+                   const Eigen::Vector2d* points, const double* weights, int count) {
+  constexpr int kMaxStack = 256;
+  double stack[kMaxStack];
+  std::vector<double> heap;
+  double* d = stack;
+  if (count > kMaxStack) {
+    heap.resize(count);
+    d = heap.data();
+  }
+  const double radii = cost.robot_radius + cost.agent_radius;
+  double mu = 0.0;
+  for (int i = 0; i < count; ++i) {
+    d[i] = (p_robot - points[i]).norm() - radii;
+    mu += weights[i] * d[i];
+  }
+  double var = 0.0;
+  for (int i = 0; i < count; ++i) var += weights[i] * (d[i] - mu) * (d[i] - mu);
+  return mu - cost.risk_alpha * std::sqrt(std::max(var, 0.0));
+}
+
+double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obstacles,
+                         const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Circle& c : obstacles) {
+    const double dc = (p - c.center).norm();
+    best = std::min(best, (cost.obstacle_center_distance ? dc : dc - c.radius) - cost.robot_radius);
+  }
+  return best;
+}
+
+double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance) {
+  double q = 0.0;
+  if (!lcbs.empty()) {
+    if (cost.risk_form == RiskForm::kMin) {
+      const double lcb_min = *std::min_element(lcbs.begin(), lcbs.end());
+      q += cost.agent_weight / std::max(lcb_min, cost.barrier_floor);
+    } else {
+      const double w = cost.agent_weight / static_cast<double>(lcbs.size());
+      for (double l : lcbs) q += w / std::max(l, cost.barrier_floor);
+    }
+  }
+  if (std::isfinite(clearance)) q += cost.obstacle_weight / std::max(clearance, cost.barrier_floor);
+  return q;
+}
+
+RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModelParams& model,
+                                   std::vector<Circle> obstacles)
+    : params_(params), model_(model), obstacles_(std::move(obstacles)) {
+  ValidatePlannerParams(params_);
+  ValidateAgentModel(model_);
+  weights_ = ComputeUtWeights(2, params_.prediction.ut);
+  noise_inverse_ = Eigen::Matrix2d::Identity() / params_.mppi.noise_variance;
+}
+
+PredictionContext RolloutEvaluator::Context() const {
+  return {&model_, &obstacles_, weights_, params_.mppi.dt,
+          params_.prediction.diagonal_covariance};
+}
+
+void RolloutEvaluator::SetInput(const RolloutInput& input) {
+  input_ = input;
+  params_.cost.goal = input.goal;
+  initial_sigma_.clear();
+  for (const AgentBelief& b : input_.agents) {
+    Eigen::Matrix2d cov = b.cov;
+    if (params_.prediction.diagonal_covariance) cov(0, 1) = cov(1, 0) = 0.0;
+    initial_sigma_.push_back(SigmaPoints2(b.mean, cov, weights_, nullptr));
+  }
+}
+
+double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
+                                        RolloutTrace* trace, RepairStats* stats) const {
+  const PredictionConfig& pred = params_.prediction;
+  const CostParams& cost = params_.cost;
+  const int horizon = params_.mppi.horizon;
+  const int agents = static_cast<int>(input_.agents.size());
+  const PredictionContext ctx = Context();
+  const UtWeights& w = weights_;
+  const std::array<double, kSigma2> sigma_weights{w.mean0, w.other, w.other, w.other, w.other};
+  const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
+  const int particles = pred.mc_particles;
+  const auto sample = static_cast<std::uint32_t>(m);
+
+  // Per-agent state: sigma points (ECUT and const-velocity) or particles (MC).
+  std::vector<Sigma2> sigma = initial_sigma_;
+  std::vector<std::vector<Eigen::Vector2d>> cloud;
+  std::vector<double> normals;
+  if (monte_carlo) {
+    cloud.resize(agents);
+    normals.resize(2 * particles + 4);
+    for (int a = 0; a < agents; ++a) {
+      const Eigen::Matrix2d l = RobustCholesky2(input_.agents[a].cov, stats);
+      FillNormals({input_.seed, input_.iteration, sample, 0, RngPurpose::kParticleInit,
+                   static_cast<std::uint32_t>(a * IndicesPerAgent(particles))},
+                  2 * particles, normals.data());
+      cloud[a].resize(particles);
+      for (int j = 0; j < particles; ++j) {
+        cloud[a][j] = input_.agents[a].mean +
+                      l * Eigen::Vector2d(normals[2 * j], normals[2 * j + 1]);
+      }
+    }
+  }
+  const std::vector<double> particle_weights(monte_carlo ? particles : 0, 1.0 / particles);
+
+  if (trace != nullptr) {
+    *trace = RolloutTrace{};
+    trace->robot.push_back(input_.robot);
+  }
+  std::vector<Eigen::Vector2d> means(agents), others;
+  std::vector<double> lcbs(agents);
+  Eigen::Vector3d x = input_.robot;
+  double total = 0.0;
+  for (int k = 0; k < horizon; ++k) {
+    const Eigen::Vector2d p_robot = x.head<2>();
+    if (model_.agent_repulsion) {
+      for (int a = 0; a < agents; ++a) {
+        means[a] = monte_carlo ? ParticleMean(cloud[a]) : SigmaMean2(sigma[a], w);
+      }
+    }
+    std::vector<AgentMoments> moments(trace != nullptr ? agents : 0);
+    for (int a = 0; a < agents; ++a) {
+      others.clear();
+      if (model_.agent_repulsion) {
+        for (int b = 0; b < agents; ++b) {
+          if (b != a) others.push_back(means[b]);
+        }
+      }
+      AgentMoments mom;
+      switch (pred.variant) {
+        case PredictionVariant::kMonteCarlo:
+          FillNormals({input_.seed, input_.iteration, sample, static_cast<std::uint32_t>(k + 1),
+                       RngPurpose::kParticleStep,
+                       static_cast<std::uint32_t>(a * IndicesPerAgent(particles))},
+                      2 * particles, normals.data());
+          ParticleStep(ctx, p_robot, others, normals.data(), &cloud[a]);
+          break;
+        case PredictionVariant::kConstVelocity: {
+          const AgentBelief& b = input_.agents[a];
+          mom.mean = b.mean + (k + 1) * ctx.dt * b.velocity;
+          mom.cov = b.cov + (k + 1) * pred.cv_variance_per_step * Eigen::Matrix2d::Identity();
+          sigma[a] = SigmaPoints2(mom.mean, mom.cov, w, stats);
+          break;
+        }
+        default:
+          sigma[a] = EcutStep(ctx, SwitchingOf(pred.variant), sigma[a], p_robot, others, &mom,
+                              nullptr, stats);
+      }
+      if (trace != nullptr) {
+        if (monte_carlo) {
+          const Eigen::Vector2d mu = ParticleMean(cloud[a]);
+          Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
+          for (const auto& p : cloud[a]) c += (p - mu) * (p - mu).transpose() / particles;
+          mom = {mu, c};
+        }
+        moments[a] = mom;
+      }
+    }
+    const Eigen::Vector2d u = samples.At(m, k);
+    x = RobotStep(params_.robot.kind, x, u, ctx.dt);
+    const Eigen::Vector2d p_next = x.head<2>();
+    for (int a = 0; a < agents; ++a) {
+      lcbs[a] = monte_carlo
+                    ? DistanceLcb(cost, p_next, cloud[a].data(), particle_weights.data(), particles)
+                    : DistanceLcb(cost, p_next, sigma[a].data(), sigma_weights.data(), kSigma2);
+    }
+    const double qc = GoalCost(cost, p_next);
+    const double qh = SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next));
+    const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
+    total += qc + qh + qu;
+    if (trace != nullptr) {
+      trace->robot.push_back(x);
+      trace->agents.push_back(std::move(moments));
+      if (!monte_carlo) trace->sigma_points.push_back(sigma);
+      trace->min_lcb.push_back(lcbs.empty() ? std::numeric_limits<double>::infinity()
+                                            : *std::min_element(lcbs.begin(), lcbs.end()));
+      trace->goal_cost += qc;
+      trace->safety_cost += qh;
+      trace->control_cost += qu;
+    }
+  }
+  const double terminal = GoalCost(cost, x.head<2>());
+  if (trace != nullptr) trace->goal_cost += terminal;
+  return total + terminal;
+}
+
+void RolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end, double* costs,
+                                RepairStats* stats) const {
+  for (int m = begin; m < end; ++m) costs[m] = EvaluateSample(samples, m, nullptr, stats);
+}
+
+}  // namespace sigmaplan

@@ -1,0 +1,114 @@
+// Rollout evaluation: the cost of sampled robot control sequences with agents
+// predicted inside every rollout (SPEC §3, §4).
+//
+// Layout: controls are structure of arrays over samples (ControlSamples::ux
+// and ::uy are M x H, column k contiguous over samples), so batch evaluators
+// can run lanes of samples; this file is the plain reference path that every
+// faster path is tested against.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/params.h"
+#include "predictor/agent_model.h"
+#include "predictor/ecut.h"
+
+namespace sigmaplan {
+
+/// The planner's belief about one agent.
+struct AgentBelief {
+  Eigen::Vector2d mean{Eigen::Vector2d::Zero()};      ///< [m]
+  Eigen::Matrix2d cov{Eigen::Matrix2d::Identity()};   ///< [m²]
+  Eigen::Vector2d velocity{Eigen::Vector2d::Zero()};  ///< [m/s], used by const-velocity
+};
+
+/// Sampled control sequences, SoA over samples: u(m, k).
+struct ControlSamples {
+  Eigen::ArrayXXd ux;  ///< M x H
+  Eigen::ArrayXXd uy;  ///< M x H
+  Eigen::Vector2d At(int m, int k) const { return {ux(m, k), uy(m, k)}; }
+};
+
+/// Draws u^m_k = clip(v_k + eps^m_k) for samples [begin, end) into `out`
+/// (which must be M x H). Key of each draw: (seed, iteration, m, k).
+void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
+                    std::uint64_t seed, std::uint32_t iteration, int begin, int end,
+                    ControlSamples* out);
+
+/// Lower confidence bound of the robot-agent distance from weighted points:
+/// mu - alpha * sigma of d_i = ||p_robot - p_i|| - radii.
+double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
+                   const Eigen::Vector2d* points, const double* weights, int count);
+
+/// Smallest distance from p to an obstacle boundary (or centre, if so
+/// configured), minus the robot radius; +inf without obstacles.
+double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obstacles,
+                         const Eigen::Vector2d& p);
+
+/// Q_h from the per-agent LCBs and the obstacle clearance, in the configured form.
+double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance);
+
+/// Q_c = gamma1 ||p - goal||².
+inline double GoalCost(const CostParams& cost, const Eigen::Vector2d& p) {
+  return cost.goal_weight * (p - cost.goal).squaredNorm();
+}
+
+/// What one rollout predicted, step by step (for plans, forecasts, plots).
+struct RolloutTrace {
+  std::vector<Eigen::Vector3d> robot;                ///< H + 1 states
+  std::vector<std::vector<AgentMoments>> agents;     ///< [step 1..H][agent]
+  std::vector<std::vector<Sigma2>> sigma_points;     ///< [step 1..H][agent], ECUT variants
+  std::vector<double> min_lcb;                       ///< [step 1..H]
+  double goal_cost{0.0};                             ///< sum of Q_c incl. terminal
+  double safety_cost{0.0};                           ///< sum of Q_h
+  double control_cost{0.0};
+};
+
+/// The input of one MPPI iteration.
+struct RolloutInput {
+  Eigen::Vector3d robot{Eigen::Vector3d::Zero()};
+  std::vector<AgentBelief> agents;
+  Eigen::Matrix2Xd nominal;  ///< 2 x H current control sequence v
+  Eigen::Vector2d goal{Eigen::Vector2d::Zero()};  ///< [m]
+  std::uint64_t seed{0};
+  std::uint32_t iteration{0};
+};
+
+/// Reference evaluator: one sample at a time, double precision.
+class RolloutEvaluator {
+ public:
+  /// Throws std::invalid_argument on invalid parameters.
+  RolloutEvaluator(const PlannerParams& params, const AgentModelParams& model,
+                   std::vector<Circle> obstacles);
+
+  /// Sets the iteration's input and precomputes what all samples share.
+  void SetInput(const RolloutInput& input);
+
+  /// Cost S_m of sample m; fills *trace if not null. Thread-safe (const).
+  double EvaluateSample(const ControlSamples& samples, int m, RolloutTrace* trace,
+                        RepairStats* stats) const;
+
+  /// Costs of samples [begin, end) into costs[begin..end).
+  void Evaluate(const ControlSamples& samples, int begin, int end, double* costs,
+                RepairStats* stats) const;
+
+  const PlannerParams& params() const { return params_; }
+  const AgentModelParams& model() const { return model_; }
+  const std::vector<Circle>& obstacles() const { return obstacles_; }
+
+ private:
+  PredictionContext Context() const;
+
+  PlannerParams params_;  ///< params_.cost.goal follows the input's goal
+  AgentModelParams model_;
+  std::vector<Circle> obstacles_;
+  UtWeights weights_;
+  RolloutInput input_;
+  std::vector<Sigma2> initial_sigma_;  ///< per agent, from the beliefs
+  Eigen::Matrix2d noise_inverse_{Eigen::Matrix2d::Identity()};
+};
+
+}  // namespace sigmaplan

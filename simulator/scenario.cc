@@ -1,0 +1,63 @@
+#include "simulator/scenario.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace sigmaplan {
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& what, double got) {
+  if (!ok) {
+    std::ostringstream os;
+    os << field << " must be " << what << ", got " << got;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace
+
+Scenario Case1PaperScenario() {
+  Scenario s;
+  s.name = "case1-paper";
+  s.obstacles = {Circle{{1.5, 1.0}, 1.0}, Circle{{1.5, -3.5}, 1.0}};
+  for (const auto& p : {Eigen::Vector2d(-6.7, -1.5), Eigen::Vector2d(-2.7, -0.7),
+                        Eigen::Vector2d(-1.2, -1.6), Eigen::Vector2d(-1.2, -0.6),
+                        Eigen::Vector2d(-1.2, -1.9), Eigen::Vector2d(-0.7, -1.5),
+                        Eigen::Vector2d(-0.7, -0.7), Eigen::Vector2d(-0.2, -1.6),
+                        Eigen::Vector2d(-0.2, -0.6), Eigen::Vector2d(-0.2, -1.9)}) {
+    s.agents.push_back(AgentStart{p});
+  }
+  s.planner.cost.goal = {-3.0, -2.0};
+  s.predictor_model.noise_alpha = 4.0 / s.dt;
+  s.truth.model = s.predictor_model;
+  return s;
+}
+
+void ValidateScenario(const Scenario& s) {
+  Require(std::isfinite(s.dt) && s.dt > 0, "dt", "> 0", s.dt);
+  Require(s.episode_steps > 0, "episode_steps", "> 0", s.episode_steps);
+  Require(s.robot_start.allFinite(), "robot.start", "finite", s.robot_start.norm());
+  Require(std::isfinite(s.goal_tolerance) && s.goal_tolerance > 0, "goal_tolerance", "> 0",
+          s.goal_tolerance);
+  Require(std::isfinite(s.belief_variance) && s.belief_variance > 0, "agents.belief_variance",
+          "> 0", s.belief_variance);
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Circle& c = s.obstacles[i];
+    Require(c.center.allFinite(), "world.obstacles[" + std::to_string(i) + "].center", "finite",
+            c.center.norm());
+    Require(std::isfinite(c.radius) && c.radius > 0,
+            "world.obstacles[" + std::to_string(i) + "].radius", "> 0", c.radius);
+  }
+  for (size_t i = 0; i < s.agents.size(); ++i) {
+    Require(s.agents[i].position.allFinite(), "agents.start[" + std::to_string(i) + "]", "finite",
+            s.agents[i].position.norm());
+  }
+  Require(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
+          s.planner.mppi.dt);
+  ValidateAgentModel(s.predictor_model);
+  ValidateAgentModel(s.truth.model);
+  ValidatePlannerParams(s.planner);
+}
+
+}  // namespace sigmaplan
