@@ -20,6 +20,11 @@ find_package(Protobuf REQUIRED)
 
 # Warnings as errors for project code only.
 set(SIGMAPLAN_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor)
+# errno from sqrt & co. is never read and floating-point traps are never
+# enabled: without them the rollout lane loops if-convert and vectorise
+# (results are unchanged). No FMA contraction, so that scalar and vector code
+# (reference and batched rollouts, any -march) round the same way.
+add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(SIGMAPLAN_NATIVE)
   add_compile_options(-march=native)
 endif()

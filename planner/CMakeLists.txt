@@ -1,5 +1,5 @@
 sigmaplan_add_library(sigmaplan_planner
-  SOURCES params.cc rollout.cc mppi.cc
+  SOURCES params.cc rollout.cc rollout_batch.cc mppi.cc
   DEPS sigmaplan_predictor Eigen3::Eigen)
 
 sigmaplan_add_test(planner_test

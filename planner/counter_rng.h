@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "planner/fast_math.h"
+
 namespace sigmaplan {
 
 /// What a draw is for; keeps streams of different purposes apart.
@@ -46,18 +48,38 @@ inline std::array<std::uint32_t, 4> Philox4x32(std::array<std::uint32_t, 4> ctr,
 /// Uniform in (0, 1), never 0 or 1.
 inline double UnitOpen(std::uint32_t x) { return (static_cast<double>(x) + 0.5) * 0x1p-32; }
 
-/// Four independent standard normal draws for a key (Box-Muller).
+inline std::uint32_t CounterWord3(RngPurpose purpose, std::uint32_t index) {
+  return (static_cast<std::uint32_t>(purpose) << 28) | (index & 0x0FFFFFFFu);
+}
+
+inline std::array<std::uint32_t, 2> KeyWords(std::uint64_t seed) {
+  return {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)};
+}
+
+/// Box-Muller on four uniform words: two radii from words 0 and 2, two angles
+/// from words 1 and 3. The elementary functions are the vectorisable ones of
+/// fast_math.h, so batch code that repeats these operations per lane gets the
+/// same bits.
+inline void BoxMuller4(std::uint32_t w0, std::uint32_t w1, std::uint32_t w2, std::uint32_t w3,
+                       double* out) {
+  const double r0 = std::sqrt(-2.0 * fast::LogUnit(UnitOpen(w0)));
+  const double r1 = std::sqrt(-2.0 * fast::LogUnit(UnitOpen(w2)));
+  double s0, c0, s1, c1;
+  fast::SinCos2Pi(UnitOpen(w1), &s0, &c0);
+  fast::SinCos2Pi(UnitOpen(w3), &s1, &c1);
+  out[0] = r0 * c0;
+  out[1] = r0 * s0;
+  out[2] = r1 * c1;
+  out[3] = r1 * s1;
+}
+
+/// Four independent standard normal draws for a key.
 inline std::array<double, 4> Normals4(const RngKey& k) {
-  const std::uint32_t c3 = (static_cast<std::uint32_t>(k.purpose) << 28) | (k.index & 0x0FFFFFFFu);
-  const auto r = Philox4x32({k.iteration, k.sample, k.step, c3},
-                            {static_cast<std::uint32_t>(k.seed),
-                             static_cast<std::uint32_t>(k.seed >> 32)});
-  constexpr double kTwoPi = 6.283185307179586;
-  const double r0 = std::sqrt(-2.0 * std::log(UnitOpen(r[0])));
-  const double r1 = std::sqrt(-2.0 * std::log(UnitOpen(r[2])));
-  const double a0 = kTwoPi * UnitOpen(r[1]);
-  const double a1 = kTwoPi * UnitOpen(r[3]);
-  return {r0 * std::cos(a0), r0 * std::sin(a0), r1 * std::cos(a1), r1 * std::sin(a1)};
+  const auto r = Philox4x32({k.iteration, k.sample, k.step, CounterWord3(k.purpose, k.index)},
+                            KeyWords(k.seed));
+  std::array<double, 4> out;
+  BoxMuller4(r[0], r[1], r[2], r[3], out.data());
+  return out;
 }
 
 /// `count` standard normals, four per index: out[i] is draw i % 4 of index

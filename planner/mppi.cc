@@ -23,6 +23,10 @@ double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
 MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& model,
                          std::vector<Circle> obstacles)
     : params_(params), evaluator_(params, model, std::move(obstacles)), goal_(params.cost.goal) {
+  if (!params_.mppi.reference_evaluator &&
+      BatchRolloutEvaluator::Supports(params_, evaluator_.model(), nullptr)) {
+    batch_.emplace(params_, evaluator_.model(), evaluator_.obstacles());
+  }
   samples_.ux.resize(params_.mppi.samples, params_.mppi.horizon);
   samples_.uy.resize(params_.mppi.samples, params_.mppi.horizon);
   costs_.resize(params_.mppi.samples);
@@ -38,9 +42,15 @@ PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
   const MppiParams& mppi = params_.mppi;
   PlanResult result;
   result.iteration = iteration_++;
-  evaluator_.SetInput({robot, agents, nominal_, goal_, mppi.seed, result.iteration});
+  const RolloutInput input{robot, agents, nominal_, goal_, mppi.seed, result.iteration};
   SampleControls(params_, nominal_, mppi.seed, result.iteration, 0, mppi.samples, &samples_);
-  evaluator_.Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
+  if (batch_) {
+    batch_->SetInput(input);
+    batch_->Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
+  } else {
+    evaluator_.SetInput(input);
+    evaluator_.Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
+  }
 
   const double sum = MppiWeights(mppi, costs_, &weights_);
   const Eigen::Map<const Eigen::VectorXd> w(weights_.data(), mppi.samples);

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "planner/params.h"
 #include "planner/rollout.h"
+#include "planner/rollout_batch.h"
 
 namespace sigmaplan {
 
@@ -46,10 +48,13 @@ class MppiPlanner {
   const std::vector<double>& costs() const { return costs_; }
   const ControlSamples& samples() const { return samples_; }
   const PlannerParams& params() const { return params_; }
+  /// Whether iterations use the batched evaluator (else the reference).
+  bool batched() const { return batch_.has_value(); }
 
  private:
   PlannerParams params_;
-  RolloutEvaluator evaluator_;
+  RolloutEvaluator evaluator_;                  ///< reference: traces, fallback
+  std::optional<BatchRolloutEvaluator> batch_;  ///< used when it supports the config
   Eigen::Matrix2Xd nominal_;
   ControlSamples samples_;
   std::vector<double> costs_;

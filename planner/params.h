@@ -72,6 +72,8 @@ struct MppiParams {
   Eigen::Vector2d initial_control{-1.0, -1.0};
   std::uint64_t seed{1};
   int threads{1};                 ///< rollout threads, >= 1
+  /// Evaluate with the plain reference path instead of the batched one.
+  bool reference_evaluator{false};
 };
 
 /// Everything the planner needs. Throws std::invalid_argument naming the

@@ -11,6 +11,14 @@
 namespace sigmaplan {
 namespace {
 
+
+Eigen::Vector2d ParticleMean(const std::vector<Eigen::Vector2d>& cloud) {
+  return std::accumulate(cloud.begin(), cloud.end(), Eigen::Vector2d(Eigen::Vector2d::Zero())) /
+         static_cast<double>(cloud.size());
+}
+
+}  // namespace
+
 Switching SwitchingOf(PredictionVariant v) {
   switch (v) {
     case PredictionVariant::kEcutMean:
@@ -21,16 +29,6 @@ Switching SwitchingOf(PredictionVariant v) {
       return Switching::kPerSigmaPoint;
   }
 }
-
-/// Normal draws per agent for K particles, rounded up to whole Philox blocks.
-int IndicesPerAgent(int particles) { return (2 * particles + 3) / 4; }
-
-Eigen::Vector2d ParticleMean(const std::vector<Eigen::Vector2d>& cloud) {
-  return std::accumulate(cloud.begin(), cloud.end(), Eigen::Vector2d(Eigen::Vector2d::Zero())) /
-         static_cast<double>(cloud.size());
-}
-
-}  // namespace
 
 void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
@@ -144,7 +142,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
     for (int a = 0; a < agents; ++a) {
       const Eigen::Matrix2d l = RobustCholesky2(input_.agents[a].cov, stats);
       FillNormals({input_.seed, input_.iteration, sample, 0, RngPurpose::kParticleInit,
-                   static_cast<std::uint32_t>(a * IndicesPerAgent(particles))},
+                   static_cast<std::uint32_t>(a * ParticleIndicesPerAgent(particles))},
                   2 * particles, normals.data());
       cloud[a].resize(particles);
       for (int j = 0; j < particles; ++j) {
@@ -183,7 +181,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
         case PredictionVariant::kMonteCarlo:
           FillNormals({input_.seed, input_.iteration, sample, static_cast<std::uint32_t>(k + 1),
                        RngPurpose::kParticleStep,
-                       static_cast<std::uint32_t>(a * IndicesPerAgent(particles))},
+                       static_cast<std::uint32_t>(a * ParticleIndicesPerAgent(particles))},
                       2 * particles, normals.data());
           ParticleStep(ctx, p_robot, others, normals.data(), &cloud[a]);
           break;

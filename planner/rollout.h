@@ -38,6 +38,14 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
                     ControlSamples* out);
 
+/// The switching rule of an ECUT variant (kPerSigmaPoint for the others).
+Switching SwitchingOf(PredictionVariant variant);
+
+/// Monte Carlo particle noise: particle j of agent a at step k draws its two
+/// normals from RNG index a * ParticleIndicesPerAgent(K) + j / 2 (four draws
+/// per index, two particles per index).
+inline int ParticleIndicesPerAgent(int particles) { return (2 * particles + 3) / 4; }
+
 /// Lower confidence bound of the robot-agent distance from weighted points:
 /// mu - alpha * sigma of d_i = ||p_robot - p_i|| - radii.
 double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,

@@ -1,0 +1,124 @@
+// Elementary functions written as straight-line arithmetic so that the
+// compiler can vectorise loops over lanes of samples (std::exp/log/sin/cos
+// and friends are opaque calls and block vectorisation).
+//
+// Accuracy (measured in planner/test/fast_math_test.cc against the C
+// library over the ranges used here): relative error below 1e-14 for Exp,
+// Tanh (for x >= 0.05), Log, and absolute error below 1e-14 for SinCos2Pi.
+// Results are deterministic: the same bits in scalar and vector code
+// (no FMA contraction under -std=c++17, which disables -ffp-contract=fast).
+#pragma once
+
+#include <cstdint>
+#include <algorithm>
+
+namespace sigmaplan::fast {
+
+inline constexpr double kRoundMagic = 6755399441055744.0;  // 2^52 + 2^51
+
+// __builtin_bit_cast rather than memcpy: it keeps the lane loops free of
+// address-taken temporaries, which block if-conversion and vectorisation.
+inline std::int64_t Bits(double x) { return __builtin_bit_cast(std::int64_t, x); }
+inline double FromBits(std::int64_t i) { return __builtin_bit_cast(double, i); }
+
+inline double Clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
+
+/// e^x for x in [-700, 700] (clamped outside).
+inline double Exp(double x) {
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  x = Clamp(x, -700.0, 700.0);
+  const double t = x * kLog2e + kRoundMagic;  // round to nearest integer n
+  const double n = t - kRoundMagic;
+  const double r = (x - n * kLn2Hi) - n * kLn2Lo;  // |r| <= ln2/2
+  // Taylor polynomial of degree 12: truncation < 0.35^13/13! ~ 2e-16.
+  double p = 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const std::int64_t k = Bits(t) - Bits(kRoundMagic);  // n as an integer
+  return p * FromBits((k + 1023) << 52);
+}
+
+/// tanh(x) for x >= 0 (relative error < 1e-14 for x >= 0.05; absolute < 1e-16).
+inline double TanhNonNegative(double x) {
+  x = std::min(x, 20.0);  // tanh(20) == 1 in double precision
+  return 1.0 - 2.0 / (Exp(2.0 * x) + 1.0);
+}
+
+/// Natural logarithm for x in (0, 1] (normal doubles only).
+inline double LogUnit(double x) {
+  constexpr double kSqrtHalf = 0.70710678118654752440;
+  constexpr double kLn2 = 0.69314718055994530942;
+  // x = m * 2^e with m in [sqrt(1/2), sqrt(2)).
+  const std::int64_t bits = Bits(x);
+  std::int64_t e = ((bits >> 52) & 0x7ff) - 1023;
+  double m = FromBits((bits & 0x000fffffffffffffLL) | 0x3ff0000000000000LL);
+  const bool shift = m >= 2.0 * kSqrtHalf;
+  m = shift ? 0.5 * m : m;
+  e = shift ? e + 1 : e;
+  // log m = 2 atanh(s), s = (m - 1)/(m + 1), |s| <= 0.1716: series to s^23.
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  double p = 1.0 / 23.0;
+  p = p * s2 + 1.0 / 21.0;
+  p = p * s2 + 1.0 / 19.0;
+  p = p * s2 + 1.0 / 17.0;
+  p = p * s2 + 1.0 / 15.0;
+  p = p * s2 + 1.0 / 13.0;
+  p = p * s2 + 1.0 / 11.0;
+  p = p * s2 + 1.0 / 9.0;
+  p = p * s2 + 1.0 / 7.0;
+  p = p * s2 + 1.0 / 5.0;
+  p = p * s2 + 1.0 / 3.0;
+  p = p * s2 + 1.0;
+  return 2.0 * s * p + static_cast<double>(e) * kLn2;
+}
+
+/// sin(2 pi u) and cos(2 pi u) for u in [0, 1).
+inline void SinCos2Pi(double u, double* sin_out, double* cos_out) {
+  constexpr double kHalfPi = 1.57079632679489661923;
+  // Quadrant q = round(4u); remainder angle a in [-pi/4, pi/4].
+  const double t = 4.0 * u + kRoundMagic;
+  const double q = t - kRoundMagic;
+  const double a = (4.0 * u - q) * kHalfPi;
+  const double a2 = a * a;
+  // Taylor to a^17 (sin) and a^18 (cos): truncation < (pi/4)^19/19! ~ 1e-19.
+  double ps = -1.0 / 355687428096000.0;    // -a^16/17!
+  ps = ps * a2 + 1.0 / 1307674368000.0;    // a^14/15!
+  ps = ps * a2 - 1.0 / 6227020800.0;       // -a^12/13!
+  ps = ps * a2 + 1.0 / 39916800.0;         // a^10/11!
+  ps = ps * a2 - 1.0 / 362880.0;           // -a^8/9!
+  ps = ps * a2 + 1.0 / 5040.0;             // a^6/7!
+  ps = ps * a2 - 1.0 / 120.0;              // -a^4/5!
+  ps = ps * a2 + 1.0 / 6.0;                // a^2/3!
+  const double sin_a = a - a * a2 * ps;
+  double pc = 1.0 / 6402373705728000.0;    // a^18/18!
+  pc = pc * a2 - 1.0 / 20922789888000.0;   // -a^16/16!
+  pc = pc * a2 + 1.0 / 87178291200.0;      // a^14/14!
+  pc = pc * a2 - 1.0 / 479001600.0;        // -a^12/12!
+  pc = pc * a2 + 1.0 / 3628800.0;          // a^10/10!
+  pc = pc * a2 - 1.0 / 40320.0;            // -a^8/8!
+  pc = pc * a2 + 1.0 / 720.0;              // a^6/6!
+  pc = pc * a2 - 1.0 / 24.0;               // -a^4/4!
+  pc = pc * a2 + 0.5;                      // a^2/2!
+  const double cos_a = 1.0 - a2 * pc;
+  // Rotate by q quarter turns (q in 0..4).
+  const std::int64_t quadrant = (Bits(t) - Bits(kRoundMagic)) & 3;
+  const double sin_q = quadrant == 0 ? sin_a : (quadrant == 1 ? cos_a : (quadrant == 2 ? -sin_a : -cos_a));
+  const double cos_q = quadrant == 0 ? cos_a : (quadrant == 1 ? -sin_a : (quadrant == 2 ? -cos_a : sin_a));
+  *sin_out = sin_q;
+  *cos_out = cos_q;
+}
+
+}  // namespace sigmaplan::fast

@@ -1,0 +1,488 @@
+#include "planner/rollout_batch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "planner/counter_rng.h"
+#include "planner/fast_math.h"
+#include "planner/robot_model.h"
+
+namespace sigmaplan {
+namespace {
+
+constexpr int L = BatchRolloutEvaluator::kLanes;
+constexpr double kDistanceFloor = 0.01;  // [m] as in predictor/agent_model.cc
+constexpr double kSpeedFloor = 1e-9;     // [m/s] as in predictor/agent_model.cc
+constexpr double kRelativeJitter = 1e-12;  // as in predictor/unscented.cc
+
+struct alignas(64) Lane {
+  double v[L];
+  double& operator[](int l) { return v[l]; }
+  double operator[](int l) const { return v[l]; }
+};
+
+Lane Broadcast(double x) {
+  Lane out;
+  for (int l = 0; l < L; ++l) out[l] = x;
+  return out;
+}
+
+/// Normals4 for the lanes' samples sample0 + l: out[d][l] is draw d.
+void NormalsLanes(const RngKey& key, Lane out[4]) {
+  std::uint32_t c0[L], c1[L], c2[L], c3[L];
+  for (int l = 0; l < L; ++l) {
+    c0[l] = key.iteration;
+    c1[l] = key.sample + static_cast<std::uint32_t>(l);
+    c2[l] = key.step;
+    c3[l] = CounterWord3(key.purpose, key.index);
+  }
+  std::array<std::uint32_t, 2> k = KeyWords(key.seed);
+  constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
+  constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
+  for (int round = 0; round < 10; ++round) {
+    for (int l = 0; l < L; ++l) {
+      const std::uint64_t p0 = static_cast<std::uint64_t>(kM0) * c0[l];
+      const std::uint64_t p1 = static_cast<std::uint64_t>(kM1) * c2[l];
+      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1[l] ^ k[0];
+      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3[l] ^ k[1];
+      c1[l] = static_cast<std::uint32_t>(p1);
+      c3[l] = static_cast<std::uint32_t>(p0);
+      c0[l] = n0;
+      c2[l] = n2;
+    }
+    k[0] += kW0;
+    k[1] += kW1;
+  }
+  for (int l = 0; l < L; ++l) {
+    double n[4];
+    BoxMuller4(c0[l], c1[l], c2[l], c3[l], n);
+    for (int d = 0; d < 4; ++d) out[d][l] = n[d];
+  }
+}
+
+}  // namespace
+
+struct BatchRolloutEvaluator::Block {
+  std::vector<Lane> sx, sy;  ///< sigma points, [agent * kSigma2 + i]
+  std::vector<Lane> px, py;  ///< Monte Carlo particles, [agent * K + j]
+  std::vector<Lane> lcb;     ///< per agent
+};
+
+bool BatchRolloutEvaluator::Supports(const PlannerParams&, const AgentModelParams& model,
+                                     std::string* why) {
+  if (model.agent_repulsion) {
+    if (why != nullptr) *why = "agent-agent repulsion is evaluated by the reference path only";
+    return false;
+  }
+  return true;
+}
+
+BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
+                                             const AgentModelParams& model,
+                                             std::vector<Circle> obstacles)
+    : params_(params), model_(model), obstacles_(std::move(obstacles)) {
+  ValidatePlannerParams(params_);
+  ValidateAgentModel(model_);
+  std::string why;
+  if (!Supports(params_, model_, &why)) throw std::invalid_argument("batch evaluator: " + why);
+  weights_ = ComputeUtWeights(2, params_.prediction.ut);
+}
+
+void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
+  input_ = input;
+  params_.cost.goal = input.goal;
+  const PredictionConfig& pred = params_.prediction;
+  initial_sigma_.clear();
+  belief_factor_.clear();
+  for (const AgentBelief& b : input_.agents) {
+    Eigen::Matrix2d cov = b.cov;
+    if (pred.diagonal_covariance) cov(0, 1) = cov(1, 0) = 0.0;
+    initial_sigma_.push_back(SigmaPoints2(b.mean, cov, weights_, nullptr));
+    belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
+  }
+  cv_sigma_.clear();
+  if (pred.variant == PredictionVariant::kConstVelocity) {
+    // The const-velocity forecast does not depend on the robot: once per input.
+    for (int k = 0; k < params_.mppi.horizon; ++k) {
+      std::vector<Sigma2> step;
+      for (const AgentBelief& b : input_.agents) {
+        step.push_back(SigmaPoints2(
+            b.mean + (k + 1) * params_.mppi.dt * b.velocity,
+            b.cov + (k + 1) * pred.cv_variance_per_step * Eigen::Matrix2d::Identity(), weights_,
+            nullptr));
+      }
+      cv_sigma_.push_back(std::move(step));
+    }
+  }
+}
+
+void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, const double* rx,
+                                          const double* ry, bool robot_allowed, double* vx,
+                                          double* vy, double* var) const {
+  const AgentModelParams& m = model_;
+  // Passive velocity: nominal plus the nearest obstacle's field (the heading).
+  double hx[L], hy[L];
+  for (int l = 0; l < L; ++l) {
+    hx[l] = m.u_nominal.x();
+    hy[l] = m.u_nominal.y();
+  }
+  if (!obstacles_.empty()) {
+    double best[L], ox[L], oy[L], orad[L];
+    for (int l = 0; l < L; ++l) best[l] = std::numeric_limits<double>::infinity();
+    for (const Circle& c : obstacles_) {
+      for (int l = 0; l < L; ++l) {
+        const double dx = px[l] - c.center.x(), dy = py[l] - c.center.y();
+        const double dc = std::sqrt(dx * dx + dy * dy);
+        const bool nearer = dc < best[l];
+        best[l] = nearer ? dc : best[l];
+        ox[l] = nearer ? c.center.x() : ox[l];
+        oy[l] = nearer ? c.center.y() : oy[l];
+        orad[l] = nearer ? c.radius : orad[l];
+      }
+    }
+    for (int l = 0; l < L; ++l) {
+      const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
+      const double t = m.gain * fast::TanhNonNegative(1.0 / clearance);
+      const double inv = best[l] < m.influence_radius ? 1.0 / std::max(best[l], kDistanceFloor)
+                                                      : 0.0;
+      hx[l] += t * (px[l] - ox[l]) * inv;
+      hy[l] += t * (py[l] - oy[l]) * inv;
+    }
+  }
+  // Mode: the first whose activations all hold.
+  double attentive[L] = {};
+  double d[L];
+  for (int l = 0; l < L; ++l) {
+    const double tx = rx[l] - px[l], ty = ry[l] - py[l];
+    d[l] = std::sqrt(tx * tx + ty * ty);
+  }
+  if (robot_allowed) {
+    bool decided[L] = {};
+    for (const Mode& mode : m.modes) {
+      bool holds[L];
+      for (int l = 0; l < L; ++l) holds[l] = true;
+      for (const Activation& a : mode.activations) {
+        const double cos_half = std::cos(a.half_angle);
+        if (a.kind == Activation::Kind::kSensingRadius) {
+          for (int l = 0; l < L; ++l) holds[l] = holds[l] && d[l] - a.range <= 0.0;
+        } else {
+          for (int l = 0; l < L; ++l) {
+            const double h = std::sqrt(hx[l] * hx[l] + hy[l] * hy[l]);
+            const double dot = hx[l] * (rx[l] - px[l]) + hy[l] * (ry[l] - py[l]);
+            const bool sees =
+                h <= kSpeedFloor || d[l] <= kDistanceFloor || dot >= cos_half * h * d[l];
+            holds[l] = holds[l] && d[l] - a.range <= 0.0 && sees;
+          }
+        }
+      }
+      const double value = mode.attentive ? 1.0 : 0.0;
+      for (int l = 0; l < L; ++l) {
+        attentive[l] = (!decided[l] && holds[l]) ? value : attentive[l];
+        decided[l] = decided[l] || holds[l];
+      }
+    }
+  }
+  // Robot field where attentive, clip, noise variance. Branch-free (products
+  // and selects, no '&&') so that the loop vectorises.
+  for (int l = 0; l < L; ++l) {
+    const double floor_d = std::max(d[l], kDistanceFloor);
+    const double t = m.gain * fast::TanhNonNegative(1.0 / floor_d);
+    const double on = attentive[l] * (d[l] < m.influence_radius ? 1.0 : 0.0);  // 0 or 1
+    const double x = hx[l] + on * (t * (px[l] - rx[l]) / floor_d);
+    const double y = hy[l] + on * (t * (py[l] - ry[l]) / floor_d);
+    vx[l] = fast::Clamp(x, -m.u_max, m.u_max);
+    vy[l] = fast::Clamp(y, -m.u_max, m.u_max);
+  }
+  if (m.noise == NoiseModel::kConstant) {
+    for (int l = 0; l < L; ++l) var[l] = m.noise_constant_variance;
+  } else {
+    // At |v| <= kSpeedFloor the argument saturates and tanh is exactly 1.
+    for (int l = 0; l < L; ++l) {
+      const double speed = std::sqrt(vx[l] * vx[l] + vy[l] * vy[l]);
+      var[l] = m.noise_alpha *
+               fast::TanhNonNegative(m.noise_beta / std::max(speed, kSpeedFloor));
+    }
+  }
+}
+
+void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end,
+                                     double* costs, RepairStats* stats) const {
+  Block block;
+  const size_t agents = input_.agents.size();
+  block.sx.resize(agents * kSigma2);
+  block.sy.resize(agents * kSigma2);
+  block.lcb.resize(agents);
+  if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
+    block.px.resize(agents * params_.prediction.mc_particles);
+    block.py.resize(agents * params_.prediction.mc_particles);
+  }
+  for (int m0 = begin; m0 < end; m0 += L) {
+    EvaluateBlock(samples, m0, std::min(L, end - m0), &block, costs, stats);
+  }
+}
+
+void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0, int count,
+                                          Block* b, double* costs, RepairStats* stats) const {
+  const PredictionConfig& pred = params_.prediction;
+  const CostParams& cost = params_.cost;
+  const double dt = params_.mppi.dt;
+  const int horizon = params_.mppi.horizon;
+  const int agents = static_cast<int>(input_.agents.size());
+  const UtWeights& w = weights_;
+  const double sigma_w[kSigma2] = {w.mean0, w.other, w.other, w.other, w.other};
+  const double sigma_wc[kSigma2] = {w.cov0, w.other, w.other, w.other, w.other};
+  const int particles = pred.mc_particles;
+  const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
+  const bool ecut = !monte_carlo && pred.variant != PredictionVariant::kConstVelocity;
+  const Switching switching = SwitchingOf(pred.variant);
+  const auto sample0 = static_cast<std::uint32_t>(m0);
+  const int ipa = ParticleIndicesPerAgent(particles);
+  long jittered = 0;
+
+  // Initial agent state.
+  if (ecut) {
+    for (int a = 0; a < agents; ++a) {
+      for (int i = 0; i < kSigma2; ++i) {
+        b->sx[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].x());
+        b->sy[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].y());
+      }
+    }
+  }
+  if (monte_carlo) {
+    for (int a = 0; a < agents; ++a) {
+      const Eigen::Vector2d& mu = input_.agents[a].mean;
+      const Eigen::Matrix2d& f = belief_factor_[a];
+      for (int j = 0; j < particles; j += 2) {
+        Lane n[4];
+        NormalsLanes({input_.seed, input_.iteration, sample0, 0, RngPurpose::kParticleInit,
+                      static_cast<std::uint32_t>(a * ipa + j / 2)},
+                     n);
+        for (int q = 0; q < 2 && j + q < particles; ++q) {
+          Lane& x = b->px[a * particles + j + q];
+          Lane& y = b->py[a * particles + j + q];
+          for (int l = 0; l < L; ++l) {
+            x[l] = mu.x() + (f(0, 0) * n[2 * q][l] + f(0, 1) * n[2 * q + 1][l]);
+            y[l] = mu.y() + (f(1, 0) * n[2 * q][l] + f(1, 1) * n[2 * q + 1][l]);
+          }
+        }
+      }
+    }
+  }
+
+  Lane rx = Broadcast(input_.robot.x()), ry = Broadcast(input_.robot.y());
+  Lane rt = Broadcast(input_.robot.z());
+  Lane total = Broadcast(0.0);
+  const double inv_noise = 1.0 / params_.mppi.noise_variance;
+  for (int k = 0; k < horizon; ++k) {
+    // Controls of the lanes (padding lanes repeat the last sample).
+    Lane ux, uy;
+    for (int l = 0; l < L; ++l) {
+      const int m = m0 + std::min(l, count - 1);
+      ux[l] = samples.ux(m, k);
+      uy[l] = samples.uy(m, k);
+    }
+    // Agents step with the robot where it is now.
+    if (ecut) {
+      for (int a = 0; a < agents; ++a) {
+        Lane* sx = &b->sx[a * kSigma2];
+        Lane* sy = &b->sy[a * kSigma2];
+        Lane fx[kSigma2], fy[kSigma2], q[kSigma2];
+        if (switching == Switching::kMean) {
+          Lane mx, my, vx, vy, var;
+          for (int l = 0; l < L; ++l) {
+            mx[l] = w.mean0 * sx[0][l];
+            my[l] = w.mean0 * sy[0][l];
+          }
+          for (int i = 1; i < kSigma2; ++i) {
+            for (int l = 0; l < L; ++l) {
+              mx[l] += w.other * sx[i][l];
+              my[l] += w.other * sy[i][l];
+            }
+          }
+          AgentVelocity(mx.v, my.v, rx.v, ry.v, true, vx.v, vy.v, var.v);
+          for (int i = 0; i < kSigma2; ++i) {
+            for (int l = 0; l < L; ++l) {
+              fx[i][l] = sx[i][l] + dt * vx[l];
+              fy[i][l] = sy[i][l] + dt * vy[l];
+              q[i][l] = dt * dt * var[l];
+            }
+          }
+        } else {
+          for (int i = 0; i < kSigma2; ++i) {
+            Lane vx, vy, var;
+            AgentVelocity(sx[i].v, sy[i].v, rx.v, ry.v, switching != Switching::kNever, vx.v,
+                          vy.v, var.v);
+            for (int l = 0; l < L; ++l) {
+              fx[i][l] = sx[i][l] + dt * vx[l];
+              fy[i][l] = sy[i][l] + dt * vy[l];
+              q[i][l] = dt * dt * var[l];
+            }
+          }
+        }
+        // Closed-form compression, then new sigma points (2x2 Cholesky with repair).
+        for (int l = 0; l < L; ++l) {
+          double mux = w.mean0 * fx[0][l], muy = w.mean0 * fy[0][l];
+          for (int i = 1; i < kSigma2; ++i) {
+            mux += w.other * fx[i][l];
+            muy += w.other * fy[i][l];
+          }
+          double cxx = 0.0, cxy = 0.0, cyy = 0.0;
+          for (int i = 0; i < kSigma2; ++i) {
+            const double dx = fx[i][l] - mux, dy = fy[i][l] - muy;
+            cxx += sigma_wc[i] * (q[i][l] + dx * dx);
+            cxy += sigma_wc[i] * (dx * dy);
+            cyy += sigma_wc[i] * (q[i][l] + dy * dy);
+          }
+          if (pred.diagonal_covariance) cxy = 0.0;
+          const double half_trace = 0.5 * (cxx + cyy);
+          const double radius = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+          const double margin = kRelativeJitter * std::max(std::max(std::abs(cxx), std::abs(cyy)), 1e-12);
+          const double min_eig = half_trace - radius;
+          const bool repair = !(min_eig > margin);
+          const double shift = repair ? margin - min_eig : 0.0;
+          jittered += static_cast<int>(repair) & static_cast<int>(l < count);
+          const double l00 = std::sqrt(cxx + shift);
+          const double l10 = cxy / l00;
+          const double l11 = std::sqrt(std::max(cyy + shift - l10 * l10, 0.0));
+          const double c0x = w.spread * l00, c0y = w.spread * l10, c1y = w.spread * l11;
+          sx[0][l] = mux;
+          sy[0][l] = muy;
+          sx[1][l] = mux + c0x;
+          sy[1][l] = muy + c0y;
+          sx[2][l] = mux;
+          sy[2][l] = muy + c1y;
+          sx[3][l] = mux - c0x;
+          sy[3][l] = muy - c0y;
+          sx[4][l] = mux;
+          sy[4][l] = muy - c1y;
+        }
+      }
+    } else if (monte_carlo) {
+      for (int a = 0; a < agents; ++a) {
+        for (int j = 0; j < particles; j += 2) {
+          Lane n[4];
+          NormalsLanes({input_.seed, input_.iteration, sample0, static_cast<std::uint32_t>(k + 1),
+                        RngPurpose::kParticleStep, static_cast<std::uint32_t>(a * ipa + j / 2)},
+                       n);
+          for (int q = 0; q < 2 && j + q < particles; ++q) {
+            Lane& x = b->px[a * particles + j + q];
+            Lane& y = b->py[a * particles + j + q];
+            Lane vx, vy, var;
+            AgentVelocity(x.v, y.v, rx.v, ry.v, true, vx.v, vy.v, var.v);
+            for (int l = 0; l < L; ++l) {
+              const double sd = std::sqrt(var[l]);
+              x[l] += dt * (vx[l] + sd * n[2 * q][l]);
+              y[l] += dt * (vy[l] + sd * n[2 * q + 1][l]);
+            }
+          }
+        }
+      }
+    }
+    // Robot step.
+    if (params_.robot.kind == RobotKind::kSingleIntegrator) {
+      for (int l = 0; l < L; ++l) {
+        rx[l] += dt * ux[l];
+        ry[l] += dt * uy[l];
+      }
+    } else {
+      for (int l = 0; l < L; ++l) {
+        const Eigen::Vector3d x = RobotStep(RobotKind::kUnicycle, {rx[l], ry[l], rt[l]},
+                                            {ux[l], uy[l]}, dt);
+        rx[l] = x.x();
+        ry[l] = x.y();
+        rt[l] = x.z();
+      }
+    }
+    // Stage cost at the new state.
+    const double radii = cost.robot_radius + cost.agent_radius;
+    for (int a = 0; a < agents; ++a) {
+      Lane& lcb = b->lcb[a];
+      if (monte_carlo) {
+        const double wk = 1.0 / particles;
+        Lane mu = Broadcast(0.0), var = Broadcast(0.0);
+        for (int j = 0; j < particles; ++j) {
+          const Lane& x = b->px[a * particles + j];
+          const Lane& y = b->py[a * particles + j];
+          for (int l = 0; l < L; ++l) {
+            const double dx = rx[l] - x[l], dy = ry[l] - y[l];
+            mu[l] += wk * (std::sqrt(dx * dx + dy * dy) - radii);
+          }
+        }
+        for (int j = 0; j < particles; ++j) {
+          const Lane& x = b->px[a * particles + j];
+          const Lane& y = b->py[a * particles + j];
+          for (int l = 0; l < L; ++l) {
+            const double dx = rx[l] - x[l], dy = ry[l] - y[l];
+            const double e = (std::sqrt(dx * dx + dy * dy) - radii) - mu[l];
+            var[l] += wk * e * e;
+          }
+        }
+        for (int l = 0; l < L; ++l) {
+          lcb[l] = mu[l] - cost.risk_alpha * std::sqrt(std::max(var[l], 0.0));
+        }
+      } else {
+        double px[kSigma2][L], py[kSigma2][L];
+        for (int i = 0; i < kSigma2; ++i) {
+          for (int l = 0; l < L; ++l) {
+            px[i][l] = ecut ? b->sx[a * kSigma2 + i][l] : cv_sigma_[k][a][i].x();
+            py[i][l] = ecut ? b->sy[a * kSigma2 + i][l] : cv_sigma_[k][a][i].y();
+          }
+        }
+        for (int l = 0; l < L; ++l) {
+          double d[kSigma2];
+          double mu = 0.0;
+          for (int i = 0; i < kSigma2; ++i) {
+            const double dx = rx[l] - px[i][l], dy = ry[l] - py[i][l];
+            d[i] = std::sqrt(dx * dx + dy * dy) - radii;
+            mu += sigma_w[i] * d[i];
+          }
+          double var = 0.0;
+          for (int i = 0; i < kSigma2; ++i) var += sigma_w[i] * (d[i] - mu) * (d[i] - mu);
+          lcb[l] = mu - cost.risk_alpha * std::sqrt(std::max(var, 0.0));
+        }
+      }
+    }
+    Lane qh = Broadcast(0.0);
+    if (agents > 0) {
+      if (cost.risk_form == RiskForm::kMin) {
+        for (int l = 0; l < L; ++l) {
+          double lo = b->lcb[0][l];
+          for (int a = 1; a < agents; ++a) lo = std::min(lo, b->lcb[a][l]);
+          qh[l] = cost.agent_weight / std::max(lo, cost.barrier_floor);
+        }
+      } else {
+        const double wa = cost.agent_weight / agents;
+        for (int a = 0; a < agents; ++a) {
+          for (int l = 0; l < L; ++l) qh[l] += wa / std::max(b->lcb[a][l], cost.barrier_floor);
+        }
+      }
+    }
+    if (!obstacles_.empty()) {
+      Lane clear = Broadcast(std::numeric_limits<double>::infinity());
+      for (const Circle& c : obstacles_) {
+        const double sub = cost.obstacle_center_distance ? 0.0 : c.radius;
+        for (int l = 0; l < L; ++l) {
+          const double dx = rx[l] - c.center.x(), dy = ry[l] - c.center.y();
+          clear[l] = std::min(clear[l], (std::sqrt(dx * dx + dy * dy) - sub) - cost.robot_radius);
+        }
+      }
+      for (int l = 0; l < L; ++l) qh[l] += cost.obstacle_weight / std::max(clear[l], cost.barrier_floor);
+    }
+    const double vkx = input_.nominal(0, k) * inv_noise, vky = input_.nominal(1, k) * inv_noise;
+    for (int l = 0; l < L; ++l) {
+      const double gx = rx[l] - cost.goal.x(), gy = ry[l] - cost.goal.y();
+      const double qc = cost.goal_weight * (gx * gx + gy * gy);
+      const double qu = cost.control_weight * (vkx * ux[l] + vky * uy[l]);
+      total[l] += qc + qh[l] + qu;
+    }
+  }
+  for (int l = 0; l < count; ++l) {
+    const double gx = rx[l] - cost.goal.x(), gy = ry[l] - cost.goal.y();
+    costs[m0 + l] = total[l] + cost.goal_weight * (gx * gx + gy * gy);
+  }
+  if (stats != nullptr) stats->jittered += jittered;
+}
+
+}  // namespace sigmaplan

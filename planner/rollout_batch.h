@@ -1,0 +1,50 @@
+// Batched rollout evaluation: lanes of kLanes samples advance together, all
+// state as structure of arrays over samples, so that the compiler vectorises
+// the sigma-point, particle and cost loops. Tested against RolloutEvaluator
+// (the reference) in planner/test/rollout_batch_test.cc.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "planner/rollout.h"
+
+namespace sigmaplan {
+
+class BatchRolloutEvaluator {
+ public:
+  static constexpr int kLanes = 8;
+
+  /// Whether the batched path covers this configuration (it does not model
+  /// the reference code's agent-agent repulsion); *why says what is missing.
+  static bool Supports(const PlannerParams& params, const AgentModelParams& model,
+                       std::string* why);
+
+  /// Throws std::invalid_argument on invalid or unsupported parameters.
+  BatchRolloutEvaluator(const PlannerParams& params, const AgentModelParams& model,
+                        std::vector<Circle> obstacles);
+
+  void SetInput(const RolloutInput& input);
+
+  /// Costs of samples [begin, end) into costs[begin..end). Thread-safe (const).
+  void Evaluate(const ControlSamples& samples, int begin, int end, double* costs,
+                RepairStats* stats) const;
+
+ private:
+  struct Block;
+  void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block,
+                     double* costs, RepairStats* stats) const;
+  void AgentVelocity(const double* px, const double* py, const double* rx, const double* ry,
+                     bool robot_allowed, double* vx, double* vy, double* var) const;
+
+  PlannerParams params_;
+  AgentModelParams model_;
+  std::vector<Circle> obstacles_;
+  UtWeights weights_;
+  RolloutInput input_;
+  std::vector<Sigma2> initial_sigma_;            ///< per agent
+  std::vector<std::vector<Sigma2>> cv_sigma_;    ///< [step][agent], const-velocity
+  std::vector<Eigen::Matrix2d> belief_factor_;   ///< Cholesky factors, Monte Carlo
+};
+
+}  // namespace sigmaplan

@@ -1,0 +1,189 @@
+#include "planner/mppi.h"
+
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "planner/robot_model.h"
+
+namespace sigmaplan {
+namespace {
+
+PlannerParams EmptyMapParams(int samples, std::uint64_t seed) {
+  PlannerParams p;
+  p.mppi.samples = samples;
+  p.mppi.horizon = 30;
+  p.mppi.seed = seed;
+  p.mppi.initial_control = {0.0, 0.0};
+  p.cost.goal = {2.0, 1.0};
+  return p;
+}
+
+/// Closed loop: plan, apply the command, repeat. Returns the robot path.
+std::vector<Eigen::Vector3d> CloseLoop(MppiPlanner* planner, Eigen::Vector3d x, int steps) {
+  std::vector<Eigen::Vector3d> path{x};
+  for (int i = 0; i < steps; ++i) {
+    const PlanResult r = planner->Plan(x, {});
+    x = RobotStep(planner->params().robot.kind, x, ClipControl(planner->params().robot, r.command),
+                  planner->params().mppi.dt);
+    path.push_back(x);
+  }
+  return path;
+}
+
+TEST(Mppi, ReachesTheGoalOnAnEmptyMap) {
+  constexpr double kGoalTolerance = 0.1;  // [m]
+  MppiPlanner planner(EmptyMapParams(256, 1), AgentModelParams{}, {});
+  const auto path = CloseLoop(&planner, Eigen::Vector3d::Zero(), 60);
+  EXPECT_LT((path.back().head<2>() - Eigen::Vector2d(2.0, 1.0)).norm(), kGoalTolerance);
+}
+
+TEST(Mppi, UnicycleReachesTheGoal) {
+  constexpr double kGoalTolerance = 0.2;  // [m]
+  PlannerParams p = EmptyMapParams(256, 2);
+  p.robot.kind = RobotKind::kUnicycle;
+  p.robot.u_max = {1.5, 3.0};
+  p.mppi.horizon = 40;
+  MppiPlanner planner(p, AgentModelParams{}, {});
+  const auto path = CloseLoop(&planner, Eigen::Vector3d::Zero(), 100);
+  EXPECT_LT((path.back().head<2>() - Eigen::Vector2d(2.0, 1.0)).norm(), kGoalTolerance);
+}
+
+// The barrier gamma3/h acts everywhere, so the closed loop settles where the
+// goal gradient 2 gamma1 d balances the barrier gradient gamma3 / h^2, on the
+// ray from the obstacle centre through the goal. With the paper's gamma3 = 10
+// the barrier outweighs the goal term in front of the obstacle and the robot
+// stays there (a property of the cost); gamma3 = 1 leaves a way round.
+TEST(Mppi, AvoidsASingleObstacleAndSettlesAtTheCostMinimum) {
+  constexpr double kSettleTolerance = 0.1;  // [m] MPPI noise around the minimum
+  PlannerParams p = EmptyMapParams(512, 3);
+  p.cost.goal = {4.0, 0.0};
+  p.cost.obstacle_weight = 1.0;
+  const Circle obstacle{{2.0, 0.3}, 0.6};  // blocks the straight line to the goal
+  MppiPlanner planner(p, AgentModelParams{}, {obstacle});
+  const auto path = CloseLoop(&planner, Eigen::Vector3d::Zero(), 100);
+  double closest = std::numeric_limits<double>::infinity();
+  for (const auto& x : path) closest = std::min(closest, (x.head<2>() - obstacle.center).norm());
+  EXPECT_GT(closest, obstacle.radius) << "the path entered the obstacle";
+  // Minimum of gamma1 d^2 + gamma3 / (|g - c| + d - r) over d >= 0, by bisection.
+  const Eigen::Vector2d away = (p.cost.goal - obstacle.center).normalized();
+  const double base = (p.cost.goal - obstacle.center).norm() - obstacle.radius;
+  double lo = 0.0, hi = 2.0;
+  for (int i = 0; i < 60; ++i) {
+    const double d = 0.5 * (lo + hi);
+    const double gradient = 2.0 * p.cost.goal_weight * d - p.cost.obstacle_weight / std::pow(base + d, 2);
+    (gradient > 0.0 ? hi : lo) = d;
+  }
+  const Eigen::Vector2d minimum = p.cost.goal + lo * away;
+  EXPECT_LT((path.back().head<2>() - minimum).norm(), kSettleTolerance)
+      << "ended at " << path.back().head<2>().transpose() << ", cost minimum at "
+      << minimum.transpose();
+}
+
+TEST(Mppi, SameSeedSamePlanDifferentSeedDifferentPlan) {
+  auto plan = [](std::uint64_t seed) {
+    MppiPlanner planner(EmptyMapParams(64, seed), AgentModelParams{}, {});
+    planner.Plan(Eigen::Vector3d::Zero(), {});
+    return planner.Plan(Eigen::Vector3d(0.1, 0.0, 0.0), {}).plan;
+  };
+  EXPECT_TRUE(plan(5) == plan(5));
+  EXPECT_FALSE(plan(5) == plan(6));
+}
+
+TEST(Mppi, ReferenceAndBatchedEvaluatorsGiveTheSamePlan) {
+  constexpr double kTolerance = 1e-9;  // costs agree to < 1e-9 relative (rollout_test)
+  PlannerParams p = EmptyMapParams(100, 9);
+  std::vector<AgentBelief> agents(1);
+  agents[0].mean = {1.0, 0.6};
+  agents[0].cov = 0.05 * Eigen::Matrix2d::Identity();
+  AgentModelParams model;
+  model.u_nominal = {-1.0, 0.0};
+  MppiPlanner batched(p, model, {Circle{{1.0, -0.5}, 0.3}});
+  p.mppi.reference_evaluator = true;
+  MppiPlanner reference(p, model, {Circle{{1.0, -0.5}, 0.3}});
+  ASSERT_TRUE(batched.batched());
+  ASSERT_FALSE(reference.batched());
+  const PlanResult a = batched.Plan(Eigen::Vector3d::Zero(), agents);
+  const PlanResult b = reference.Plan(Eigen::Vector3d::Zero(), agents);
+  EXPECT_LT((a.plan - b.plan).cwiseAbs().maxCoeff(), kTolerance);
+}
+
+TEST(MppiWeights, BestSampleHasWeightOneAndNormalisationIsScaleFree) {
+  MppiParams p;
+  p.lambda = 0.5;
+  p.normalize_costs = true;
+  std::vector<double> w1, w2;
+  const double s1 = MppiWeights(p, {3.0, 1.0, 2.0}, &w1);
+  const double s2 = MppiWeights(p, {30.0, 10.0, 20.0}, &w2);
+  EXPECT_EQ(w1[1], 1.0);
+  EXPECT_DOUBLE_EQ(w1[2], std::exp(-0.5 / 0.5));
+  EXPECT_DOUBLE_EQ(s1, s2);
+  // All equal: uniform weights, no division by zero.
+  MppiWeights(p, {4.0, 4.0}, &w1);
+  EXPECT_EQ(w1[0], 1.0);
+  EXPECT_EQ(w1[1], 1.0);
+  p.normalize_costs = false;
+  MppiWeights(p, {3.0, 1.0}, &w1);
+  EXPECT_DOUBLE_EQ(w1[0], std::exp(-2.0 / 0.5));
+}
+
+// More samples do not raise the expected cost of the resulting plan. One MPPI
+// iteration from the same initial guess with M = 16 and M = 512 on 30 seeds;
+// the cost of each plan is evaluated exactly (no agents: deterministic).
+// One-sided paired test at 99%: mean(J16 - J512) > -2.33 SE.
+//
+// This holds for the paper's softmax exp(-(S - min)/lambda). It does NOT hold
+// for the reference code's normalisation (S - min)/(max - min): more samples
+// bring worse outliers, a wider range and flatter weights (measured: mean
+// J(16) 348 vs J(512) 398 on these seeds), see docs/RESULTS.md.
+TEST(Mppi, MoreSamplesDoNotRaiseTheExpectedCost) {
+  constexpr int kSeeds = 30;
+  constexpr double kZ99 = 2.33;
+  const Circle obstacle{{1.0, 0.5}, 0.4};
+  auto plan_cost = [&](int samples, std::uint64_t seed) {
+    PlannerParams p = EmptyMapParams(samples, seed);
+    p.mppi.normalize_costs = false;
+    p.mppi.lambda = 1.0;
+    MppiPlanner planner(p, AgentModelParams{}, {obstacle});
+    const PlanResult r = planner.Plan(Eigen::Vector3d::Zero(), {});
+    RolloutEvaluator exact(p, AgentModelParams{}, {obstacle});
+    exact.SetInput({Eigen::Vector3d::Zero(), {}, r.plan, p.cost.goal, seed, 0});
+    ControlSamples one;
+    one.ux = r.plan.row(0).array();
+    one.uy = r.plan.row(1).array();
+    return exact.EvaluateSample(one, 0, nullptr, nullptr);
+  };
+  double sum = 0.0, sum2 = 0.0, small_mean = 0.0, large_mean = 0.0;
+  for (int s = 0; s < kSeeds; ++s) {
+    const std::uint64_t seed = 1000 + s;
+    const double small = plan_cost(16, seed), large = plan_cost(512, seed);
+    sum += small - large;
+    sum2 += (small - large) * (small - large);
+    small_mean += small / kSeeds;
+    large_mean += large / kSeeds;
+  }
+  const double mean = sum / kSeeds;
+  const double se = std::sqrt((sum2 / kSeeds - mean * mean) / (kSeeds - 1));
+  std::cout << "seeds 1000.." << 1000 + kSeeds - 1 << ": mean J(16) " << small_mean
+            << ", mean J(512) " << large_mean << ", paired difference " << mean << " (SE " << se
+            << ")\n";
+  EXPECT_GT(mean, -kZ99 * se);
+}
+
+TEST(MppiPlanner, RejectsBadParameters) {
+  PlannerParams p;
+  p.mppi.samples = -3;
+  try {
+    MppiPlanner planner(p, AgentModelParams{}, {});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "mppi.samples must be > 0, got -3");
+  }
+  p = PlannerParams{};
+  p.mppi.lambda = std::nan("");
+  EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sigmaplan

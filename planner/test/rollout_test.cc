@@ -1,0 +1,198 @@
+#include "planner/rollout.h"
+
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "planner/rollout_batch.h"
+#include "planner/test/test_problems.h"
+
+namespace sigmaplan {
+namespace {
+
+using testing::Case1Problem;
+using testing::MakeSamples;
+
+TEST(DistanceLcb, WeightedMeanMinusAlphaStd) {
+  CostParams cost;
+  cost.risk_alpha = 2.0;
+  cost.robot_radius = 0.1;
+  cost.agent_radius = 0.2;
+  // Points at distance 1 and 3 from the origin, weights 1/2: distances minus
+  // radii 0.7 and 2.7, mean 1.7, std 1.0, LCB = 1.7 - 2 * 1.0.
+  const Eigen::Vector2d pts[2] = {{1.0, 0.0}, {0.0, 3.0}};
+  const double w[2] = {0.5, 0.5};
+  EXPECT_NEAR(DistanceLcb(cost, Eigen::Vector2d::Zero(), pts, w, 2), -0.3, 1e-15);
+}
+
+TEST(SafetyCost, MinAndSumFormsWithFloors) {
+  CostParams cost;
+  cost.agent_weight = 10.0;
+  cost.obstacle_weight = 4.0;
+  cost.barrier_floor = 0.01;
+  const std::vector<double> lcbs{0.5, 2.0, -1.0};
+  // min form: 10 / max(-1, 0.01) + 4 / 2.
+  cost.risk_form = RiskForm::kMin;
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, 2.0), 10.0 / 0.01 + 2.0);
+  // sum form: (10/3) (1/0.5 + 1/2 + 1/0.01) + 4 / 0.01 (floored clearance).
+  cost.risk_form = RiskForm::kSum;
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, -0.3), 10.0 / 3.0 * (2.0 + 0.5 + 100.0) + 400.0);
+  // No agents, no obstacles: nothing.
+  EXPECT_EQ(SafetyCost(cost, {}, std::numeric_limits<double>::infinity()), 0.0);
+}
+
+TEST(ObstacleClearance, BoundaryOrCentre) {
+  CostParams cost;
+  const std::vector<Circle> obs{Circle{{3.0, 0.0}, 1.0}, Circle{{0.0, 5.0}, 2.0}};
+  EXPECT_DOUBLE_EQ(ObstacleClearance(cost, obs, Eigen::Vector2d::Zero()), 2.0);
+  cost.obstacle_center_distance = true;
+  EXPECT_DOUBLE_EQ(ObstacleClearance(cost, obs, Eigen::Vector2d::Zero()), 3.0);
+}
+
+// Manufactured solution: no agents, no obstacles, constant control; the
+// cost is the goal term along the known straight line plus the terminal term.
+TEST(RolloutEvaluator, GoalCostOfAStraightLine) {
+  PlannerParams p;
+  p.mppi.samples = 1;
+  p.mppi.horizon = 10;
+  p.cost.goal = {1.0, 0.0};
+  RolloutEvaluator eval(p, AgentModelParams{}, {});
+  RolloutInput in{Eigen::Vector3d::Zero(), {}, Eigen::Matrix2Xd::Zero(2, 10), p.cost.goal, 1, 0};
+  eval.SetInput(in);
+  ControlSamples s;
+  s.ux = Eigen::ArrayXXd::Constant(1, 10, 2.0);
+  s.uy = Eigen::ArrayXXd::Zero(1, 10);
+  double expected = 0.0;
+  for (int k = 1; k <= 10; ++k) expected += 0.2 * std::pow(1.0 - 0.1 * k, 2);
+  expected += 0.2 * std::pow(1.0 - 1.0, 2);
+  RolloutTrace trace;
+  EXPECT_NEAR(eval.EvaluateSample(s, 0, &trace, nullptr), expected, 1e-12);
+  EXPECT_NEAR(trace.robot.back().x(), 1.0, 1e-12);
+}
+
+TEST(SampleControls, DeterministicSplitInvariantAndBounded) {
+  Case1Problem problem;
+  const RolloutInput in = problem.Input(11, 4);
+  const ControlSamples all = MakeSamples(problem.params, in);
+  ControlSamples halves = all;
+  halves.ux.setZero();
+  halves.uy.setZero();
+  const int m = problem.params.mppi.samples;
+  SampleControls(problem.params, in.nominal, 11, 4, m / 2, m, &halves);
+  SampleControls(problem.params, in.nominal, 11, 4, 0, m / 2, &halves);
+  EXPECT_TRUE((all.ux == halves.ux).all() && (all.uy == halves.uy).all());
+  EXPECT_LE(all.ux.abs().maxCoeff(), problem.params.robot.u_max.x());
+  EXPECT_LE(all.uy.abs().maxCoeff(), problem.params.robot.u_max.y());
+  EXPECT_GT(all.ux.abs().maxCoeff(), 3.0);  // noise variance 4: draws reach the bound
+}
+
+// The batched evaluator equals the reference on every sample of a fixed
+// problem, for every variant and the options that change its code path.
+struct BatchCase {
+  const char* name;
+  const char* variant;
+  void (*configure)(PlannerParams*, AgentModelParams*);
+};
+
+void Paper(PlannerParams*, AgentModelParams*) {}
+void ReferenceProfile(PlannerParams* p, AgentModelParams* m) {
+  p->cost.risk_form = RiskForm::kSum;
+  p->cost.risk_alpha = 2.0;
+  p->cost.obstacle_center_distance = true;
+  p->prediction.diagonal_covariance = true;
+  p->mppi.clip_noise = true;
+  p->mppi.noise_variance = 3.0;
+  m->noise = NoiseModel::kConstant;
+  m->u_nominal = {2.5, 0.0};
+}
+void FieldOfView(PlannerParams* p, AgentModelParams* m) {
+  m->modes = {Mode{"attentive", {Activation{Activation::Kind::kFieldOfView, 2.0, 1.0}}, true},
+              Mode{"inattentive", {}, false}};
+  p->cost.robot_radius = 0.2;
+  p->cost.control_weight = 0.5;
+}
+void Unicycle(PlannerParams* p, AgentModelParams*) {
+  p->robot.kind = RobotKind::kUnicycle;
+  p->robot.u_max = {1.5, 2.0};
+}
+
+class BatchMatchesReference : public ::testing::TestWithParam<BatchCase> {};
+
+TEST_P(BatchMatchesReference, OnEverySample) {
+  // fast_math differs from libm by < 1e-14 relative; through 40 steps of
+  // ECUT and the barrier costs this stays far below 1e-9.
+  constexpr double kRelativeTolerance = 1e-9;
+  Case1Problem problem;
+  problem.params.mppi.samples = 203;  // not a multiple of the lane width
+  problem.params.prediction = ParsePredictionVariant(GetParam().variant);
+  GetParam().configure(&problem.params, &problem.model);
+  const RolloutInput in = problem.Input(99, 2);
+  const ControlSamples samples = MakeSamples(problem.params, in);
+  RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
+  BatchRolloutEvaluator batch(problem.params, problem.model, problem.obstacles);
+  reference.SetInput(in);
+  batch.SetInput(in);
+  const int m = problem.params.mppi.samples;
+  std::vector<double> want(m), got(m, -1.0);
+  RepairStats ref_stats, batch_stats;
+  reference.Evaluate(samples, 0, m, want.data(), &ref_stats);
+  batch.Evaluate(samples, 0, m, got.data(), &batch_stats);
+  double worst = 0.0;
+  for (int i = 0; i < m; ++i) {
+    ASSERT_TRUE(std::isfinite(got[i])) << "sample " << i;
+    worst = std::max(worst, std::abs(got[i] - want[i]) / std::abs(want[i]));
+  }
+  std::cout << GetParam().name << ": worst relative difference " << worst << "\n";
+  EXPECT_LE(worst, kRelativeTolerance);
+  EXPECT_EQ(ref_stats.jittered, batch_stats.jittered);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, BatchMatchesReference,
+    ::testing::Values(BatchCase{"aware", "ecut-aware", Paper},
+                      BatchCase{"mean", "ecut-mean", Paper},
+                      BatchCase{"unaware", "ecut-unaware", Paper},
+                      BatchCase{"mc", "mc-7", Paper},
+                      BatchCase{"cv", "const-velocity", Paper},
+                      BatchCase{"aware_reference_profile", "ecut-aware", ReferenceProfile},
+                      BatchCase{"mc_reference_profile", "mc-4", ReferenceProfile},
+                      BatchCase{"aware_field_of_view", "ecut-aware", FieldOfView},
+                      BatchCase{"mean_field_of_view", "ecut-mean", FieldOfView},
+                      BatchCase{"aware_unicycle", "ecut-aware", Unicycle}),
+    [](const ::testing::TestParamInfo<BatchCase>& p) { return p.param.name; });
+
+TEST(BatchRolloutEvaluator, RejectsAgentRepulsion) {
+  Case1Problem problem;
+  problem.model.agent_repulsion = true;
+  std::string why;
+  EXPECT_FALSE(BatchRolloutEvaluator::Supports(problem.params, problem.model, &why));
+  EXPECT_NE(why.find("repulsion"), std::string::npos);
+  EXPECT_THROW(BatchRolloutEvaluator(problem.params, problem.model, problem.obstacles),
+               std::invalid_argument);
+}
+
+// Per-sigma-point switching changes the prediction when the robot is near:
+// the aware and unaware costs differ for samples that pass close to agents.
+TEST(RolloutEvaluator, VariantsDifferWhereAgentsAttend) {
+  Case1Problem problem;
+  problem.robot = {-1.0, -0.2, 0.0};  // next to the crowd
+  const RolloutInput in = problem.Input(3, 0);
+  auto costs = [&](const char* variant) {
+    PlannerParams p = problem.params;
+    p.prediction = ParsePredictionVariant(variant);
+    RolloutEvaluator e(p, problem.model, problem.obstacles);
+    e.SetInput(in);
+    const ControlSamples s = MakeSamples(p, in);
+    std::vector<double> c(p.mppi.samples);
+    e.Evaluate(s, 0, p.mppi.samples, c.data(), nullptr);
+    return c;
+  };
+  const auto aware = costs("ecut-aware"), unaware = costs("ecut-unaware");
+  int differ = 0;
+  for (size_t i = 0; i < aware.size(); ++i) differ += std::abs(aware[i] - unaware[i]) > 1e-9;
+  EXPECT_GT(differ, static_cast<int>(aware.size()) / 2);
+}
+
+}  // namespace
+}  // namespace sigmaplan

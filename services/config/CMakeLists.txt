@@ -1,0 +1,14 @@
+# Scenario files (text-format protobuf) and episode recordings.
+# The domain structs are header-only aggregates: only their headers are used.
+sigmaplan_add_library(sigmaplan_config
+  SOURCES scenario_config.cc recording.cc
+  DEPS sigmaplan_config_proto Eigen3::Eigen)
+
+sigmaplan_add_test(scenario_config_test
+  SOURCES test/scenario_config_test.cc
+  DEPS sigmaplan_config)
+if(TARGET scenario_config_test)
+  get_filename_component(SIGMAPLAN_CONFIG_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  target_compile_definitions(scenario_config_test PRIVATE
+    SIGMAPLAN_DEPLOY_CONFIG_DIR="${SIGMAPLAN_CONFIG_REPO_ROOT}/deploy/config")
+endif()

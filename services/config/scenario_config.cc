@@ -1,0 +1,600 @@
+#include "services/config/scenario_config.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "idl/config/scenario.pb.h"
+
+namespace sigmaplan {
+namespace {
+
+namespace pb = google::protobuf;
+namespace cfg = sigmaplan::config;
+using ParseInfoTree = pb::TextFormat::ParseInfoTree;
+using ParseLocation = pb::TextFormat::ParseLocation;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxMonteCarloParticles = 1000000;
+
+std::string Position(const std::string& source, int line, int column) {
+  std::ostringstream os;
+  os << source;
+  if (line >= 0) {
+    os << ':' << (line + 1);
+    if (column >= 0) {
+      os << ':' << (column + 1);
+    }
+  }
+  return os.str();
+}
+
+template <typename T>
+std::string Show(T value) {
+  std::ostringstream os;
+  os << std::setprecision(12) << value;
+  return os.str();
+}
+
+// Protobuf reports an unknown field as
+//   Message type "pkg.Msg" has no field named "name".
+// at the token after the name. Rephrase it as
+//   unknown field "name" in pkg.Msg
+// and move the column back to the start of the name.
+class Collector : public pb::io::ErrorCollector {
+ public:
+  Collector(const std::string* text, std::string source)
+      : text_(text), source_(std::move(source)) {}
+
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    static const std::regex kUnknownField(
+        R"re(^Message type "([^"]+)" has no field named "([^"]+)"\.?$)re");
+    std::smatch match;
+    std::string what = message;
+    if (std::regex_match(message, match, kUnknownField)) {
+      what = "unknown field \"" + match[2].str() + "\" in " + match[1].str();
+      column = NameColumn(line, column, match[2].str());
+    }
+    errors_.push_back(Position(source_, line, column) + ": " + what);
+  }
+  void AddWarning(int /*line*/, pb::io::ColumnNumber /*column*/,
+                  const std::string& /*message*/) override {}
+
+  std::string Joined() const {
+    std::string out;
+    for (const std::string& e : errors_) {
+      if (!out.empty()) {
+        out += '\n';
+      }
+      out += e;
+    }
+    return out;
+  }
+  bool empty() const { return errors_.empty(); }
+
+ private:
+  // Column of the last `name` on `line` before `column` (unchanged if the
+  // name is not found there, or the line has tabs, which the tokenizer counts
+  // as up to 8 columns).
+  int NameColumn(int line, int column, const std::string& name) const {
+    if (line < 0 || column < 0) {
+      return column;
+    }
+    std::size_t begin = 0;
+    for (int l = 0; l < line; ++l) {
+      begin = text_->find('\n', begin);
+      if (begin == std::string::npos) {
+        return column;
+      }
+      ++begin;
+    }
+    std::size_t end = text_->find('\n', begin);
+    if (end == std::string::npos) {
+      end = text_->size();
+    }
+    const std::string row = text_->substr(begin, end - begin);
+    if (row.find('\t') != std::string::npos) {
+      return column;
+    }
+    const std::size_t limit = std::min(row.size(), static_cast<std::size_t>(column));
+    const std::size_t at = row.rfind(name, limit);
+    return at == std::string::npos ? column : static_cast<int>(at);
+  }
+
+  const std::string* text_;
+  std::string source_;
+  std::vector<std::string> errors_;
+};
+
+/// One message of the parsed file: where it is, its field path and the parse
+/// info of its fields (null when the parser recorded none).
+class Node {
+ public:
+  Node(const std::string* source, const pb::Message* message, const ParseInfoTree* tree,
+       std::string path, ParseLocation location)
+      : source_(source),
+        message_(message),
+        tree_(tree),
+        path_(std::move(path)),
+        location_(location) {}
+
+  /// Child message `name` (index >= 0 for an element of a repeated field).
+  Node Child(const pb::Message& child, const char* name, int index = -1) const {
+    const pb::FieldDescriptor* field = Field(name);
+    const ParseInfoTree* tree = tree_ ? tree_->GetTreeForNested(field, index) : nullptr;
+    return {source_, &child, tree, FieldPath(name, index), Location(name, index)};
+  }
+
+  /// Error at field `name` of this message.
+  [[noreturn]] void Fail(const char* name, const std::string& what, int index = -1) const {
+    const ParseLocation loc = Location(name, index);
+    throw ConfigError(Position(*source_, loc.line, loc.column) + ": " + FieldPath(name, index) +
+                      ": " + what);
+  }
+
+  /// Error about this message as a whole.
+  [[noreturn]] void FailHere(const std::string& what) const {
+    throw ConfigError(Position(*source_, location_.line, location_.column) + ": " +
+                      (path_.empty() ? std::string("<top level>") : path_) + ": " + what);
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  const pb::FieldDescriptor* Field(const char* name) const {
+    const pb::FieldDescriptor* field = message_->GetDescriptor()->FindFieldByName(name);
+    if (field == nullptr) {
+      throw std::logic_error("scenario_config: no field " + std::string(name) + " in " +
+                             message_->GetDescriptor()->full_name());
+    }
+    return field;
+  }
+
+  ParseLocation Location(const char* name, int index) const {
+    if (tree_ != nullptr) {
+      const ParseLocation loc = tree_->GetLocation(Field(name), index);
+      if (loc.line >= 0) {
+        return loc;
+      }
+    }
+    return location_;
+  }
+
+  std::string FieldPath(const char* name, int index) const {
+    std::string p = path_.empty() ? std::string(name) : path_ + "." + name;
+    if (index >= 0) {
+      p += "[" + std::to_string(index) + "]";
+    }
+    return p;
+  }
+
+  const std::string* source_;
+  const pb::Message* message_;
+  const ParseInfoTree* tree_;
+  std::string path_;
+  ParseLocation location_;
+};
+
+enum class Rule { kFinite, kPositive, kNonNegative };
+
+double CheckDouble(const Node& node, const char* name, double value, Rule rule) {
+  if (!std::isfinite(value)) {
+    node.Fail(name, "must be finite, got " + Show(value));
+  }
+  if (rule == Rule::kPositive && !(value > 0.0)) {
+    node.Fail(name, "must be > 0, got " + Show(value));
+  }
+  if (rule == Rule::kNonNegative && !(value >= 0.0)) {
+    node.Fail(name, "must be >= 0, got " + Show(value));
+  }
+  return value;
+}
+
+int CheckInt(const Node& node, const char* name, int value, int minimum) {
+  if (value < minimum) {
+    node.Fail(name, (minimum == 1 ? std::string("must be > 0") : "must be >= " + Show(minimum)) +
+                        ", got " + Show(value));
+  }
+  return value;
+}
+
+// Copy a set scalar after checking it: `dest` keeps its default otherwise.
+#define SP_DOUBLE(node, msg, field, rule, dest)                    \
+  do {                                                             \
+    if ((msg).has_##field()) {                                     \
+      (dest) = CheckDouble((node), #field, (msg).field(), (rule)); \
+    }                                                              \
+  } while (false)
+#define SP_INT(node, msg, field, minimum, dest)                    \
+  do {                                                             \
+    if ((msg).has_##field()) {                                     \
+      (dest) = CheckInt((node), #field, (msg).field(), (minimum)); \
+    }                                                              \
+  } while (false)
+#define SP_BOOL(msg, field, dest) \
+  do {                            \
+    if ((msg).has_##field()) {    \
+      (dest) = (msg).field();     \
+    }                             \
+  } while (false)
+
+Eigen::Vector2d ReadVec2(const Node& node, const cfg::Vec2& v, Rule rule) {
+  if (!v.has_x()) {
+    node.Fail("x", "must be set");
+  }
+  if (!v.has_y()) {
+    node.Fail("y", "must be set");
+  }
+  return {CheckDouble(node, "x", v.x(), rule), CheckDouble(node, "y", v.y(), rule)};
+}
+
+// --- variants ---------------------------------------------------------------
+
+bool ParseVariantName(const std::string& name, PredictionConfig* out) {
+  if (name == "ecut-aware") {
+    out->variant = PredictionVariant::kEcutAware;
+  } else if (name == "ecut-mean") {
+    out->variant = PredictionVariant::kEcutMean;
+  } else if (name == "ecut-unaware") {
+    out->variant = PredictionVariant::kEcutUnaware;
+  } else if (name == "const-velocity") {
+    out->variant = PredictionVariant::kConstVelocity;
+  } else if (name.rfind("mc-", 0) == 0) {
+    const std::string digits = name.substr(3);
+    if (digits.empty() || digits.size() > 7) {
+      return false;
+    }
+    for (char c : digits) {
+      if (c < '0' || c > '9') {
+        return false;
+      }
+    }
+    const int k = std::stoi(digits);
+    if (k < 1 || k > kMaxMonteCarloParticles) {
+      return false;
+    }
+    out->variant = PredictionVariant::kMonteCarlo;
+    out->mc_particles = k;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// --- sections ---------------------------------------------------------------
+
+void ReadWorld(const Node& node, const cfg::World& w, std::vector<Circle>* obstacles) {
+  if (w.obstacles_size() == 0) {
+    return;
+  }
+  obstacles->clear();
+  for (int i = 0; i < w.obstacles_size(); ++i) {
+    const cfg::Circle& c = w.obstacles(i);
+    const Node on = node.Child(c, "obstacles", i);
+    Circle circle;
+    if (!c.has_center()) {
+      on.Fail("center", "must be set");
+    }
+    circle.center = ReadVec2(on.Child(c.center(), "center"), c.center(), Rule::kFinite);
+    SP_DOUBLE(on, c, radius, Rule::kPositive, circle.radius);
+    obstacles->push_back(circle);
+  }
+}
+
+void ReadRobot(const Node& node, const cfg::Robot& r, Scenario* s) {
+  if (r.has_kind()) {
+    switch (r.kind()) {
+      case cfg::Robot::SINGLE_INTEGRATOR:
+        s->planner.robot.kind = RobotKind::kSingleIntegrator;
+        break;
+      case cfg::Robot::UNICYCLE:
+        s->planner.robot.kind = RobotKind::kUnicycle;
+        break;
+      default:
+        node.Fail("kind",
+                  "must be SINGLE_INTEGRATOR or UNICYCLE, got " +
+                      (cfg::Robot::Kind_IsValid(r.kind()) ? cfg::Robot::Kind_Name(r.kind())
+                                                          : Show(static_cast<int>(r.kind()))));
+    }
+  }
+  if (r.has_start()) {
+    const Node sn = node.Child(r.start(), "start");
+    const cfg::Pose& p = r.start();
+    if (!p.has_x()) {
+      sn.Fail("x", "must be set");
+    }
+    if (!p.has_y()) {
+      sn.Fail("y", "must be set");
+    }
+    s->robot_start.x() = CheckDouble(sn, "x", p.x(), Rule::kFinite);
+    s->robot_start.y() = CheckDouble(sn, "y", p.y(), Rule::kFinite);
+    s->robot_start.z() = p.has_theta() ? CheckDouble(sn, "theta", p.theta(), Rule::kFinite) : 0.0;
+  }
+  if (r.has_u_max()) {
+    s->planner.robot.u_max = ReadVec2(node.Child(r.u_max(), "u_max"), r.u_max(), Rule::kPositive);
+  }
+}
+
+void ReadAgents(const Node& node, const cfg::Agents& a, Scenario* s) {
+  if (a.start_size() > 0) {
+    s->agents.clear();
+    for (int i = 0; i < a.start_size(); ++i) {
+      AgentStart start;
+      start.position = ReadVec2(node.Child(a.start(i), "start", i), a.start(i), Rule::kFinite);
+      s->agents.push_back(start);
+    }
+  }
+  SP_DOUBLE(node, a, belief_variance, Rule::kPositive, s->belief_variance);
+}
+
+Activation ReadActivation(const Node& node, const cfg::Activation& a) {
+  Activation out;
+  switch (a.kind_case()) {
+    case cfg::Activation::kSensingRadius: {
+      out.kind = Activation::Kind::kSensingRadius;
+      const Node n = node.Child(a.sensing_radius(), "sensing_radius");
+      SP_DOUBLE(n, a.sensing_radius(), range, Rule::kPositive, out.range);
+      break;
+    }
+    case cfg::Activation::kFieldOfView: {
+      out.kind = Activation::Kind::kFieldOfView;
+      const cfg::FieldOfView& f = a.field_of_view();
+      const Node n = node.Child(f, "field_of_view");
+      SP_DOUBLE(n, f, range, Rule::kPositive, out.range);
+      if (f.has_half_angle_deg()) {
+        const double deg = CheckDouble(n, "half_angle_deg", f.half_angle_deg(), Rule::kFinite);
+        if (!(deg > 0.0 && deg <= 180.0)) {
+          n.Fail("half_angle_deg", "must be in (0, 180] degrees, got " + Show(deg));
+        }
+        out.half_angle = deg * kPi / 180.0;
+      }
+      break;
+    }
+    case cfg::Activation::KIND_NOT_SET:
+      node.FailHere("must set one of sensing_radius, field_of_view");
+  }
+  return out;
+}
+
+void ReadModes(const Node& node, const cfg::AgentModel& m, std::vector<Mode>* modes) {
+  if (m.modes_size() == 0) {
+    return;
+  }
+  std::vector<Mode> out;
+  std::set<std::string> names;
+  const int last = m.modes_size() - 1;
+  for (int i = 0; i <= last; ++i) {
+    const cfg::Mode& pm = m.modes(i);
+    const Node mn = node.Child(pm, "modes", i);
+    Mode mode;
+    if (!pm.has_name()) {
+      mn.Fail("name", "must be set");
+    }
+    if (pm.name().empty()) {
+      mn.Fail("name", "must not be empty");
+    }
+    if (!names.insert(pm.name()).second) {
+      mn.Fail("name", "duplicate mode name \"" + pm.name() + "\"");
+    }
+    mode.name = pm.name();
+    SP_BOOL(pm, attentive, mode.attentive);
+    for (int j = 0; j < pm.activations_size(); ++j) {
+      mode.activations.push_back(
+          ReadActivation(mn.Child(pm.activations(j), "activations", j), pm.activations(j)));
+    }
+    if (i < last && mode.activations.empty()) {
+      mn.FailHere("mode \"" + mode.name +
+                  "\" has no activations but is not the last mode; it would always be active "
+                  "and the modes after it unreachable (only the last mode may have no "
+                  "activations)");
+    }
+    if (i == last && !mode.activations.empty()) {
+      mn.FailHere("the last mode (\"" + mode.name +
+                  "\") must have no activations, so that the modes cover every state");
+    }
+    out.push_back(std::move(mode));
+  }
+  *modes = std::move(out);
+}
+
+void ReadAgentModel(const Node& node, const cfg::AgentModel& m, AgentModelParams* out) {
+  if (m.has_u_nominal()) {
+    out->u_nominal = ReadVec2(node.Child(m.u_nominal(), "u_nominal"), m.u_nominal(), Rule::kFinite);
+  }
+  SP_DOUBLE(node, m, gain, Rule::kNonNegative, out->gain);
+  SP_DOUBLE(node, m, influence_radius, Rule::kPositive, out->influence_radius);
+  SP_DOUBLE(node, m, u_max, Rule::kPositive, out->u_max);
+  if (m.has_noise()) {
+    const cfg::Noise& noise = m.noise();
+    const Node nn = node.Child(noise, "noise");
+    switch (noise.model_case()) {
+      case cfg::Noise::kStateDependent: {
+        const cfg::StateDependentNoise& sd = noise.state_dependent();
+        const Node sn = nn.Child(sd, "state_dependent");
+        out->noise = NoiseModel::kStateDependent;
+        SP_DOUBLE(sn, sd, alpha, Rule::kNonNegative, out->noise_alpha);
+        SP_DOUBLE(sn, sd, beta, Rule::kPositive, out->noise_beta);
+        break;
+      }
+      case cfg::Noise::kConstant: {
+        const cfg::ConstantNoise& c = noise.constant();
+        out->noise = NoiseModel::kConstant;
+        SP_DOUBLE(nn.Child(c, "constant"), c, variance, Rule::kNonNegative,
+                  out->noise_constant_variance);
+        break;
+      }
+      case cfg::Noise::MODEL_NOT_SET:
+        nn.FailHere("must set one of state_dependent, constant");
+    }
+  }
+  SP_BOOL(m, agent_repulsion, out->agent_repulsion);
+  ReadModes(node, m, &out->modes);
+}
+
+void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
+  SP_INT(node, m, samples, 1, out->samples);
+  SP_INT(node, m, horizon, 1, out->horizon);
+  SP_DOUBLE(node, m, noise_variance, Rule::kPositive, out->noise_variance);
+  SP_BOOL(m, clip_noise, out->clip_noise);
+  SP_DOUBLE(node, m, noise_clip, Rule::kPositive, out->noise_clip);
+  SP_DOUBLE(node, m, lambda, Rule::kPositive, out->lambda);
+  SP_BOOL(m, normalize_costs, out->normalize_costs);
+  if (m.has_initial_control()) {
+    out->initial_control = ReadVec2(node.Child(m.initial_control(), "initial_control"),
+                                    m.initial_control(), Rule::kFinite);
+  }
+  if (m.has_seed()) {
+    out->seed = m.seed();
+  }
+  SP_INT(node, m, threads, 1, out->threads);
+}
+
+void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
+  SP_DOUBLE(node, c, goal_weight, Rule::kNonNegative, out->goal_weight);
+  SP_DOUBLE(node, c, agent_weight, Rule::kNonNegative, out->agent_weight);
+  SP_DOUBLE(node, c, obstacle_weight, Rule::kNonNegative, out->obstacle_weight);
+  SP_DOUBLE(node, c, risk_alpha, Rule::kNonNegative, out->risk_alpha);
+  if (c.has_risk_form()) {
+    switch (c.risk_form()) {
+      case cfg::Cost::MIN:
+        out->risk_form = RiskForm::kMin;
+        break;
+      case cfg::Cost::SUM:
+        out->risk_form = RiskForm::kSum;
+        break;
+      default:
+        node.Fail("risk_form",
+                  "must be MIN or SUM, got " + (cfg::Cost::RiskForm_IsValid(c.risk_form())
+                                                    ? cfg::Cost::RiskForm_Name(c.risk_form())
+                                                    : Show(static_cast<int>(c.risk_form()))));
+    }
+  }
+  SP_DOUBLE(node, c, robot_radius, Rule::kNonNegative, out->robot_radius);
+  SP_DOUBLE(node, c, agent_radius, Rule::kNonNegative, out->agent_radius);
+  SP_DOUBLE(node, c, barrier_floor, Rule::kPositive, out->barrier_floor);
+  SP_BOOL(c, obstacle_center_distance, out->obstacle_center_distance);
+  SP_DOUBLE(node, c, control_weight, Rule::kNonNegative, out->control_weight);
+}
+
+void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig* out) {
+  if (p.has_variant() && !ParseVariantName(p.variant(), out)) {
+    node.Fail("variant", "unknown variant \"" + p.variant() +
+                             "\"; expected ecut-aware, ecut-mean, ecut-unaware, "
+                             "const-velocity or mc-K (K an integer, 1 <= K <= " +
+                             std::to_string(kMaxMonteCarloParticles) + ")");
+  }
+  if (p.has_ut()) {
+    const cfg::Ut& ut = p.ut();
+    const Node un = node.Child(ut, "ut");
+    SP_DOUBLE(un, ut, alpha, Rule::kPositive, out->ut.alpha);
+    SP_DOUBLE(un, ut, beta, Rule::kFinite, out->ut.beta);
+    SP_DOUBLE(un, ut, kappa, Rule::kFinite, out->ut.kappa);
+    // n + lambda = alpha² (n + kappa) must be > 0 (sqrt of it scales the points).
+    constexpr double kStateDim = 2.0;
+    const double spread = out->ut.alpha * out->ut.alpha * (kStateDim + out->ut.kappa);
+    if (!(spread > 0.0)) {
+      un.Fail(ut.has_kappa() ? "kappa" : "alpha",
+              "alpha^2 * (n + kappa) must be > 0 with n = 2, got " + Show(spread));
+    }
+  }
+  SP_BOOL(p, diagonal_covariance, out->diagonal_covariance);
+  SP_DOUBLE(node, p, cv_variance_per_step, Rule::kNonNegative, out->cv_variance_per_step);
+}
+
+Scenario Convert(const Node& root, const cfg::Scenario& m) {
+  Scenario s;
+  if (m.has_name()) {
+    s.name = m.name();
+  }
+  SP_DOUBLE(root, m, dt, Rule::kPositive, s.dt);
+  s.planner.mppi.dt = s.dt;  // one step for simulation and planning
+  SP_INT(root, m, episode_steps, 1, s.episode_steps);
+  if (m.has_goal()) {
+    s.planner.cost.goal = ReadVec2(root.Child(m.goal(), "goal"), m.goal(), Rule::kFinite);
+  }
+  SP_DOUBLE(root, m, goal_tolerance, Rule::kPositive, s.goal_tolerance);
+  if (m.has_world()) {
+    ReadWorld(root.Child(m.world(), "world"), m.world(), &s.obstacles);
+  }
+  if (m.has_robot()) {
+    ReadRobot(root.Child(m.robot(), "robot"), m.robot(), &s);
+  }
+  if (m.has_agents()) {
+    ReadAgents(root.Child(m.agents(), "agents"), m.agents(), &s);
+  }
+  if (m.has_predictor_model()) {
+    ReadAgentModel(root.Child(m.predictor_model(), "predictor_model"), m.predictor_model(),
+                   &s.predictor_model);
+  }
+  if (m.has_truth_model()) {
+    ReadAgentModel(root.Child(m.truth_model(), "truth_model"), m.truth_model(), &s.truth.model);
+  }
+  if (m.has_mppi()) {
+    ReadMppi(root.Child(m.mppi(), "mppi"), m.mppi(), &s.planner.mppi);
+  }
+  if (m.has_cost()) {
+    ReadCost(root.Child(m.cost(), "cost"), m.cost(), &s.planner.cost);
+  }
+  if (m.has_prediction()) {
+    ReadPrediction(root.Child(m.prediction(), "prediction"), m.prediction(), &s.planner.prediction);
+  }
+  return s;
+}
+
+#undef SP_DOUBLE
+#undef SP_INT
+#undef SP_BOOL
+
+}  // namespace
+
+Scenario ParseScenarioText(const std::string& text, const std::string& source_name) {
+  cfg::Scenario message;
+  ParseInfoTree tree;
+  Collector errors(&text, source_name);
+  pb::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &message)) {
+    throw ConfigError(errors.empty() ? source_name + ": cannot parse scenario" : errors.Joined());
+  }
+  const Node root(&source_name, &message, &tree, "", ParseLocation(0, 0));
+  return Convert(root, message);
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path + ": cannot open file: is a directory");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::in | std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path + ": cannot open file" +
+                      (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::string text;
+  char chunk[4096];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) {
+    throw ConfigError(path + ": cannot read file");
+  }
+  return ParseScenarioText(text, path);
+}
+
+}  // namespace sigmaplan

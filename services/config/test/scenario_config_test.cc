@@ -1,0 +1,488 @@
+#include "services/config/scenario_config.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "services/config/recording.h"
+
+namespace sigmaplan {
+namespace {
+
+#ifndef SIGMAPLAN_DEPLOY_CONFIG_DIR
+#error "SIGMAPLAN_DEPLOY_CONFIG_DIR must point at deploy/config"
+#endif
+
+const std::string kDeployDir = SIGMAPLAN_DEPLOY_CONFIG_DIR;
+
+/// The ConfigError message of parsing `text` as "t.pbtxt", or "" if it parses.
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseScenarioText(text, "t.pbtxt");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+// --- defaults ----------------------------------------------------------------
+
+TEST(ScenarioConfig, EmptyTextKeepsStructDefaults) {
+  const Scenario s = ParseScenarioText("", "empty.pbtxt");
+  const Scenario d;
+  EXPECT_EQ(s.name, d.name);
+  EXPECT_EQ(s.dt, d.dt);
+  EXPECT_EQ(s.episode_steps, d.episode_steps);
+  EXPECT_EQ(s.robot_start, d.robot_start);
+  EXPECT_EQ(s.goal_tolerance, d.goal_tolerance);
+  EXPECT_EQ(s.belief_variance, d.belief_variance);
+  EXPECT_TRUE(s.obstacles.empty());
+  EXPECT_TRUE(s.agents.empty());
+  EXPECT_EQ(s.predictor_model.u_nominal, d.predictor_model.u_nominal);
+  EXPECT_EQ(s.predictor_model.noise_alpha, d.predictor_model.noise_alpha);
+  ASSERT_EQ(s.predictor_model.modes.size(), 2u);
+  EXPECT_EQ(s.predictor_model.modes[0].name, "attentive");
+  EXPECT_EQ(s.planner.mppi.samples, d.planner.mppi.samples);
+  EXPECT_EQ(s.planner.mppi.lambda, d.planner.mppi.lambda);
+  EXPECT_EQ(s.planner.cost.risk_alpha, d.planner.cost.risk_alpha);
+  EXPECT_EQ(s.planner.prediction.variant, d.planner.prediction.variant);
+  EXPECT_EQ(s.planner.prediction.mc_particles, d.planner.prediction.mc_particles);
+}
+
+TEST(ScenarioConfig, UnsetFieldsKeepDefaultsInsideSetMessages) {
+  const Scenario s = ParseScenarioText(
+      "mppi { samples: 100 }\n"
+      "cost { risk_form: SUM }\n"
+      "predictor_model { noise { constant {} } }\n",
+      "t.pbtxt");
+  EXPECT_EQ(s.planner.mppi.samples, 100);
+  EXPECT_EQ(s.planner.mppi.horizon, 40);
+  EXPECT_EQ(s.planner.mppi.noise_variance, 4.0);
+  EXPECT_EQ(s.planner.cost.risk_form, RiskForm::kSum);
+  EXPECT_EQ(s.planner.cost.risk_alpha, 1.96);
+  EXPECT_EQ(s.predictor_model.noise, NoiseModel::kConstant);
+  EXPECT_EQ(s.predictor_model.noise_constant_variance, 4.0);
+  EXPECT_EQ(s.predictor_model.gain, 2.0);
+}
+
+TEST(ScenarioConfig, DtDrivesSimulationAndPlanner) {
+  const Scenario s = ParseScenarioText("dt: 0.1", "t.pbtxt");
+  EXPECT_EQ(s.dt, 0.1);
+  EXPECT_EQ(s.planner.mppi.dt, 0.1);
+}
+
+TEST(ScenarioConfig, MapsModesAndActivations) {
+  const Scenario s = ParseScenarioText(
+      "truth_model {\n"
+      "  modes { name: \"looking\" attentive: true\n"
+      "          activations { field_of_view { range: 3.0 half_angle_deg: 45 } }\n"
+      "          activations { sensing_radius { range: 1.5 } } }\n"
+      "  modes { name: \"rest\" }\n"
+      "}\n",
+      "t.pbtxt");
+  const std::vector<Mode>& modes = s.truth.model.modes;
+  ASSERT_EQ(modes.size(), 2u);
+  EXPECT_EQ(modes[0].name, "looking");
+  EXPECT_TRUE(modes[0].attentive);
+  ASSERT_EQ(modes[0].activations.size(), 2u);
+  EXPECT_EQ(modes[0].activations[0].kind, Activation::Kind::kFieldOfView);
+  EXPECT_EQ(modes[0].activations[0].range, 3.0);
+  EXPECT_NEAR(modes[0].activations[0].half_angle, kPi / 4.0, 1e-15);
+  EXPECT_EQ(modes[0].activations[1].kind, Activation::Kind::kSensingRadius);
+  EXPECT_EQ(modes[0].activations[1].range, 1.5);
+  EXPECT_EQ(modes[1].name, "rest");
+  EXPECT_FALSE(modes[1].attentive);
+  EXPECT_TRUE(modes[1].activations.empty());
+  // The predictor model is untouched.
+  EXPECT_EQ(s.predictor_model.modes[0].name, "attentive");
+}
+
+TEST(ScenarioConfig, ParsesEveryVariant) {
+  auto variant = [](const std::string& name) {
+    return ParseScenarioText("prediction { variant: \"" + name + "\" }", "t.pbtxt")
+        .planner.prediction;
+  };
+  EXPECT_EQ(variant("ecut-aware").variant, PredictionVariant::kEcutAware);
+  EXPECT_EQ(variant("ecut-mean").variant, PredictionVariant::kEcutMean);
+  EXPECT_EQ(variant("ecut-unaware").variant, PredictionVariant::kEcutUnaware);
+  EXPECT_EQ(variant("const-velocity").variant, PredictionVariant::kConstVelocity);
+  const PredictionConfig mc = variant("mc-200");
+  EXPECT_EQ(mc.variant, PredictionVariant::kMonteCarlo);
+  EXPECT_EQ(mc.mc_particles, 200);
+  EXPECT_EQ(variant("mc-1").mc_particles, 1);
+}
+
+// --- errors ------------------------------------------------------------------
+
+TEST(ScenarioConfigErrors, NegativeSamples) {
+  EXPECT_EQ(ErrorOf("name: \"x\"\nmppi {\n  horizon: 10\n    samples: -3\n}\n"),
+            "t.pbtxt:4:5: mppi.samples: must be > 0, got -3");
+}
+
+TEST(ScenarioConfigErrors, NanAndInfinity) {
+  EXPECT_EQ(ErrorOf("cost { agent_weight: nan }"),
+            "t.pbtxt:1:8: cost.agent_weight: must be finite, got nan");
+  EXPECT_EQ(ErrorOf("dt: inf"), "t.pbtxt:1:1: dt: must be finite, got inf");
+  EXPECT_EQ(ErrorOf("goal { x: 1 y: -inf }"), "t.pbtxt:1:13: goal.y: must be finite, got -inf");
+}
+
+TEST(ScenarioConfigErrors, UnknownField) {
+  EXPECT_EQ(ErrorOf("name: \"x\"\n\nmppi {\n  sampels: 3\n}\n"),
+            "t.pbtxt:4:3: unknown field \"sampels\" in sigmaplan.config.Mppi");
+  EXPECT_EQ(ErrorOf("dtt: 1"), "t.pbtxt:1:1: unknown field \"dtt\" in sigmaplan.config.Scenario");
+}
+
+TEST(ScenarioConfigErrors, SyntaxError) {
+  EXPECT_EQ(ErrorOf("name: \"x\"\nmppi {\n  samples {\n}\n"),
+            "t.pbtxt:3:11: Expected \":\", found \"{\".");
+  EXPECT_EQ(ErrorOf("mppi { samples: 1.5 }"), "t.pbtxt:1:17: Expected integer, got: 1.5");
+  EXPECT_EQ(ErrorOf("dt: 1\ndt: 2\n"),
+            "t.pbtxt:2:3: Non-repeated field \"dt\" is specified multiple times.");
+  // Protobuf reports a bad enum name at the token after it.
+  EXPECT_EQ(ErrorOf("cost { risk_form: MAX }"),
+            "t.pbtxt:1:23: Unknown enumeration value of \"MAX\" for field \"risk_form\".");
+}
+
+TEST(ScenarioConfigErrors, BadVariant) {
+  const std::string expected_tail =
+      "\"; expected ecut-aware, ecut-mean, ecut-unaware, const-velocity or mc-K (K an "
+      "integer, 1 <= K <= 1000000)";
+  EXPECT_EQ(ErrorOf("prediction {\n  variant: \"ecut\"\n}"),
+            "t.pbtxt:2:3: prediction.variant: unknown variant \"ecut" + expected_tail);
+  for (const char* bad : {"mc-0", "mc-", "mc-x", "mc--3", "mc-2.5", "mc-99999999", "ECUT-AWARE"}) {
+    EXPECT_EQ(
+        ErrorOf(std::string("prediction { variant: \"") + bad + "\" }"),
+        std::string("t.pbtxt:1:14: prediction.variant: unknown variant \"") + bad + expected_tail)
+        << bad;
+  }
+}
+
+TEST(ScenarioConfigErrors, HalfAngleOutOfRange) {
+  const auto text = [](const std::string& deg) {
+    return "predictor_model {\n"
+           "  modes {\n"
+           "    name: \"fov\"\n"
+           "    activations { field_of_view { range: 2 half_angle_deg: " +
+           deg +
+           " } }\n"
+           "  }\n"
+           "  modes { name: \"rest\" }\n"
+           "}\n";
+  };
+  EXPECT_EQ(ErrorOf(text("190")),
+            "t.pbtxt:4:44: predictor_model.modes[0].activations[0].field_of_view.half_angle_deg: "
+            "must be in (0, 180] degrees, got 190");
+  EXPECT_EQ(ErrorOf(text("0")),
+            "t.pbtxt:4:44: predictor_model.modes[0].activations[0].field_of_view.half_angle_deg: "
+            "must be in (0, 180] degrees, got 0");
+  EXPECT_EQ(ErrorOf(text("180")), "");
+}
+
+TEST(ScenarioConfigErrors, ModeOrdering) {
+  // A mode without activations before the last one.
+  EXPECT_EQ(ErrorOf("predictor_model {\n"
+                    "  modes { name: \"always\" }\n"
+                    "  modes { name: \"never\" activations { sensing_radius { range: 2 } } }\n"
+                    "}\n"),
+            "t.pbtxt:2:3: predictor_model.modes[0]: mode \"always\" has no activations but is "
+            "not the last mode; it would always be active and the modes after it unreachable "
+            "(only the last mode may have no activations)");
+  // The last mode with activations.
+  EXPECT_EQ(ErrorOf("truth_model {\n"
+                    "  modes { name: \"near\" activations { sensing_radius { range: 2 } } }\n"
+                    "}\n"),
+            "t.pbtxt:2:3: truth_model.modes[0]: the last mode (\"near\") must have no "
+            "activations, so that the modes cover every state");
+  EXPECT_EQ(ErrorOf("predictor_model {\n"
+                    "  modes { name: \"a\" activations { sensing_radius {} } }\n"
+                    "  modes { name: \"a\" }\n"
+                    "}\n"),
+            "t.pbtxt:3:11: predictor_model.modes[1].name: duplicate mode name \"a\"");
+  EXPECT_EQ(ErrorOf("predictor_model { modes { attentive: true } }"),
+            "t.pbtxt:1:19: predictor_model.modes[0].name: must be set");
+  EXPECT_EQ(ErrorOf("predictor_model {\n"
+                    "  modes { name: \"a\" activations {} }\n"
+                    "  modes { name: \"b\" }\n"
+                    "}\n"),
+            "t.pbtxt:2:21: predictor_model.modes[0].activations[0]: must set one of "
+            "sensing_radius, field_of_view");
+}
+
+TEST(ScenarioConfigErrors, OtherRanges) {
+  EXPECT_EQ(ErrorOf("mppi { threads: 0 }"), "t.pbtxt:1:8: mppi.threads: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("mppi { lambda: 0 }"), "t.pbtxt:1:8: mppi.lambda: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("episode_steps: 0"), "t.pbtxt:1:1: episode_steps: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("agents { belief_variance: -0.05 }"),
+            "t.pbtxt:1:10: agents.belief_variance: must be > 0, got -0.05");
+  EXPECT_EQ(ErrorOf("agents {\n  start { x: 1 y: 2 }\n  start { x: nan y: 2 }\n}"),
+            "t.pbtxt:3:11: agents.start[1].x: must be finite, got nan");
+  EXPECT_EQ(ErrorOf("agents { start { x: 1 } }"), "t.pbtxt:1:10: agents.start[0].y: must be set");
+  EXPECT_EQ(ErrorOf("world { obstacles { center { x: 0 y: 0 } radius: 0 } }"),
+            "t.pbtxt:1:42: world.obstacles[0].radius: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("world { obstacles { radius: 1 } }"),
+            "t.pbtxt:1:9: world.obstacles[0].center: must be set");
+  EXPECT_EQ(ErrorOf("robot { u_max { x: 4 y: -1 } }"),
+            "t.pbtxt:1:22: robot.u_max.y: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf("robot { kind: KIND_UNSPECIFIED }"),
+            "t.pbtxt:1:9: robot.kind: must be SINGLE_INTEGRATOR or UNICYCLE, got "
+            "KIND_UNSPECIFIED");
+  EXPECT_EQ(ErrorOf("cost { barrier_floor: 0 }"),
+            "t.pbtxt:1:8: cost.barrier_floor: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("cost { goal_weight: -1 }"),
+            "t.pbtxt:1:8: cost.goal_weight: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("predictor_model { noise { state_dependent { beta: 0 } } }"),
+            "t.pbtxt:1:45: predictor_model.noise.state_dependent.beta: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("predictor_model { noise {} }"),
+            "t.pbtxt:1:19: predictor_model.noise: must set one of state_dependent, constant");
+  EXPECT_EQ(ErrorOf("prediction { ut { kappa: -3 } }"),
+            "t.pbtxt:1:19: prediction.ut.kappa: alpha^2 * (n + kappa) must be > 0 with n = 2, "
+            "got -1");
+  EXPECT_EQ(ErrorOf("goal_tolerance: 0"), "t.pbtxt:1:1: goal_tolerance: must be > 0, got 0");
+}
+
+TEST(ScenarioConfigErrors, MissingFile) {
+  const std::string path = kDeployDir + "/no_such_file.pbtxt";
+  try {
+    LoadScenarioFile(path);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open file: No such file or directory");
+  }
+}
+
+TEST(ScenarioConfigErrors, FileErrorsNameTheFile) {
+  const std::string path = ::testing::TempDir() + "sigmaplan_bad_scenario.pbtxt";
+  {
+    std::ofstream out(path);
+    out << "# comment\nmppi {\n  samples: -3\n}\n";
+  }
+  try {
+    LoadScenarioFile(path);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":3:3: mppi.samples: must be > 0, got -3");
+  }
+  std::remove(path.c_str());
+}
+
+// --- shipped files -----------------------------------------------------------
+
+TEST(ShippedConfigs, Case1Paper) {
+  const Scenario s = LoadScenarioFile(kDeployDir + "/case1_paper.pbtxt");
+  EXPECT_EQ(s.name, "case1_paper");
+  EXPECT_EQ(s.dt, 0.05);
+  EXPECT_EQ(s.planner.mppi.dt, 0.05);
+  EXPECT_EQ(s.episode_steps, 70);
+  EXPECT_EQ(s.goal_tolerance, 0.2);
+  EXPECT_EQ(s.planner.cost.goal, Eigen::Vector2d(-3.0, -2.0));
+  EXPECT_EQ(s.robot_start, Eigen::Vector3d(2.7, 1.3, 0.0));
+  EXPECT_EQ(s.planner.robot.kind, RobotKind::kSingleIntegrator);
+  EXPECT_EQ(s.planner.robot.u_max, Eigen::Vector2d(4.0, 4.0));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].center, Eigen::Vector2d(1.5, 1.0));
+  EXPECT_EQ(s.obstacles[1].center, Eigen::Vector2d(1.5, -3.5));
+  EXPECT_EQ(s.obstacles[1].radius, 1.0);
+  ASSERT_EQ(s.agents.size(), 10u);
+  EXPECT_EQ(s.agents[0].position, Eigen::Vector2d(-6.7, -1.5));
+  EXPECT_EQ(s.agents[5].position, Eigen::Vector2d(-0.7, -1.5));
+  EXPECT_EQ(s.agents[9].position, Eigen::Vector2d(-0.2, -1.9));
+  EXPECT_EQ(s.belief_variance, 0.05);
+  for (const AgentModelParams* m : {&s.predictor_model, &s.truth.model}) {
+    EXPECT_EQ(m->u_nominal, Eigen::Vector2d(3.0, 0.0));
+    EXPECT_EQ(m->gain, 2.0);
+    EXPECT_EQ(m->influence_radius, 2.0);
+    EXPECT_EQ(m->u_max, 4.0);
+    EXPECT_EQ(m->noise, NoiseModel::kStateDependent);
+    EXPECT_DOUBLE_EQ(m->noise_alpha, 4.0 / 0.05);
+    EXPECT_EQ(m->noise_beta, 1.0);
+    EXPECT_FALSE(m->agent_repulsion);
+    ASSERT_EQ(m->modes.size(), 2u);
+    EXPECT_TRUE(m->modes[0].attentive);
+    ASSERT_EQ(m->modes[0].activations.size(), 1u);
+    EXPECT_EQ(m->modes[0].activations[0].kind, Activation::Kind::kSensingRadius);
+    EXPECT_EQ(m->modes[0].activations[0].range, 2.0);
+    EXPECT_FALSE(m->modes[1].attentive);
+    EXPECT_TRUE(m->modes[1].activations.empty());
+  }
+  const MppiParams& mppi = s.planner.mppi;
+  EXPECT_EQ(mppi.samples, 500);
+  EXPECT_EQ(mppi.horizon, 40);
+  EXPECT_EQ(mppi.noise_variance, 4.0);
+  EXPECT_FALSE(mppi.clip_noise);
+  EXPECT_EQ(mppi.lambda, 0.03);
+  EXPECT_TRUE(mppi.normalize_costs);
+  EXPECT_EQ(mppi.initial_control, Eigen::Vector2d(-1.0, -1.0));
+  const CostParams& cost = s.planner.cost;
+  EXPECT_EQ(cost.goal_weight, 0.2);
+  EXPECT_EQ(cost.agent_weight, 10.0);
+  EXPECT_EQ(cost.obstacle_weight, 10.0);
+  EXPECT_EQ(cost.risk_alpha, 1.96);
+  EXPECT_EQ(cost.risk_form, RiskForm::kMin);
+  EXPECT_EQ(cost.barrier_floor, 0.01);
+  EXPECT_FALSE(cost.obstacle_center_distance);
+  EXPECT_EQ(s.planner.prediction.variant, PredictionVariant::kEcutAware);
+  EXPECT_FALSE(s.planner.prediction.diagonal_covariance);
+  EXPECT_EQ(s.planner.prediction.ut.alpha, 1.0);
+  EXPECT_EQ(s.planner.prediction.ut.beta, 0.0);
+  EXPECT_EQ(s.planner.prediction.ut.kappa, 1.0);
+}
+
+TEST(ShippedConfigs, Case1Reference) {
+  const Scenario s = LoadScenarioFile(kDeployDir + "/case1_reference.pbtxt");
+  EXPECT_EQ(s.name, "case1_reference");
+  EXPECT_EQ(s.dt, 0.05);
+  EXPECT_EQ(s.episode_steps, 70);
+  ASSERT_EQ(s.agents.size(), 10u);
+  EXPECT_EQ(s.agents[1].position, Eigen::Vector2d(-2.7, -0.7));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.belief_variance, 0.05);
+  for (const AgentModelParams* m : {&s.predictor_model, &s.truth.model}) {
+    EXPECT_EQ(m->u_nominal, Eigen::Vector2d(2.5, 0.0));
+    EXPECT_EQ(m->noise, NoiseModel::kConstant);
+    EXPECT_EQ(m->noise_constant_variance, 4.0);
+    EXPECT_FALSE(m->agent_repulsion);
+    ASSERT_EQ(m->modes.size(), 2u);
+  }
+  const MppiParams& mppi = s.planner.mppi;
+  EXPECT_EQ(mppi.samples, 500);
+  EXPECT_EQ(mppi.horizon, 40);
+  EXPECT_EQ(mppi.noise_variance, 3.0);
+  EXPECT_TRUE(mppi.clip_noise);
+  EXPECT_EQ(mppi.noise_clip, 1.0);
+  EXPECT_EQ(mppi.lambda, 0.03);
+  EXPECT_TRUE(mppi.normalize_costs);
+  EXPECT_EQ(mppi.initial_control, Eigen::Vector2d(-1.0, -1.0));
+  EXPECT_EQ(s.planner.cost.risk_form, RiskForm::kSum);
+  EXPECT_EQ(s.planner.cost.risk_alpha, 2.0);
+  EXPECT_TRUE(s.planner.cost.obstacle_center_distance);
+  EXPECT_TRUE(s.planner.prediction.diagonal_covariance);
+  EXPECT_EQ(s.planner.cost.goal, Eigen::Vector2d(-3.0, -2.0));
+}
+
+// --- recordings --------------------------------------------------------------
+
+StepMetrics MakeStep(int i) {
+  StepMetrics m;
+  m.step = i;
+  m.time = 0.05 * (i + 1);
+  m.robot = Eigen::Vector3d(2.7 - 0.1 * i, 1.3 - 0.07 * i, 0.01 * i);
+  m.command = Eigen::Vector2d(-1.0 / 3.0, -2.0 + i);
+  for (int a = 0; a < 3; ++a) {
+    m.agents.emplace_back(-6.7 + a + 0.1 * i, -1.5 - a);
+  }
+  m.stage_cost = 1.25 + i;
+  m.stage_qc = 0.75 + i;
+  m.cumulative_cost = 10.0 * i + 0.1;
+  m.cumulative_qc = 5.0 * i + 0.2;
+  m.min_agent_distance = 0.3 + 0.01 * i;
+  m.min_obstacle_distance = -0.05 + 0.02 * i;
+  m.planner_ms = 12.5 + i;
+  m.predicted_min_lcb = 0.123456789 * i;
+  return m;
+}
+
+TEST(Recording, RoundTrip) {
+  const std::string path = ::testing::TempDir() + "sigmaplan_recording_roundtrip.bin";
+  RecordingInfo info;
+  info.scenario_name = "case1_paper";
+  info.variant = "mc-20";
+  info.seed = 0xFFFFFFFFFFFFFFF1ull;
+  info.dt = 0.05;
+  info.obstacles = {Circle{{1.5, 1.0}, 1.0}, Circle{{1.5, -3.5}, 0.75}};
+  info.goal = Eigen::Vector2d(-3.0, -2.0);
+  {
+    RecordingWriter writer(path);
+    writer.WriteHeader(info);
+    for (int i = 0; i < 5; ++i) {
+      writer.WriteStep(MakeStep(i));
+    }
+    StepMetrics empty;  // no agents, all zero
+    empty.step = 5;
+    writer.WriteStep(empty);
+    writer.Close();
+  }
+  const Recording r = ReadRecording(path);
+  EXPECT_EQ(r.header.scenario_name, info.scenario_name);
+  EXPECT_EQ(r.header.variant, info.variant);
+  EXPECT_EQ(r.header.seed, info.seed);
+  EXPECT_EQ(r.header.dt, info.dt);
+  ASSERT_EQ(r.header.obstacles.size(), 2u);
+  EXPECT_EQ(r.header.obstacles[1].center, info.obstacles[1].center);
+  EXPECT_EQ(r.header.obstacles[1].radius, 0.75);
+  EXPECT_EQ(r.header.goal, info.goal);
+  ASSERT_EQ(r.steps.size(), 6u);
+  for (int i = 0; i < 5; ++i) {
+    const StepMetrics want = MakeStep(i);
+    const StepMetrics& got = r.steps[static_cast<std::size_t>(i)];
+    EXPECT_EQ(got.step, want.step);
+    EXPECT_EQ(got.time, want.time);
+    EXPECT_EQ(got.robot, want.robot);
+    EXPECT_EQ(got.command, want.command);
+    ASSERT_EQ(got.agents.size(), want.agents.size());
+    for (std::size_t a = 0; a < want.agents.size(); ++a) {
+      EXPECT_EQ(got.agents[a], want.agents[a]);
+    }
+    EXPECT_EQ(got.stage_cost, want.stage_cost);
+    EXPECT_EQ(got.stage_qc, want.stage_qc);
+    EXPECT_EQ(got.cumulative_cost, want.cumulative_cost);
+    EXPECT_EQ(got.cumulative_qc, want.cumulative_qc);
+    EXPECT_EQ(got.min_agent_distance, want.min_agent_distance);
+    EXPECT_EQ(got.min_obstacle_distance, want.min_obstacle_distance);
+    EXPECT_EQ(got.planner_ms, want.planner_ms);
+    EXPECT_EQ(got.predicted_min_lcb, want.predicted_min_lcb);
+  }
+  EXPECT_EQ(r.steps[5].step, 5);
+  EXPECT_TRUE(r.steps[5].agents.empty());
+  std::remove(path.c_str());
+}
+
+TEST(Recording, HeaderOnlyRecordingHasNoSteps) {
+  const std::string path = ::testing::TempDir() + "sigmaplan_recording_header_only.bin";
+  {
+    RecordingWriter writer(path);
+    writer.WriteHeader("s", "ecut-aware", 7, 0.05, {}, Eigen::Vector2d(1.0, 2.0));
+  }
+  const Recording r = ReadRecording(path);
+  EXPECT_EQ(r.header.scenario_name, "s");
+  EXPECT_EQ(r.header.seed, 7u);
+  EXPECT_TRUE(r.header.obstacles.empty());
+  EXPECT_TRUE(r.steps.empty());
+  std::remove(path.c_str());
+}
+
+TEST(Recording, Errors) {
+  const std::string path = ::testing::TempDir() + "sigmaplan_recording_errors.bin";
+  {
+    RecordingWriter writer(path);
+    EXPECT_THROW(writer.WriteStep(MakeStep(0)), RecordingError);  // no header yet
+    writer.WriteHeader(RecordingInfo{});
+    EXPECT_THROW(writer.WriteHeader(RecordingInfo{}), RecordingError);
+    writer.WriteStep(MakeStep(0));
+    writer.WriteStep(MakeStep(1));
+  }
+  // Truncate inside the last record.
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 10u);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() - 5));
+  }
+  EXPECT_THROW(ReadRecording(path), RecordingError);
+  { std::ofstream out(path, std::ios::binary | std::ios::trunc); }
+  EXPECT_THROW(ReadRecording(path), RecordingError);  // empty: no header
+  std::remove(path.c_str());
+  EXPECT_THROW(ReadRecording(path), RecordingError);  // missing
+  EXPECT_THROW(RecordingWriter(::testing::TempDir() + "no/such/dir/x.bin"), RecordingError);
+}
+
+}  // namespace
+}  // namespace sigmaplan

@@ -1,0 +1,3 @@
+add_executable(sigmaplan_bench mppi_bench.cc)
+target_compile_options(sigmaplan_bench PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(sigmaplan_bench PRIVATE sigmaplan_simulator benchmark::benchmark)
