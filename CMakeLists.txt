@@ -11,8 +11,9 @@ endif()
 
 option(SIGMAPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SIGMAPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(SIGMAPLAN_SANITIZE "Sanitizers: '', 'address' (ASan+UBSan) or 'thread'" "")
-option(SIGMAPLAN_NATIVE "Optimise for the build machine (-march=native)" OFF)
+set(SIGMAPLAN_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread")
+set(SIGMAPLAN_MARCH "" CACHE STRING
+    "Target CPU (-march=VALUE), e.g. x86-64-v3; empty: the compiler's portable default")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -25,8 +26,11 @@ set(SIGMAPLAN_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-d
 # (results are unchanged). No FMA contraction, so that scalar and vector code
 # (reference and batched rollouts, any -march) round the same way.
 add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
-if(SIGMAPLAN_NATIVE)
-  add_compile_options(-march=native)
+# The batched rollouts vectorise with AVX2 (x86-64-v3) and not with the SSE2
+# baseline; results are the same bits either way. (AVX-512 is not worth it
+# here and GCC 12 warns falsely inside its AVX-512 headers, GCC bug 105593.)
+if(SIGMAPLAN_MARCH)
+  add_compile_options(-march=${SIGMAPLAN_MARCH})
 endif()
 if(SIGMAPLAN_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -62,6 +62,26 @@ void NormalsLanes(const RngKey& key, Lane out[4]) {
   }
 }
 
+/// v = clip(h + [attentive and d < radius] g tanh(1/d) (p - r)/d), per lane.
+/// A function of its own with restrict pointers: inlined into the caller, GCC
+/// failed to if-convert this loop.
+inline void RobotFieldAndClip(const double* __restrict px, const double* __restrict py,
+                              const double* __restrict rx, const double* __restrict ry,
+                              const double* __restrict d, const double* __restrict attentive,
+                              double gain, double radius, double u_max,
+                              const double* __restrict hx, const double* __restrict hy,
+                              double* __restrict vx, double* __restrict vy) {
+  for (int l = 0; l < L; ++l) {
+    const double floor_d = std::max(d[l], kDistanceFloor);
+    const double t = gain * fast::TanhNonNegative(1.0 / floor_d);
+    const double on = d[l] < radius ? attentive[l] : 0.0;  // 0 or 1
+    const double x = hx[l] + on * (t * (px[l] - rx[l]) / floor_d);
+    const double y = hy[l] + on * (t * (py[l] - ry[l]) / floor_d);
+    vx[l] = fast::Clamp(x, -u_max, u_max);
+    vy[l] = fast::Clamp(y, -u_max, u_max);
+  }
+}
+
 }  // namespace
 
 struct BatchRolloutEvaluator::Block {
@@ -119,39 +139,43 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
 }
 
 void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, const double* rx,
-                                          const double* ry, bool robot_allowed, double* vx,
-                                          double* vy, double* var) const {
-  const AgentModelParams& m = model_;
+                                          const double* ry, bool robot_allowed,
+                                          double* __restrict vx, double* __restrict vy,
+                                          double* __restrict var) const {
+  // Parameters as locals: the compiler need not assume the outputs alias them.
+  const double gain = model_.gain, radius = model_.influence_radius, u_max = model_.u_max;
+  const double nominal_x = model_.u_nominal.x(), nominal_y = model_.u_nominal.y();
   // Passive velocity: nominal plus the nearest obstacle's field (the heading).
   double hx[L], hy[L];
   for (int l = 0; l < L; ++l) {
-    hx[l] = m.u_nominal.x();
-    hy[l] = m.u_nominal.y();
+    hx[l] = nominal_x;
+    hy[l] = nominal_y;
   }
   if (!obstacles_.empty()) {
-    double best[L], ox[L], oy[L], orad[L];
+    double best[L], ox[L] = {}, oy[L] = {}, orad[L] = {};
     for (int l = 0; l < L; ++l) best[l] = std::numeric_limits<double>::infinity();
     for (const Circle& c : obstacles_) {
+      const double cx = c.center.x(), cy = c.center.y(), cr = c.radius;
       for (int l = 0; l < L; ++l) {
-        const double dx = px[l] - c.center.x(), dy = py[l] - c.center.y();
+        const double dx = px[l] - cx, dy = py[l] - cy;
         const double dc = std::sqrt(dx * dx + dy * dy);
         const bool nearer = dc < best[l];
         best[l] = nearer ? dc : best[l];
-        ox[l] = nearer ? c.center.x() : ox[l];
-        oy[l] = nearer ? c.center.y() : oy[l];
-        orad[l] = nearer ? c.radius : orad[l];
+        ox[l] = nearer ? cx : ox[l];
+        oy[l] = nearer ? cy : oy[l];
+        orad[l] = nearer ? cr : orad[l];
       }
     }
     for (int l = 0; l < L; ++l) {
       const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
-      const double t = m.gain * fast::TanhNonNegative(1.0 / clearance);
-      const double inv = best[l] < m.influence_radius ? 1.0 / std::max(best[l], kDistanceFloor)
-                                                      : 0.0;
+      const double t = gain * fast::TanhNonNegative(1.0 / clearance);
+      const double inv = best[l] < radius ? 1.0 / std::max(best[l], kDistanceFloor) : 0.0;
       hx[l] += t * (px[l] - ox[l]) * inv;
       hy[l] += t * (py[l] - oy[l]) * inv;
     }
   }
-  // Mode: the first whose activations all hold.
+  // Mode: the first whose activations all hold. Masks are 0.0 / 1.0 doubles
+  // (not bools) so that the loops stay branch-free.
   double attentive[L] = {};
   double d[L];
   for (int l = 0; l < L; ++l) {
@@ -159,50 +183,43 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
     d[l] = std::sqrt(tx * tx + ty * ty);
   }
   if (robot_allowed) {
-    bool decided[L] = {};
-    for (const Mode& mode : m.modes) {
-      bool holds[L];
-      for (int l = 0; l < L; ++l) holds[l] = true;
+    double undecided[L];
+    for (int l = 0; l < L; ++l) undecided[l] = 1.0;
+    for (const Mode& mode : model_.modes) {
+      double holds[L];
+      for (int l = 0; l < L; ++l) holds[l] = 1.0;
       for (const Activation& a : mode.activations) {
-        const double cos_half = std::cos(a.half_angle);
+        const double range = a.range, cos_half = std::cos(a.half_angle);
         if (a.kind == Activation::Kind::kSensingRadius) {
-          for (int l = 0; l < L; ++l) holds[l] = holds[l] && d[l] - a.range <= 0.0;
+          for (int l = 0; l < L; ++l) holds[l] *= d[l] - range <= 0.0 ? 1.0 : 0.0;
         } else {
           for (int l = 0; l < L; ++l) {
             const double h = std::sqrt(hx[l] * hx[l] + hy[l] * hy[l]);
             const double dot = hx[l] * (rx[l] - px[l]) + hy[l] * (ry[l] - py[l]);
-            const bool sees =
-                h <= kSpeedFloor || d[l] <= kDistanceFloor || dot >= cos_half * h * d[l];
-            holds[l] = holds[l] && d[l] - a.range <= 0.0 && sees;
+            const double sees = (h <= kSpeedFloor ? 1.0 : 0.0) + (d[l] <= kDistanceFloor ? 1.0 : 0.0) +
+                                (dot >= cos_half * h * d[l] ? 1.0 : 0.0);
+            holds[l] *= (d[l] - range <= 0.0 ? 1.0 : 0.0) * (sees > 0.0 ? 1.0 : 0.0);
           }
         }
       }
       const double value = mode.attentive ? 1.0 : 0.0;
       for (int l = 0; l < L; ++l) {
-        attentive[l] = (!decided[l] && holds[l]) ? value : attentive[l];
-        decided[l] = decided[l] || holds[l];
+        const double take = undecided[l] * holds[l];
+        attentive[l] += take * value;
+        undecided[l] -= take;
       }
     }
   }
-  // Robot field where attentive, clip, noise variance. Branch-free (products
-  // and selects, no '&&') so that the loop vectorises.
-  for (int l = 0; l < L; ++l) {
-    const double floor_d = std::max(d[l], kDistanceFloor);
-    const double t = m.gain * fast::TanhNonNegative(1.0 / floor_d);
-    const double on = attentive[l] * (d[l] < m.influence_radius ? 1.0 : 0.0);  // 0 or 1
-    const double x = hx[l] + on * (t * (px[l] - rx[l]) / floor_d);
-    const double y = hy[l] + on * (t * (py[l] - ry[l]) / floor_d);
-    vx[l] = fast::Clamp(x, -m.u_max, m.u_max);
-    vy[l] = fast::Clamp(y, -m.u_max, m.u_max);
-  }
-  if (m.noise == NoiseModel::kConstant) {
-    for (int l = 0; l < L; ++l) var[l] = m.noise_constant_variance;
+  RobotFieldAndClip(px, py, rx, ry, d, attentive, gain, radius, u_max, hx, hy, vx, vy);
+  if (model_.noise == NoiseModel::kConstant) {
+    const double constant = model_.noise_constant_variance;
+    for (int l = 0; l < L; ++l) var[l] = constant;
   } else {
     // At |v| <= kSpeedFloor the argument saturates and tanh is exactly 1.
+    const double alpha = model_.noise_alpha, beta = model_.noise_beta;
     for (int l = 0; l < L; ++l) {
       const double speed = std::sqrt(vx[l] * vx[l] + vy[l] * vy[l]);
-      var[l] = m.noise_alpha *
-               fast::TanhNonNegative(m.noise_beta / std::max(speed, kSpeedFloor));
+      var[l] = alpha * fast::TanhNonNegative(beta / std::max(speed, kSpeedFloor));
     }
   }
 }

@@ -35,7 +35,8 @@ class BatchRolloutEvaluator {
   void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block,
                      double* costs, RepairStats* stats) const;
   void AgentVelocity(const double* px, const double* py, const double* rx, const double* ry,
-                     bool robot_allowed, double* vx, double* vy, double* var) const;
+                     bool robot_allowed, double* __restrict vx, double* __restrict vy,
+                     double* __restrict var) const;
 
   PlannerParams params_;
   AgentModelParams model_;

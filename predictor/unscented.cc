@@ -97,7 +97,7 @@ Eigen::Matrix2d RobustCholesky2(const Eigen::Matrix2d& cov, RepairStats* stats) 
   // diagonal by just enough (plus a relative margin) for the factor to exist.
   double shift = 0.0;
   const double half_trace = 0.5 * (a + c);
-  const double radius = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  const double radius = std::hypot(0.5 * (a - c), b);  // no overflow for huge entries
   const double min_eig = half_trace - radius;
   const double margin = kRelativeJitterStart * std::max({std::abs(a), std::abs(c), 1e-12});
   if (!(min_eig > margin)) {

@@ -53,7 +53,11 @@ void SigmaMoments(const Eigen::MatrixXd& points, const UtWeights& weights, Eigen
 inline constexpr int kSigma2 = 5;  ///< 2n+1 for n = 2
 using Sigma2 = std::array<Eigen::Vector2d, kSigma2>;
 
-/// 2-D Cholesky in closed form with the same repair rules as RobustCholesky.
+/// 2-D Cholesky in closed form. Repair: a non-finite input gives 1e-3 * I
+/// (counted non_finite); if the smallest eigenvalue is below 1e-12 of the
+/// largest diagonal entry, the diagonal is shifted up to that margin (counted
+/// jittered). Unlike RobustCholesky this also lifts positive definite but
+/// nearly singular inputs, which keeps the sigma points well spread.
 Eigen::Matrix2d RobustCholesky2(const Eigen::Matrix2d& cov, RepairStats* stats);
 
 Sigma2 SigmaPoints2(const Eigen::Vector2d& mean, const Eigen::Matrix2d& cov,

@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# End-to-end test of sigmaplan-sim and sigmaplan-eval (ctest: tools_cli_test).
+# Usage: cli_test.sh SIM_BINARY EVAL_BINARY SOURCE_DIR
+# Runs one real episode (~5-10 s) and a 2-variant x 2-episode evaluation.
+set -uo pipefail
+
+if [[ $# -ne 3 ]]; then
+  echo "usage: $0 SIM_BINARY EVAL_BINARY SOURCE_DIR" >&2
+  exit 2
+fi
+sim=$1
+eval_bin=$2
+cd "$3" || exit 2
+scenario=deploy/config/case1_paper.pbtxt
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+# expect_exit CODE STDERR_FRAGMENT -- COMMAND...: runs COMMAND, checks its exit
+# status and (if the fragment is non-empty) that stderr contains the fragment.
+expect_exit() {
+  local want=$1 fragment=$2
+  shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [[ $got -ne $want ]]; then
+    fail "'$*' exited $got, expected $want; stderr: $(cat "$tmp/err")"
+    return
+  fi
+  if [[ -n $fragment ]] && ! grep -qF -- "$fragment" "$tmp/err"; then
+    fail "'$*': stderr lacks '$fragment': $(cat "$tmp/err")"
+  fi
+  if [[ $want -eq 2 ]] && ! grep -qF -- "see --help" "$tmp/err"; then
+    fail "'$*': stderr lacks 'see --help': $(cat "$tmp/err")"
+  fi
+  if [[ $want -eq 2 && $(wc -l <"$tmp/err") -ne 1 ]]; then
+    fail "'$*': error is not one line: $(cat "$tmp/err")"
+  fi
+}
+
+# --help
+for bin in "$sim" "$eval_bin"; do
+  expect_exit 0 "" -- "$bin" --help
+  grep -qF -- "--scenario" "$tmp/out" || fail "$bin --help does not list --scenario"
+  grep -qF -- "example" "$tmp/out" || fail "$bin --help has no example"
+done
+
+# Bad input: exit 2 with a clear one-line message.
+expect_exit 2 "unknown flag" -- "$sim" --scenario "$scenario" --bogus
+expect_exit 2 "unknown flag" -- "$eval_bin" --bogus
+expect_exit 2 "ecut-bogus" -- "$sim" --scenario "$scenario" --variant ecut-bogus
+expect_exit 2 "ecut-bogus" -- "$eval_bin" --scenario "$scenario" --variants ecut-aware,ecut-bogus \
+  --episodes 1
+expect_exit 2 "no-such-file.pbtxt" -- "$sim" --scenario "$tmp/no-such-file.pbtxt"
+expect_exit 2 "no-such-file.pbtxt" -- "$eval_bin" --scenario "$tmp/no-such-file.pbtxt" \
+  --variants ecut-aware --episodes 1
+expect_exit 2 "needs a value" -- "$sim" --scenario
+expect_exit 2 "--seed" -- "$sim" --scenario "$scenario" --seed 3x
+expect_exit 2 "--episodes" -- "$eval_bin" --scenario "$scenario" --variants ecut-aware --episodes two
+expect_exit 2 "--jobs" -- "$eval_bin" --scenario "$scenario" --variants ecut-aware --episodes 1 --jobs 0
+expect_exit 2 "--out-dir" -- "$sim" --scenario "$scenario" --plots
+printf 'name: "broken"\nmppi { samples: -3 }\n' >"$tmp/bad.pbtxt"
+expect_exit 2 "bad.pbtxt:2:" -- "$sim" --scenario "$tmp/bad.pbtxt"
+
+# One real episode: summary on stdout, CSVs with the plot scripts' headers.
+expect_exit 0 "" -- "$sim" --scenario "$scenario" --seed 3 --out-dir "$tmp/sim" --quiet \
+  --record "$tmp/sim/episode.rec"
+for field in "variant:  *ecut-aware" "seed:  *3" "goal reached:" "min distance to people:" \
+  "agent violations:" "cumulative Q_c:" "planner ms/iteration:"; do
+  grep -q -- "$field" "$tmp/out" || fail "sim summary lacks '$field'"
+done
+[[ -s $tmp/err ]] && fail "--quiet run wrote to stderr: $(cat "$tmp/err")"
+check_csv() {  # FILE HEADER ROWS
+  [[ -f $1 ]] || { fail "$1 missing"; return; }
+  [[ $(head -n1 "$1") == "$2" ]] || fail "$1 header: $(head -n1 "$1")"
+  local rows=$(($(wc -l <"$1") - 1))
+  [[ $rows -eq $3 ]] || fail "$1 has $rows data rows, expected $3"
+}
+check_csv "$tmp/sim/steps.csv" \
+  "step,t,robot_x,robot_y,robot_theta,cmd_x,cmd_y,stage_cost,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms" 70
+check_csv "$tmp/sim/agents.csv" "step,agent,x,y" 700
+check_csv "$tmp/sim/world.csv" "kind,x,y,r" 4
+[[ -s $tmp/sim/episode.rec ]] || fail "recording missing or empty"
+
+# A small evaluation.
+expect_exit 0 "" -- "$eval_bin" --scenario "$scenario" --episodes 2 \
+  --variants const-velocity,ecut-aware --jobs 2 --out-dir "$tmp/eval"
+summary=$tmp/eval/summary.md
+[[ -f $summary ]] || fail "summary.md missing"
+for variant in const-velocity ecut-aware; do
+  grep -q "^| $variant | 2 |" "$summary" || fail "summary.md has no row for $variant"
+done
+cmp -s "$summary" "$tmp/out" || fail "stdout differs from summary.md"
+grep -qF "episodes" "$tmp/err" || fail "no progress bar on stderr"
+check_csv "$tmp/eval/steps.csv" \
+  "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms" 280
+# Sorted by the variant order given, then episode, then step; paired seeds.
+[[ $(sed -n 2p "$tmp/eval/steps.csv" | cut -d, -f1-4) == "const-velocity,0,1,0" ]] ||
+  fail "first eval row: $(sed -n 2p "$tmp/eval/steps.csv")"
+[[ $(tail -n1 "$tmp/eval/steps.csv" | cut -d, -f1-4) == "ecut-aware,1,2,69" ]] ||
+  fail "last eval row: $(tail -n1 "$tmp/eval/steps.csv")"
+# Episode 0 of the evaluation is the sim run with seed 1.
+expect_exit 0 "" -- "$sim" --scenario "$scenario" --variant ecut-aware --seed 1 --out-dir "$tmp/sim1" \
+  --quiet
+cmp -s <(grep '^ecut-aware,0,' "$tmp/eval/steps.csv" | cut -d, -f5-9) \
+  <(tail -n +2 "$tmp/sim1/steps.csv" | cut -d, -f2,9-12) ||
+  fail "eval episode 0 differs from sim --seed 1"
+
+if [[ $failures -ne 0 ]]; then
+  echo "tools_cli_test: $failures failure(s)" >&2
+  exit 1
+fi
+echo "tools_cli_test: OK"
