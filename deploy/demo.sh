@@ -8,8 +8,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
 out_dir="${OUT:-out/demo}"
 
-deploy/build.sh
-"${build_dir}/services/sigmaplan-sim" \
+mkdir -p "${out_dir}"
+echo "demo: building (log: ${out_dir}/build.log)"
+if ! deploy/build.sh > "${out_dir}/build.log" 2>&1; then
+  tail -n 30 "${out_dir}/build.log" >&2
+  echo "demo: build failed, see ${out_dir}/build.log" >&2
+  exit 1
+fi
+"${build_dir}/services/tools/sigmaplan-sim" \
   --scenario deploy/config/case1_paper.pbtxt \
   --variant ecut-aware --seed 1 \
   --out-dir "${out_dir}" --plots

@@ -15,6 +15,8 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "predictor/test/random_matrices.h"
+
 namespace sigmaplan {
 namespace {
 
@@ -33,19 +35,8 @@ constexpr double kDt = 0.05;  // [s] SPEC §5
 
 const std::vector<Eigen::Vector2d> kNoOthers;
 
-Eigen::MatrixXd RandomMatrix(std::mt19937_64& rng, int rows, int cols) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd m(rows, cols);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) m(i, j) = normal(rng);
-  return m;
-}
-
-// A random, reasonably conditioned SPD matrix: B B' + 0.1 I.
-Eigen::MatrixXd RandomCovariance(std::mt19937_64& rng, int n) {
-  const Eigen::MatrixXd b = RandomMatrix(rng, n, n);
-  return b * b.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
-}
+using testing::RandomCovariance;
+using testing::RandomMatrix;
 
 // The case-1 agent model with the paper's noise alpha = 4/dt = 80 (SPEC §1).
 AgentModelParams CaseOneModel() {

@@ -14,6 +14,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "predictor/test/random_matrices.h"
+
 namespace sigmaplan {
 namespace {
 
@@ -48,19 +50,8 @@ double JitterBound(double lambda_min, double scale) {
 // A PD input must be reproduced by L L' to roundoff: 1e-14 relative is ~50 ulp.
 constexpr double kPdFactorTol = 1e-14;
 
-Eigen::MatrixXd RandomMatrix(std::mt19937_64& rng, int rows, int cols) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Eigen::MatrixXd m(rows, cols);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) m(i, j) = normal(rng);
-  return m;
-}
-
-// A random, reasonably conditioned SPD matrix: B B' + 0.1 I.
-Eigen::MatrixXd RandomCovariance(std::mt19937_64& rng, int n) {
-  const Eigen::MatrixXd b = RandomMatrix(rng, n, n);
-  return b * b.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
-}
+using testing::RandomCovariance;
+using testing::RandomMatrix;
 
 double MaxAbsDiagonal(const Eigen::MatrixXd& m) { return m.diagonal().cwiseAbs().maxCoeff(); }
 
