@@ -1,7 +1,8 @@
 sigmaplan_add_library(sigmaplan_planner
-  SOURCES params.cc rollout.cc rollout_batch.cc mppi.cc
-  DEPS sigmaplan_predictor Eigen3::Eigen)
+  SOURCES params.cc rollout.cc rollout_batch.cc mppi.cc thread_pool.cc
+  DEPS sigmaplan_predictor Eigen3::Eigen Threads::Threads)
 
 sigmaplan_add_test(planner_test
   SOURCES test/counter_rng_test.cc test/rollout_test.cc test/mppi_test.cc
+          test/thread_pool_test.cc
   DEPS sigmaplan_planner)

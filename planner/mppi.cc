@@ -27,6 +27,7 @@ MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& mo
       BatchRolloutEvaluator::Supports(params_, evaluator_.model(), nullptr)) {
     batch_.emplace(params_, evaluator_.model(), evaluator_.obstacles());
   }
+  if (params_.mppi.threads > 1) pool_ = std::make_unique<ThreadPool>(params_.mppi.threads);
   samples_.ux.resize(params_.mppi.samples, params_.mppi.horizon);
   samples_.uy.resize(params_.mppi.samples, params_.mppi.horizon);
   costs_.resize(params_.mppi.samples);
@@ -46,10 +47,34 @@ PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
   SampleControls(params_, nominal_, mppi.seed, result.iteration, 0, mppi.samples, &samples_);
   if (batch_) {
     batch_->SetInput(input);
-    batch_->Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
   } else {
     evaluator_.SetInput(input);
-    evaluator_.Evaluate(samples_, 0, mppi.samples, costs_.data(), &result.repairs);
+  }
+  auto evaluate = [&](int begin, int end, RepairStats* stats) {
+    if (batch_) {
+      batch_->Evaluate(samples_, begin, end, costs_.data(), stats);
+    } else {
+      evaluator_.Evaluate(samples_, begin, end, costs_.data(), stats);
+    }
+  };
+  if (pool_) {
+    // Shards of whole lanes, a few per thread; each sample's cost does not
+    // depend on the split, so the plan is the same for any thread count.
+    constexpr int kShardsPerThread = 4;
+    const int lanes = BatchRolloutEvaluator::kLanes;
+    const int shards = pool_->threads() * kShardsPerThread;
+    const int per = ((mppi.samples + shards - 1) / shards + lanes - 1) / lanes * lanes;
+    std::vector<RepairStats> stats(shards);
+    pool_->ParallelFor(shards, [&](int i) {
+      const int begin = std::min(i * per, mppi.samples);
+      evaluate(begin, std::min(begin + per, mppi.samples), &stats[i]);
+    });
+    for (const RepairStats& s : stats) {
+      result.repairs.jittered += s.jittered;
+      result.repairs.non_finite += s.non_finite;
+    }
+  } else {
+    evaluate(0, mppi.samples, &result.repairs);
   }
 
   const double sum = MppiWeights(mppi, costs_, &weights_);

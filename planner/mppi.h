@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "planner/params.h"
 #include "planner/rollout.h"
 #include "planner/rollout_batch.h"
+#include "planner/thread_pool.h"
 
 namespace sigmaplan {
 
@@ -55,6 +57,7 @@ class MppiPlanner {
   PlannerParams params_;
   RolloutEvaluator evaluator_;                  ///< reference: traces, fallback
   std::optional<BatchRolloutEvaluator> batch_;  ///< used when it supports the config
+  std::unique_ptr<ThreadPool> pool_;            ///< with mppi.threads > 1
   Eigen::Matrix2Xd nominal_;
   ControlSamples samples_;
   std::vector<double> costs_;

@@ -109,6 +109,25 @@ TEST(Mppi, ReferenceAndBatchedEvaluatorsGiveTheSamePlan) {
   EXPECT_LT((a.plan - b.plan).cwiseAbs().maxCoeff(), kTolerance);
 }
 
+// Samples are sharded over threads; each cost is independent of the split, so
+// the plan is bit-identical for any thread count.
+TEST(Mppi, PlanIsTheSameForAnyThreadCount) {
+  std::vector<AgentBelief> agents(2);
+  agents[0].mean = {1.0, 0.6};
+  agents[1].mean = {0.5, -0.8};
+  for (auto& a : agents) a.cov = 0.05 * Eigen::Matrix2d::Identity();
+  Eigen::Matrix2Xd plans[3];
+  for (int threads = 1; threads <= 3; ++threads) {
+    PlannerParams p = EmptyMapParams(203, 4);
+    p.mppi.threads = threads;
+    MppiPlanner planner(p, AgentModelParams{}, {Circle{{1.0, -0.5}, 0.3}});
+    planner.Plan(Eigen::Vector3d::Zero(), agents);
+    plans[threads - 1] = planner.Plan(Eigen::Vector3d(0.1, 0.0, 0.0), agents).plan;
+  }
+  EXPECT_TRUE(plans[0] == plans[1]);
+  EXPECT_TRUE(plans[0] == plans[2]);
+}
+
 TEST(MppiWeights, BestSampleHasWeightOneAndNormalisationIsScaleFree) {
   MppiParams p;
   p.lambda = 0.5;
