@@ -17,7 +17,6 @@ enum class RngPurpose : std::uint32_t {
   kParticleInit = 1,   ///< Monte Carlo particles drawn from the belief
   kParticleStep = 2,   ///< Monte Carlo particle process noise
   kTruth = 3,          ///< ground-truth agent noise in the simulator
-  kDetection = 4,      ///< simulated detection noise
 };
 
 struct RngKey {
