@@ -32,6 +32,11 @@ add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(SIGMAPLAN_MARCH)
   add_compile_options(-march=${SIGMAPLAN_MARCH})
 endif()
+if(SIGMAPLAN_SANITIZE)
+  # Sanitizer instrumentation makes GCC 12 report false 'maybe-uninitialized'
+  # warnings inside libstdc++ (std::regex, std::function).
+  list(APPEND SIGMAPLAN_WARNINGS -Wno-maybe-uninitialized)
+endif()
 if(SIGMAPLAN_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -36,28 +36,63 @@ double MinObstacleDistance(const Eigen::Vector2d& p, const std::vector<Circle>& 
   return best;
 }
 
+Eigen::Vector2d SocialForce(const Scenario& scenario, const Eigen::Vector2d& p,
+                            const Eigen::Vector2d& v, const Eigen::Vector2d& p_robot,
+                            const std::vector<Eigen::Vector2d>& others) {
+  const SocialForceParams& f = scenario.truth.force;
+  Eigen::Vector2d a = (scenario.truth.model.u_nominal - v) / f.relaxation_time;
+  auto repel = [&](const Eigen::Vector2d& from, double clearance, double strength, double range) {
+    const Eigen::Vector2d away = p - from;
+    const double d = away.norm();
+    if (d > 0.0) a += (strength / range) * std::exp(-clearance / range) * away / d;
+  };
+  for (const Eigen::Vector2d& o : others) {
+    repel(o, (p - o).norm(), f.agent_strength, f.agent_range);
+  }
+  repel(p_robot, (p - p_robot).norm(), f.agent_strength, f.agent_range);  // the robot is an agent
+  for (const Circle& c : scenario.obstacles) {
+    repel(c.center, std::max((p - c.center).norm() - c.radius, 0.0), f.obstacle_strength,
+          f.obstacle_range);
+  }
+  return a;
+}
+
 }  // namespace
 
-std::vector<Eigen::Vector2d> StepTruthAgents(const Scenario& scenario, std::uint64_t seed,
-                                             int step, const Eigen::Vector2d& p_robot,
-                                             const std::vector<Eigen::Vector2d>& agents) {
+TruthAgents InitialTruthAgents(const Scenario& scenario) {
+  TruthAgents t;
+  for (const AgentStart& a : scenario.agents) {
+    t.position.push_back(a.position);
+    t.velocity.push_back(scenario.truth.model.u_nominal);
+  }
+  return t;
+}
+
+void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
+                     const Eigen::Vector2d& p_robot, TruthAgents* agents) {
   const AgentModelParams& model = scenario.truth.model;
-  std::vector<Eigen::Vector2d> next(agents.size()), others;
-  for (size_t a = 0; a < agents.size(); ++a) {
+  const std::vector<Eigen::Vector2d> now = agents->position;
+  std::vector<Eigen::Vector2d> others;
+  for (size_t a = 0; a < now.size(); ++a) {
     others.clear();
-    if (model.agent_repulsion) {
-      for (size_t b = 0; b < agents.size(); ++b) {
-        if (b != a) others.push_back(agents[b]);
+    if (model.agent_repulsion || scenario.truth.social_force) {
+      for (size_t b = 0; b < now.size(); ++b) {
+        if (b != a) others.push_back(now[b]);
       }
     }
-    const Eigen::Vector2d v =
-        DeterministicVelocity(model, agents[a], p_robot, scenario.obstacles, others, nullptr);
+    Eigen::Vector2d& v = agents->velocity[a];
+    if (scenario.truth.social_force) {
+      v += scenario.dt * SocialForce(scenario, now[a], v, p_robot, others);
+      const double v_max = scenario.truth.force.max_speed_factor * model.u_nominal.norm();
+      if (v.norm() > v_max) v *= v_max / v.norm();
+    } else {
+      v = DeterministicVelocity(model, now[a], p_robot, scenario.obstacles, others, nullptr);
+    }
     const double sd = std::sqrt(VelocityNoiseVariance(model, v));
     const auto n = Normals4({seed, static_cast<std::uint32_t>(step), 0, 0, RngPurpose::kTruth,
                              static_cast<std::uint32_t>(a)});
-    next[a] = agents[a] + scenario.dt * (v + sd * Eigen::Vector2d(n[0], n[1]));
+    agents->position[a] = now[a] + scenario.dt * (v + sd * Eigen::Vector2d(n[0], n[1]));
   }
-  return next;
 }
 
 EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options,
@@ -77,9 +112,9 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
   summary.min_obstacle_distance = std::numeric_limits<double>::infinity();
 
   Eigen::Vector3d robot = scenario.robot_start;
-  std::vector<Eigen::Vector2d> agents, previous;
-  for (const AgentStart& a : scenario.agents) agents.push_back(a.position);
-  previous = agents;
+  TruthAgents truth = InitialTruthAgents(scenario);
+  const std::vector<Eigen::Vector2d>& agents = truth.position;
+  std::vector<Eigen::Vector2d> previous = agents;
   std::vector<AgentBelief> beliefs(agents.size());
   double total_ms = 0.0;
   for (int step = 0; step < scenario.episode_steps; ++step) {
@@ -98,7 +133,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
 
     const Eigen::Vector2d u = ClipControl(params.robot, plan.command);
     previous = agents;
-    agents = StepTruthAgents(scenario, options.seed, step, robot.head<2>(), agents);
+    StepTruthAgents(scenario, options.seed, step, robot.head<2>(), &truth);
     robot = RobotStep(params.robot.kind, robot, u, scenario.dt);
 
     StepMetrics m;

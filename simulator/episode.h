@@ -58,11 +58,20 @@ struct EpisodeResult {
   Eigen::Vector2d goal{Eigen::Vector2d::Zero()};
 };
 
+/// The true agents: positions [m] and velocities [m/s].
+struct TruthAgents {
+  std::vector<Eigen::Vector2d> position;
+  std::vector<Eigen::Vector2d> velocity;
+};
+
+/// The true agents at the start: positions from the scenario, velocities the
+/// desired (nominal) velocity.
+TruthAgents InitialTruthAgents(const Scenario& scenario);
+
 /// One ground-truth step of all agents reacting to the actual robot at
 /// p_robot, with noise keyed by (seed, step, agent).
-std::vector<Eigen::Vector2d> StepTruthAgents(const Scenario& scenario, std::uint64_t seed,
-                                             int step, const Eigen::Vector2d& p_robot,
-                                             const std::vector<Eigen::Vector2d>& agents);
+void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
+                     const Eigen::Vector2d& p_robot, TruthAgents* agents);
 
 /// Runs one episode. `on_step` (optional) sees each step as it happens.
 /// Throws std::invalid_argument for an invalid scenario.

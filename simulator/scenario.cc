@@ -55,6 +55,16 @@ void ValidateScenario(const Scenario& s) {
   }
   Require(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
           s.planner.mppi.dt);
+  const SocialForceParams& f = s.truth.force;
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"truth_social_force.relaxation_time", f.relaxation_time},
+        {"truth_social_force.max_speed_factor", f.max_speed_factor},
+        {"truth_social_force.agent_strength", f.agent_strength},
+        {"truth_social_force.agent_range", f.agent_range},
+        {"truth_social_force.obstacle_strength", f.obstacle_strength},
+        {"truth_social_force.obstacle_range", f.obstacle_range}}) {
+    Require(std::isfinite(value) && value > 0, name, "> 0", value);
+  }
   ValidateAgentModel(s.predictor_model);
   ValidateAgentModel(s.truth.model);
   ValidatePlannerParams(s.planner);

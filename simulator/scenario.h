@@ -15,9 +15,25 @@ struct AgentStart {
   Eigen::Vector2d position{Eigen::Vector2d::Zero()};  ///< true start [m]
 };
 
-/// Ground-truth agents: the §1 model with its own parameters (mismatch).
+/// Social-force agents (Helbing & Molnar 1995) with circular potentials: a
+/// model-mismatch option for the ground truth (SPEC §5; values of SPEC §6).
+struct SocialForceParams {
+  double relaxation_time{0.5};     ///< tau [s] to reach the desired velocity
+  double max_speed_factor{1.5};    ///< speed <= factor * |desired velocity|
+  double agent_strength{2.1};      ///< V0 [m²/s²]: others and the robot push with (V0/sigma) e^(-d/sigma)
+  double agent_range{0.3};         ///< sigma [m]
+  double obstacle_strength{10.0};  ///< U0 [m²/s²]: (U0/R) e^(-h/R), h to the boundary
+  double obstacle_range{0.2};      ///< R [m]
+};
+
+/// Ground-truth agents. By default the §1 model with its own parameters
+/// (`model`: gains, noise, repulsion may differ from the planner's). With
+/// `social_force`, agents accelerate towards model.u_nominal (the desired
+/// velocity) under social forces, with model's velocity noise on top.
 struct TruthParams {
   AgentModelParams model{};
+  bool social_force{false};
+  SocialForceParams force{};
 };
 
 struct Scenario {

@@ -444,6 +444,15 @@ void ReadAgentModel(const Node& node, const cfg::AgentModel& m, AgentModelParams
   ReadModes(node, m, &out->modes);
 }
 
+void ReadSocialForce(const Node& node, const cfg::SocialForce& m, SocialForceParams* out) {
+  SP_DOUBLE(node, m, relaxation_time, Rule::kPositive, out->relaxation_time);
+  SP_DOUBLE(node, m, max_speed_factor, Rule::kPositive, out->max_speed_factor);
+  SP_DOUBLE(node, m, agent_strength, Rule::kPositive, out->agent_strength);
+  SP_DOUBLE(node, m, agent_range, Rule::kPositive, out->agent_range);
+  SP_DOUBLE(node, m, obstacle_strength, Rule::kPositive, out->obstacle_strength);
+  SP_DOUBLE(node, m, obstacle_range, Rule::kPositive, out->obstacle_range);
+}
+
 void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   SP_INT(node, m, samples, 1, out->samples);
   SP_INT(node, m, horizon, 1, out->horizon);
@@ -541,6 +550,11 @@ Scenario Convert(const Node& root, const cfg::Scenario& m) {
   }
   if (m.has_truth_model()) {
     ReadAgentModel(root.Child(m.truth_model(), "truth_model"), m.truth_model(), &s.truth.model);
+  }
+  if (m.has_truth_social_force()) {
+    s.truth.social_force = true;
+    ReadSocialForce(root.Child(m.truth_social_force(), "truth_social_force"),
+                    m.truth_social_force(), &s.truth.force);
   }
   if (m.has_mppi()) {
     ReadMppi(root.Child(m.mppi(), "mppi"), m.mppi(), &s.planner.mppi);

@@ -49,25 +49,70 @@ TEST(Episode, SummaryAgreesWithTheSteps) {
   EXPECT_NEAR(r.steps.back().time, 15 * 0.05, 1e-12);
 }
 
-// Without noise and far from robot and obstacles, a true agent walks at u_nom.
-TEST(TruthAgents, NoiselessAgentsWalkAtTheNominalVelocity) {
+Scenario NoiselessOpenWorld() {
   Scenario s = Case1PaperScenario();
   s.truth.model.noise_alpha = 0.0;
   s.obstacles.clear();
-  const std::vector<Eigen::Vector2d> start{{-20.0, 0.0}};
-  const auto next = StepTruthAgents(s, 1, 0, Eigen::Vector2d(10.0, 10.0), start);
-  EXPECT_NEAR((next[0] - (start[0] + s.dt * s.truth.model.u_nominal)).norm(), 0.0, 1e-15);
+  return s;
 }
 
-// The ground truth reacts to the actual robot: an agent next to it is pushed away.
+TruthAgents OneAgentAt(const Scenario& s, const Eigen::Vector2d& p) {
+  TruthAgents t;
+  t.position = {p};
+  t.velocity = {s.truth.model.u_nominal};
+  return t;
+}
+
+// Without noise and far from robot and obstacles, a true agent walks at u_nom.
+TEST(TruthAgents, NoiselessAgentsWalkAtTheNominalVelocity) {
+  const Scenario s = NoiselessOpenWorld();
+  TruthAgents t = OneAgentAt(s, {-20.0, 0.0});
+  StepTruthAgents(s, 1, 0, Eigen::Vector2d(10.0, 10.0), &t);
+  EXPECT_NEAR((t.position[0] - (Eigen::Vector2d(-20.0, 0.0) + s.dt * s.truth.model.u_nominal)).norm(),
+              0.0, 1e-15);
+}
+
+// The ground truth reacts to the actual robot: an agent next to it is pushed
+// away, with the potential field and with social forces.
 TEST(TruthAgents, ReactToTheRobot) {
-  Scenario s = Case1PaperScenario();
-  s.truth.model.noise_alpha = 0.0;
-  s.obstacles.clear();
-  const std::vector<Eigen::Vector2d> start{{0.0, 0.0}};
-  const auto pushed = StepTruthAgents(s, 1, 0, Eigen::Vector2d(0.0, -0.5), start);
-  const auto free = StepTruthAgents(s, 1, 0, Eigen::Vector2d(0.0, -5.0), start);
-  EXPECT_GT(pushed[0].y(), free[0].y() + 0.01);
+  for (bool social_force : {false, true}) {
+    Scenario s = NoiselessOpenWorld();
+    s.truth.social_force = social_force;
+    TruthAgents pushed = OneAgentAt(s, Eigen::Vector2d::Zero());
+    TruthAgents free = pushed;
+    StepTruthAgents(s, 1, 0, Eigen::Vector2d(0.0, -0.5), &pushed);
+    StepTruthAgents(s, 1, 0, Eigen::Vector2d(0.0, -5.0), &free);
+    EXPECT_GT(pushed.position[0].y(), free.position[0].y() + 1e-3) << "social force " << social_force;
+  }
+}
+
+// Social force: from rest, the velocity relaxes to the desired one with time
+// constant tau (exact discrete solution v_k = v_d (1 - (1 - dt/tau)^k)).
+TEST(SocialForceAgents, RelaxToTheDesiredVelocity) {
+  Scenario s = NoiselessOpenWorld();
+  s.truth.social_force = true;
+  TruthAgents t = OneAgentAt(s, {-20.0, 0.0});
+  t.velocity[0].setZero();
+  const Eigen::Vector2d far_robot(50.0, 50.0);
+  for (int k = 0; k < 10; ++k) StepTruthAgents(s, 1, k, far_robot, &t);
+  const double expected = 1.0 - std::pow(1.0 - s.dt / s.truth.force.relaxation_time, 10);
+  EXPECT_NEAR(t.velocity[0].x(), s.truth.model.u_nominal.x() * expected, 1e-9);
+  EXPECT_NEAR(t.velocity[0].y(), 0.0, 1e-12);
+}
+
+// Social force: an obstacle ahead deflects the agent; speed stays bounded.
+TEST(SocialForceAgents, ObstaclesRepelAndSpeedIsBounded) {
+  Scenario s = NoiselessOpenWorld();
+  s.truth.social_force = true;
+  s.obstacles = {Circle{{0.5, 0.1}, 0.3}};
+  TruthAgents t = OneAgentAt(s, Eigen::Vector2d::Zero());
+  const Eigen::Vector2d far_robot(50.0, 50.0);
+  for (int k = 0; k < 10; ++k) {
+    StepTruthAgents(s, 1, k, far_robot, &t);
+    EXPECT_LE(t.velocity[0].norm(),
+              s.truth.force.max_speed_factor * s.truth.model.u_nominal.norm() + 1e-12);
+  }
+  EXPECT_LT(t.position[0].y(), 0.0);  // pushed below the obstacle centre line
 }
 
 TEST(Scenario, ValidationNamesTheField) {
@@ -85,6 +130,14 @@ TEST(Scenario, ValidationNamesTheField) {
   s = Case1PaperScenario();
   s.agents[0].position.x() = std::nan("");
   EXPECT_THROW(RunEpisode(s, EpisodeOptions{}), std::invalid_argument);
+  s = Case1PaperScenario();
+  s.truth.force.relaxation_time = 0.0;
+  try {
+    ValidateScenario(s);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "truth_social_force.relaxation_time must be > 0, got 0");
+  }
 }
 
 }  // namespace

@@ -117,7 +117,23 @@ TEST(ScenarioConfig, ParsesEveryVariant) {
   EXPECT_EQ(variant("mc-1").mc_particles, 1);
 }
 
+TEST(ScenarioConfig, SocialForceTruthIsOffUnlessGiven) {
+  EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").truth.social_force);
+  const Scenario s =
+      ParseScenarioText("truth_social_force { relaxation_time: 0.8 agent_range: 0.4 }", "t.pbtxt");
+  EXPECT_TRUE(s.truth.social_force);
+  EXPECT_EQ(s.truth.force.relaxation_time, 0.8);
+  EXPECT_EQ(s.truth.force.agent_range, 0.4);
+  EXPECT_EQ(s.truth.force.agent_strength, SocialForceParams{}.agent_strength);
+  EXPECT_TRUE(ParseScenarioText("truth_social_force {}", "t.pbtxt").truth.social_force);
+}
+
 // --- errors ------------------------------------------------------------------
+
+TEST(ScenarioConfigErrors, SocialForceValues) {
+  EXPECT_EQ(ErrorOf("truth_social_force { obstacle_range: 0 }"),
+            "t.pbtxt:1:22: truth_social_force.obstacle_range: must be > 0, got 0");
+}
 
 TEST(ScenarioConfigErrors, NegativeSamples) {
   EXPECT_EQ(ErrorOf("name: \"x\"\nmppi {\n  horizon: 10\n    samples: -3\n}\n"),
