@@ -1,20 +1,12 @@
 #include "planner/params.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "predictor/param_check.h"
 
 namespace sigmaplan {
 namespace {
-
-template <typename T>
-void Require(bool ok, const char* field, const char* what, T got) {
-  if (!ok) {
-    std::ostringstream os;
-    os << field << " must be " << what << ", got " << got;
-    throw std::invalid_argument(os.str());
-  }
-}
 
 bool Positive(double x) { return std::isfinite(x) && x > 0.0; }
 bool NonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
@@ -62,35 +54,35 @@ std::string VariantName(const PredictionConfig& c) {
 
 void ValidatePlannerParams(const PlannerParams& p) {
   const MppiParams& m = p.mppi;
-  Require(m.samples > 0, "mppi.samples", "> 0", m.samples);
-  Require(m.horizon > 0, "mppi.horizon", "> 0", m.horizon);
-  Require(Positive(m.dt), "mppi.dt", "> 0", m.dt);
-  Require(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
-  Require(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
-  Require(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
-  Require(m.initial_control.allFinite(), "mppi.initial_control", "finite",
+  RequireParam(m.samples > 0, "mppi.samples", "> 0", m.samples);
+  RequireParam(m.horizon > 0, "mppi.horizon", "> 0", m.horizon);
+  RequireParam(Positive(m.dt), "mppi.dt", "> 0", m.dt);
+  RequireParam(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
+  RequireParam(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
+  RequireParam(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
+  RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",
           m.initial_control.norm());
-  Require(m.threads >= 1, "mppi.threads", ">= 1", m.threads);
+  RequireParam(m.threads >= 1, "mppi.threads", ">= 1", m.threads);
   const CostParams& c = p.cost;
-  Require(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
-  Require(NonNegative(c.goal_weight), "cost.goal_weight", ">= 0", c.goal_weight);
-  Require(NonNegative(c.agent_weight), "cost.agent_weight", ">= 0", c.agent_weight);
-  Require(NonNegative(c.obstacle_weight), "cost.obstacle_weight", ">= 0", c.obstacle_weight);
-  Require(NonNegative(c.risk_alpha), "cost.risk_alpha", ">= 0", c.risk_alpha);
-  Require(NonNegative(c.robot_radius), "cost.robot_radius", ">= 0", c.robot_radius);
-  Require(NonNegative(c.agent_radius), "cost.agent_radius", ">= 0", c.agent_radius);
-  Require(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
-  Require(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
-  Require(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
+  RequireParam(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
+  RequireParam(NonNegative(c.goal_weight), "cost.goal_weight", ">= 0", c.goal_weight);
+  RequireParam(NonNegative(c.agent_weight), "cost.agent_weight", ">= 0", c.agent_weight);
+  RequireParam(NonNegative(c.obstacle_weight), "cost.obstacle_weight", ">= 0", c.obstacle_weight);
+  RequireParam(NonNegative(c.risk_alpha), "cost.risk_alpha", ">= 0", c.risk_alpha);
+  RequireParam(NonNegative(c.robot_radius), "cost.robot_radius", ">= 0", c.robot_radius);
+  RequireParam(NonNegative(c.agent_radius), "cost.agent_radius", ">= 0", c.agent_radius);
+  RequireParam(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
+  RequireParam(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
+  RequireParam(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
           "finite and > 0", p.robot.u_max.minCoeff());
   const PredictionConfig& pr = p.prediction;
-  Require(pr.mc_particles > 0 && pr.mc_particles < (1 << 20), "prediction.mc_particles",
+  RequireParam(pr.mc_particles > 0 && pr.mc_particles < (1 << 20), "prediction.mc_particles",
           "in [1, 2^20)", pr.mc_particles);
-  Require(NonNegative(pr.cv_variance_per_step), "prediction.cv_variance_per_step", ">= 0",
+  RequireParam(NonNegative(pr.cv_variance_per_step), "prediction.cv_variance_per_step", ">= 0",
           pr.cv_variance_per_step);
-  Require(Positive(pr.ut.alpha), "prediction.ut.alpha", "> 0", pr.ut.alpha);
-  Require(std::isfinite(pr.ut.beta), "prediction.ut.beta", "finite", pr.ut.beta);
-  Require(std::isfinite(pr.ut.kappa), "prediction.ut.kappa", "finite", pr.ut.kappa);
+  RequireParam(Positive(pr.ut.alpha), "prediction.ut.alpha", "> 0", pr.ut.alpha);
+  RequireParam(std::isfinite(pr.ut.beta), "prediction.ut.beta", "finite", pr.ut.beta);
+  RequireParam(std::isfinite(pr.ut.kappa), "prediction.ut.kappa", "finite", pr.ut.kappa);
 }
 
 }  // namespace sigmaplan

@@ -2,22 +2,15 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
+
+#include "predictor/param_check.h"
 
 namespace sigmaplan {
 namespace {
 
 constexpr double kDistanceFloor = 0.01;  // [m] SPEC §1: max(d, 0.01)
 constexpr double kSpeedFloor = 1e-9;     // [m/s] below this tanh(beta/|v|) -> 1
-
-void Require(bool ok, const std::string& field, const std::string& what, double got) {
-  if (!ok) {
-    std::ostringstream os;
-    os << field << " must be " << what << ", got " << got;
-    throw std::invalid_argument(os.str());
-  }
-}
 
 bool ActivationHolds(const Activation& a, const Eigen::Vector2d& p_agent,
                      const Eigen::Vector2d& heading, const Eigen::Vector2d& p_robot) {
@@ -40,16 +33,16 @@ bool ActivationHolds(const Activation& a, const Eigen::Vector2d& p_agent,
 }  // namespace
 
 void ValidateAgentModel(const AgentModelParams& p) {
-  Require(p.u_nominal.allFinite(), "agent_model.u_nominal", "finite", p.u_nominal.norm());
-  Require(std::isfinite(p.gain) && p.gain >= 0, "agent_model.gain", ">= 0", p.gain);
-  Require(std::isfinite(p.influence_radius) && p.influence_radius > 0,
+  RequireParam(p.u_nominal.allFinite(), "agent_model.u_nominal", "finite", p.u_nominal.norm());
+  RequireParam(std::isfinite(p.gain) && p.gain >= 0, "agent_model.gain", ">= 0", p.gain);
+  RequireParam(std::isfinite(p.influence_radius) && p.influence_radius > 0,
           "agent_model.influence_radius", "> 0", p.influence_radius);
-  Require(std::isfinite(p.u_max) && p.u_max > 0, "agent_model.u_max", "> 0", p.u_max);
-  Require(std::isfinite(p.noise_alpha) && p.noise_alpha >= 0, "agent_model.noise_alpha", ">= 0",
+  RequireParam(std::isfinite(p.u_max) && p.u_max > 0, "agent_model.u_max", "> 0", p.u_max);
+  RequireParam(std::isfinite(p.noise_alpha) && p.noise_alpha >= 0, "agent_model.noise_alpha", ">= 0",
           p.noise_alpha);
-  Require(std::isfinite(p.noise_beta) && p.noise_beta > 0, "agent_model.noise_beta", "> 0",
+  RequireParam(std::isfinite(p.noise_beta) && p.noise_beta > 0, "agent_model.noise_beta", "> 0",
           p.noise_beta);
-  Require(std::isfinite(p.noise_constant_variance) && p.noise_constant_variance >= 0,
+  RequireParam(std::isfinite(p.noise_constant_variance) && p.noise_constant_variance >= 0,
           "agent_model.noise_constant_variance", ">= 0", p.noise_constant_variance);
   if (p.modes.empty()) throw std::invalid_argument("agent_model.modes must not be empty");
   if (!p.modes.back().activations.empty()) {
@@ -58,9 +51,9 @@ void ValidateAgentModel(const AgentModelParams& p) {
   }
   for (const Mode& m : p.modes) {
     for (const Activation& a : m.activations) {
-      Require(std::isfinite(a.range) && a.range > 0, "agent_model.modes[" + m.name + "].range",
+      RequireParam(std::isfinite(a.range) && a.range > 0, "agent_model.modes[" + m.name + "].range",
               "> 0", a.range);
-      Require(a.half_angle > 0 && a.half_angle <= M_PI,
+      RequireParam(a.half_angle > 0 && a.half_angle <= M_PI,
               "agent_model.modes[" + m.name + "].half_angle", "in (0, pi]", a.half_angle);
     }
   }

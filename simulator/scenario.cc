@@ -1,21 +1,11 @@
 #include "simulator/scenario.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
+#include "predictor/param_check.h"
+
 namespace sigmaplan {
-namespace {
-
-void Require(bool ok, const std::string& field, const std::string& what, double got) {
-  if (!ok) {
-    std::ostringstream os;
-    os << field << " must be " << what << ", got " << got;
-    throw std::invalid_argument(os.str());
-  }
-}
-
-}  // namespace
 
 Scenario Case1PaperScenario() {
   Scenario s;
@@ -35,25 +25,25 @@ Scenario Case1PaperScenario() {
 }
 
 void ValidateScenario(const Scenario& s) {
-  Require(std::isfinite(s.dt) && s.dt > 0, "dt", "> 0", s.dt);
-  Require(s.episode_steps > 0, "episode_steps", "> 0", s.episode_steps);
-  Require(s.robot_start.allFinite(), "robot.start", "finite", s.robot_start.norm());
-  Require(std::isfinite(s.goal_tolerance) && s.goal_tolerance > 0, "goal_tolerance", "> 0",
+  RequireParam(std::isfinite(s.dt) && s.dt > 0, "dt", "> 0", s.dt);
+  RequireParam(s.episode_steps > 0, "episode_steps", "> 0", s.episode_steps);
+  RequireParam(s.robot_start.allFinite(), "robot.start", "finite", s.robot_start.norm());
+  RequireParam(std::isfinite(s.goal_tolerance) && s.goal_tolerance > 0, "goal_tolerance", "> 0",
           s.goal_tolerance);
-  Require(std::isfinite(s.belief_variance) && s.belief_variance > 0, "agents.belief_variance",
+  RequireParam(std::isfinite(s.belief_variance) && s.belief_variance > 0, "agents.belief_variance",
           "> 0", s.belief_variance);
   for (size_t i = 0; i < s.obstacles.size(); ++i) {
     const Circle& c = s.obstacles[i];
-    Require(c.center.allFinite(), "world.obstacles[" + std::to_string(i) + "].center", "finite",
+    RequireParam(c.center.allFinite(), "world.obstacles[" + std::to_string(i) + "].center", "finite",
             c.center.norm());
-    Require(std::isfinite(c.radius) && c.radius > 0,
+    RequireParam(std::isfinite(c.radius) && c.radius > 0,
             "world.obstacles[" + std::to_string(i) + "].radius", "> 0", c.radius);
   }
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    Require(s.agents[i].position.allFinite(), "agents.start[" + std::to_string(i) + "]", "finite",
+    RequireParam(s.agents[i].position.allFinite(), "agents.start[" + std::to_string(i) + "]", "finite",
             s.agents[i].position.norm());
   }
-  Require(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
+  RequireParam(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
           s.planner.mppi.dt);
   const SocialForceParams& f = s.truth.force;
   for (const auto& [name, value] :
@@ -63,7 +53,7 @@ void ValidateScenario(const Scenario& s) {
         {"truth_social_force.agent_range", f.agent_range},
         {"truth_social_force.obstacle_strength", f.obstacle_strength},
         {"truth_social_force.obstacle_range", f.obstacle_range}}) {
-    Require(std::isfinite(value) && value > 0, name, "> 0", value);
+    RequireParam(std::isfinite(value) && value > 0, name, "> 0", value);
   }
   ValidateAgentModel(s.predictor_model);
   ValidateAgentModel(s.truth.model);
