@@ -82,7 +82,10 @@ inline double LogUnit(double x) {
   p = p * s2 + 1.0 / 5.0;
   p = p * s2 + 1.0 / 3.0;
   p = p * s2 + 1.0;
-  return 2.0 * s * p + static_cast<double>(e) * kLn2;
+  // double(e) through the round-to-integer magic number: exact for |e| < 2^51
+  // and, unlike an int64 -> double conversion, vectorisable without AVX-512.
+  const double e_double = FromBits(Bits(kRoundMagic) + e) - kRoundMagic;
+  return 2.0 * s * p + e_double * kLn2;
 }
 
 /// sin(2 pi u) and cos(2 pi u) for u in [0, 1).
