@@ -2,23 +2,72 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 namespace sigmaplan {
 
+const char* PlanStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kInvalidRobotState:
+      return "invalid_robot_state";
+    case PlanStatus::kInvalidBelief:
+      return "invalid_belief";
+    case PlanStatus::kNoFiniteCost:
+      return "no_finite_cost";
+  }
+  return "unknown";
+}
+
 double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
                    std::vector<double>* weights) {
-  const auto [lo, hi] = std::minmax_element(costs.begin(), costs.end());
-  const double min_cost = *lo;
-  const double range = *hi - *lo;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (double c : costs) {
+    if (std::isfinite(c)) {
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
+    }
+  }
+  const double range = hi - lo;
   const double scale = params.normalize_costs ? (range > 0.0 ? 1.0 / range : 0.0) : 1.0;
   weights->resize(costs.size());
   double sum = 0.0;
   for (size_t m = 0; m < costs.size(); ++m) {
-    (*weights)[m] = std::exp(-(costs[m] - min_cost) * scale / params.lambda);
+    // A non-finite cost gets weight 0; the best finite sample has weight 1.
+    (*weights)[m] = std::isfinite(costs[m]) ? std::exp(-(costs[m] - lo) * scale / params.lambda)
+                                            : 0.0;
     sum += (*weights)[m];
   }
-  return sum;  // >= 1: the best sample has weight exp(0)
+  return sum;  // >= 1 unless no cost is finite (then 0)
 }
+
+namespace {
+
+/// Empty if the input can be planned on, else what is wrong with it.
+std::string CheckInput(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+                       PlanStatus* status) {
+  if (!robot.allFinite()) {
+    *status = PlanStatus::kInvalidRobotState;
+    return "robot state is not finite";
+  }
+  for (size_t a = 0; a < agents.size(); ++a) {
+    const AgentBelief& b = agents[a];
+    const char* what = !b.mean.allFinite()       ? "mean"
+                       : !b.cov.allFinite()      ? "covariance"
+                       : !b.velocity.allFinite() ? "velocity"
+                                                 : nullptr;
+    if (what != nullptr) {
+      *status = PlanStatus::kInvalidBelief;
+      return "agents[" + std::to_string(a) + "]." + what + " is not finite";
+    }
+  }
+  return {};
+}
+
+}  // namespace
 
 MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& model,
                          std::vector<Circle> obstacles)
@@ -43,6 +92,11 @@ PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
   const MppiParams& mppi = params_.mppi;
   PlanResult result;
   result.iteration = iteration_++;
+  result.message = CheckInput(robot, agents, &result.status);
+  if (result.status != PlanStatus::kOk) {
+    result.plan = nominal_;
+    return result;  // zero command: stop; nominal untouched
+  }
   const RolloutInput input{robot, agents, nominal_, goal_, mppi.seed, result.iteration};
   SampleControls(params_, nominal_, mppi.seed, result.iteration, 0, mppi.samples, &samples_);
   if (batch_) {
@@ -78,11 +132,21 @@ PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
   }
 
   const double sum = MppiWeights(mppi, costs_, &weights_);
+  result.non_finite_costs = static_cast<int>(
+      std::count_if(costs_.begin(), costs_.end(), [](double c) { return !std::isfinite(c); }));
+  if (!(sum > 0.0)) {
+    result.status = PlanStatus::kNoFiniteCost;
+    result.message = "all " + std::to_string(mppi.samples) + " sampled costs are not finite";
+    result.plan = nominal_;
+    return result;
+  }
   const Eigen::Map<const Eigen::VectorXd> w(weights_.data(), mppi.samples);
   result.plan.resize(2, mppi.horizon);
   result.plan.row(0) = (samples_.ux.matrix().transpose() * w).transpose() / sum;
   result.plan.row(1) = (samples_.uy.matrix().transpose() * w).transpose() / sum;
-  result.min_cost = *std::min_element(costs_.begin(), costs_.end());
+  result.min_cost = *std::min_element(costs_.begin(), costs_.end(), [](double a, double b) {
+    return std::isfinite(a) && (!std::isfinite(b) || a < b);
+  });
   result.effective_samples = sum * sum / w.squaredNorm();
   result.command = result.plan.col(0);
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,8 +17,20 @@
 
 namespace sigmaplan {
 
+/// Why an iteration produced no plan (Ceres-style: a status, not a throw).
+enum class PlanStatus {
+  kOk,
+  kInvalidRobotState,  ///< robot state not finite
+  kInvalidBelief,      ///< an agent belief has a non-finite mean, covariance or velocity
+  kNoFiniteCost,       ///< every sampled cost was NaN or infinite
+};
+const char* PlanStatusName(PlanStatus status);
+
 /// The outcome of one MPPI iteration.
 struct PlanResult {
+  PlanStatus status{PlanStatus::kOk};
+  std::string message;            ///< what was wrong, when status != kOk
+  int non_finite_costs{0};        ///< samples dropped from the weights
   Eigen::Vector2d command{Eigen::Vector2d::Zero()};  ///< control to apply now
   Eigen::Matrix2Xd plan;          ///< 2 x H updated sequence (before the shift)
   std::uint32_t iteration{0};
@@ -34,6 +47,9 @@ class MppiPlanner {
 
   /// One MPPI iteration from the current robot state and agent beliefs.
   /// Afterwards the nominal sequence is warm-started (shifted by one step).
+  /// Bad input (non-finite robot state or belief) is not planned on: the
+  /// result has a status naming it, a zero command (stop) and the nominal
+  /// sequence is left as it was. Samples with a non-finite cost get weight 0.
   PlanResult Plan(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents);
 
   /// Predicted rollout of a control sequence (e.g. the plan) with the

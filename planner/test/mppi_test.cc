@@ -190,6 +190,44 @@ TEST(Mppi, MoreSamplesDoNotRaiseTheExpectedCost) {
   EXPECT_GT(mean, -kZ99 * se);
 }
 
+// Bad input is refused with its own status and message, the robot is told
+// to stop, the warm start is kept, and the next good input plans again.
+TEST(MppiPlanner, RefusesNonFiniteInputAndRecovers) {
+  MppiPlanner planner(EmptyMapParams(64, 1), AgentModelParams{}, {});
+  planner.Plan(Eigen::Vector3d::Zero(), {});
+  const Eigen::Matrix2Xd before = planner.nominal();
+  std::vector<AgentBelief> agents(2);
+  agents[1].mean.y() = std::nan("");
+  PlanResult r = planner.Plan(Eigen::Vector3d::Zero(), agents);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidBelief);
+  EXPECT_EQ(r.message, "agents[1].mean is not finite");
+  EXPECT_EQ(r.command, Eigen::Vector2d::Zero());
+  EXPECT_TRUE(planner.nominal() == before);
+  agents[1].mean.y() = 0.0;
+  agents[0].cov(0, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(planner.Plan(Eigen::Vector3d::Zero(), agents).message,
+            "agents[0].covariance is not finite");
+  r = planner.Plan(Eigen::Vector3d(std::nan(""), 0.0, 0.0), {});
+  EXPECT_EQ(r.status, PlanStatus::kInvalidRobotState);
+  EXPECT_STREQ(PlanStatusName(r.status), "invalid_robot_state");
+  r = planner.Plan(Eigen::Vector3d::Zero(), {});
+  EXPECT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_TRUE(r.command.allFinite());
+  EXPECT_GT(r.command.norm(), 0.0);
+}
+
+TEST(MppiWeights, NonFiniteCostsGetWeightZero) {
+  MppiParams p;
+  std::vector<double> w;
+  const double nan = std::nan("");
+  EXPECT_DOUBLE_EQ(MppiWeights(p, {2.0, nan, 1.0, std::numeric_limits<double>::infinity()}, &w),
+                   1.0 + std::exp(-1.0 / p.lambda));
+  EXPECT_EQ(w[1], 0.0);
+  EXPECT_EQ(w[2], 1.0);
+  EXPECT_EQ(w[3], 0.0);
+  EXPECT_EQ(MppiWeights(p, {nan, nan}, &w), 0.0);
+}
+
 TEST(MppiPlanner, RejectsBadParameters) {
   PlannerParams p;
   p.mppi.samples = -3;
