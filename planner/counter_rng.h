@@ -28,18 +28,20 @@ struct RngKey {
   std::uint32_t index{0};  ///< within the purpose (< 2^28), e.g. agent * K + particle
 };
 
+/// Philox4x32 round multipliers and Weyl key increments.
+inline constexpr std::uint32_t kPhiloxM0 = 0xD2511F53u, kPhiloxM1 = 0xCD9E8D57u;
+inline constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
+
 /// Philox4x32-10 block: four independent uniform 32-bit words.
 inline std::array<std::uint32_t, 4> Philox4x32(std::array<std::uint32_t, 4> ctr,
                                                std::array<std::uint32_t, 2> key) {
-  constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
-  constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
   for (int round = 0; round < 10; ++round) {
-    const std::uint64_t p0 = static_cast<std::uint64_t>(kM0) * ctr[0];
-    const std::uint64_t p1 = static_cast<std::uint64_t>(kM1) * ctr[2];
+    const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * ctr[0];
+    const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * ctr[2];
     ctr = {static_cast<std::uint32_t>(p1 >> 32) ^ ctr[1] ^ key[0], static_cast<std::uint32_t>(p1),
            static_cast<std::uint32_t>(p0 >> 32) ^ ctr[3] ^ key[1], static_cast<std::uint32_t>(p0)};
-    key[0] += kW0;
-    key[1] += kW1;
+    key[0] += kPhiloxW0;
+    key[1] += kPhiloxW1;
   }
   return ctr;
 }

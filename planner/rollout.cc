@@ -30,6 +30,18 @@ Switching SwitchingOf(PredictionVariant v) {
   }
 }
 
+Sigma2 BeliefSigmaPoints(const AgentBelief& belief, const UtWeights& weights, bool diagonal) {
+  Eigen::Matrix2d cov = belief.cov;
+  if (diagonal) cov(0, 1) = cov(1, 0) = 0.0;
+  return SigmaPoints2(belief.mean, cov, weights, nullptr);
+}
+
+AgentMoments ConstVelocityMoments(const AgentBelief& belief, int steps, double dt,
+                                  const PredictionConfig& prediction) {
+  return {belief.mean + steps * dt * belief.velocity,
+          belief.cov + steps * prediction.cv_variance_per_step * Eigen::Matrix2d::Identity()};
+}
+
 void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
                     ControlSamples* out) {
@@ -113,9 +125,8 @@ void RolloutEvaluator::SetInput(const RolloutInput& input) {
   params_.cost.goal = input.goal;
   initial_sigma_.clear();
   for (const AgentBelief& b : input_.agents) {
-    Eigen::Matrix2d cov = b.cov;
-    if (params_.prediction.diagonal_covariance) cov(0, 1) = cov(1, 0) = 0.0;
-    initial_sigma_.push_back(SigmaPoints2(b.mean, cov, weights_, nullptr));
+    initial_sigma_.push_back(
+        BeliefSigmaPoints(b, weights_, params_.prediction.diagonal_covariance));
   }
 }
 
@@ -186,9 +197,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
           ParticleStep(ctx, p_robot, others, normals.data(), &cloud[a]);
           break;
         case PredictionVariant::kConstVelocity: {
-          const AgentBelief& b = input_.agents[a];
-          mom.mean = b.mean + (k + 1) * ctx.dt * b.velocity;
-          mom.cov = b.cov + (k + 1) * pred.cv_variance_per_step * Eigen::Matrix2d::Identity();
+          mom = ConstVelocityMoments(input_.agents[a], k + 1, ctx.dt, pred);
           sigma[a] = SigmaPoints2(mom.mean, mom.cov, w, stats);
           break;
         }

@@ -25,6 +25,14 @@ struct AgentBelief {
   Eigen::Vector2d velocity{Eigen::Vector2d::Zero()};  ///< [m/s], used by const-velocity
 };
 
+/// Sigma points of a belief (off-diagonal dropped if `diagonal`).
+Sigma2 BeliefSigmaPoints(const AgentBelief& belief, const UtWeights& weights, bool diagonal);
+
+/// The const-velocity forecast `steps` steps ahead: mean + steps dt v,
+/// covariance + steps cv_variance_per_step I.
+AgentMoments ConstVelocityMoments(const AgentBelief& belief, int steps, double dt,
+                                  const PredictionConfig& prediction);
+
 /// Sampled control sequences, SoA over samples: u(m, k).
 struct ControlSamples {
   Eigen::ArrayXXd ux;  ///< M x H

@@ -13,9 +13,6 @@ namespace sigmaplan {
 namespace {
 
 constexpr int L = BatchRolloutEvaluator::kLanes;
-constexpr double kDistanceFloor = 0.01;  // [m] as in predictor/agent_model.cc
-constexpr double kSpeedFloor = 1e-9;     // [m/s] as in predictor/agent_model.cc
-constexpr double kRelativeJitter = 1e-12;  // as in predictor/unscented.cc
 
 struct alignas(64) Lane {
   double v[L];
@@ -39,12 +36,10 @@ void NormalsLanes(const RngKey& key, Lane out[4]) {
     c3[l] = CounterWord3(key.purpose, key.index);
   }
   std::array<std::uint32_t, 2> k = KeyWords(key.seed);
-  constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
-  constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
   for (int round = 0; round < 10; ++round) {
     for (int l = 0; l < L; ++l) {
-      const std::uint64_t p0 = static_cast<std::uint64_t>(kM0) * c0[l];
-      const std::uint64_t p1 = static_cast<std::uint64_t>(kM1) * c2[l];
+      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * c0[l];
+      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * c2[l];
       const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1[l] ^ k[0];
       const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3[l] ^ k[1];
       c1[l] = static_cast<std::uint32_t>(p1);
@@ -52,8 +47,8 @@ void NormalsLanes(const RngKey& key, Lane out[4]) {
       c0[l] = n0;
       c2[l] = n2;
     }
-    k[0] += kW0;
-    k[1] += kW1;
+    k[0] += kPhiloxW0;
+    k[1] += kPhiloxW1;
   }
   for (int l = 0; l < L; ++l) {
     double n[4];
@@ -117,9 +112,7 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   initial_sigma_.clear();
   belief_factor_.clear();
   for (const AgentBelief& b : input_.agents) {
-    Eigen::Matrix2d cov = b.cov;
-    if (pred.diagonal_covariance) cov(0, 1) = cov(1, 0) = 0.0;
-    initial_sigma_.push_back(SigmaPoints2(b.mean, cov, weights_, nullptr));
+    initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
   }
   cv_sigma_.clear();
@@ -128,10 +121,8 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
     for (int k = 0; k < params_.mppi.horizon; ++k) {
       std::vector<Sigma2> step;
       for (const AgentBelief& b : input_.agents) {
-        step.push_back(SigmaPoints2(
-            b.mean + (k + 1) * params_.mppi.dt * b.velocity,
-            b.cov + (k + 1) * pred.cv_variance_per_step * Eigen::Matrix2d::Identity(), weights_,
-            nullptr));
+        const AgentMoments m = ConstVelocityMoments(b, k + 1, params_.mppi.dt, pred);
+        step.push_back(SigmaPoints2(m.mean, m.cov, weights_, nullptr));
       }
       cv_sigma_.push_back(std::move(step));
     }

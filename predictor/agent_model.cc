@@ -9,8 +9,6 @@
 namespace sigmaplan {
 namespace {
 
-constexpr double kDistanceFloor = 0.01;  // [m] SPEC §1: max(d, 0.01)
-constexpr double kSpeedFloor = 1e-9;     // [m/s] below this tanh(beta/|v|) -> 1
 
 bool ActivationHolds(const Activation& a, const Eigen::Vector2d& p_agent,
                      const Eigen::Vector2d& heading, const Eigen::Vector2d& p_robot) {

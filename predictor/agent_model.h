@@ -12,6 +12,10 @@
 
 namespace sigmaplan {
 
+/// Floors of the potential fields and the noise model (SPEC §1: max(d, 0.01)).
+inline constexpr double kDistanceFloor = 0.01;  ///< [m]
+inline constexpr double kSpeedFloor = 1e-9;     ///< [m/s] below it tanh(beta/|v|) is 1
+
 /// A static circular obstacle.
 struct Circle {
   Eigen::Vector2d center{Eigen::Vector2d::Zero()};  ///< [m], world frame

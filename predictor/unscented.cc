@@ -9,7 +9,6 @@
 namespace sigmaplan {
 namespace {
 
-constexpr double kRelativeJitterStart = 1e-12;  // first jitter, relative to the scale
 constexpr int kMaxJitterDecades = 30;
 
 double Scale(const Eigen::MatrixXd& cov) {
@@ -44,7 +43,7 @@ Eigen::MatrixXd RobustCholesky(const Eigen::MatrixXd& cov_in, RepairStats* stats
   const Eigen::MatrixXd cov = 0.5 * (cov_in + cov_in.transpose());
   Eigen::LLT<Eigen::MatrixXd> llt(cov);
   if (llt.info() == Eigen::Success) return llt.matrixL();
-  double jitter = kRelativeJitterStart * Scale(cov);
+  double jitter = kRelativeJitter * Scale(cov);
   for (int i = 0; i < kMaxJitterDecades; ++i, jitter *= 10.0) {
     llt.compute(cov + jitter * Eigen::MatrixXd::Identity(n, n));
     if (llt.info() == Eigen::Success) {
@@ -99,7 +98,7 @@ Eigen::Matrix2d RobustCholesky2(const Eigen::Matrix2d& cov, RepairStats* stats) 
   const double half_trace = 0.5 * (a + c);
   const double radius = std::hypot(0.5 * (a - c), b);  // no overflow for huge entries
   const double min_eig = half_trace - radius;
-  const double margin = kRelativeJitterStart * std::max({std::abs(a), std::abs(c), 1e-12});
+  const double margin = kRelativeJitter * std::max({std::abs(a), std::abs(c), 1e-12});
   if (!(min_eig > margin)) {
     shift = margin - min_eig;
     if (stats != nullptr) ++stats->jittered;

@@ -26,6 +26,10 @@ struct UtWeights {
 /// Throws std::invalid_argument if n + lambda <= 0.
 UtWeights ComputeUtWeights(int n, const UtParams& params);
 
+/// First Cholesky jitter (and the 2-D eigenvalue margin), relative to the
+/// covariance's largest diagonal entry.
+inline constexpr double kRelativeJitter = 1e-12;
+
 /// Counts covariance repairs (SPEC §2: count and report, never emit NaN).
 struct RepairStats {
   long jittered{0};   ///< Cholesky needed added jitter
