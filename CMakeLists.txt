@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(sigmaplan VERSION 0.1.0 LANGUAGES CXX)
+# C: the Cyclone DDS type support that idlc generates.
+project(sigmaplan VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -11,6 +12,7 @@ endif()
 
 option(SIGMAPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SIGMAPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SIGMAPLAN_WITH_CYCLONEDDS "Build the Cyclone DDS transport backend (idlc, libddsc)" ON)
 set(SIGMAPLAN_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread")
 set(SIGMAPLAN_MARCH "" CACHE STRING
     "Target CPU (-march=VALUE), e.g. x86-64-v3; empty: the compiler's portable default")

@@ -7,8 +7,11 @@
 # share (round trip minus compute) and the in-process evaluation of the same
 # shard, all measured in the same run (planner's "timings" log line).
 # Then the same scenario in one process (sigmaplan-episode) for comparison.
+# Each M runs once per vendor configuration (deploy/pipeline.sh: fastdds,
+# cyclonedds, mixed), one after the other in the same invocation.
 # Usage: deploy/bench_pipeline.sh [M...]   (default: 500 2000)
 # Env: OUT (default out/bench_pipeline), SECONDS_PER_RUN (default 60),
+#      VENDOR_CONFIGS (default "fastdds"; e.g. "fastdds cyclonedds mixed"),
 #      SIGMAPLAN_BUILD_DIR, SIGMAPLAN_DOMAIN (default 43).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -17,6 +20,7 @@ build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
 out="${OUT:-out/bench_pipeline}"
 seconds="${SECONDS_PER_RUN:-60}"
 domain="${SIGMAPLAN_DOMAIN:-43}"
+read -r -a vendor_configs <<< "${VENDOR_CONFIGS:-fastdds}"
 samples=("$@")
 [ ${#samples[@]} -eq 0 ] && samples=(500 2000)
 steps=$((seconds * 20))
@@ -30,26 +34,29 @@ trap pipeline_stop EXIT
 
 table="${out}/summary.md"
 {
-  echo "| M | latency p50 / p99 [ms] | missed periods | control rate | iteration p50 / p99 [ms] | shard round trip p50 [ms] | transport p50 / p99 [ms] | worker / local [us per sample] | in-process iteration [ms] |"
-  echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "| vendors | M | latency p50 / p99 [ms] | missed periods | control rate | iteration p50 / p99 [ms] | shard round trip p50 [ms] | transport p50 / p99 [ms] | worker / local [us per sample] | in-process iteration [ms] |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 } > "${table}"
+for vendors in "${vendor_configs[@]}"; do
 for m in "${samples[@]}"; do
-  run="${out}/m${m}"
+  run="${out}/${vendors}_m${m}"
   mkdir -p "${run}"
   sed -e "s/^  samples: .*/  samples: ${m}/" -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
     deploy/config/case1_pipeline.pbtxt > "${run}/scenario.pbtxt"
   sed -e "s#^scenario: .*#scenario: \"${root}/${run}/scenario.pbtxt\"#" \
-    -e "s#profiles_file: \"../dds/#profiles_file: \"${root}/deploy/dds/#" \
+    -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \
     -e "s/^  steps: .*/  steps: ${steps}/" \
     deploy/config/pipeline_case1.pbtxt > "${run}/pipeline.pbtxt"
   cfg="${run}/pipeline.pbtxt"
-  echo "bench: M = ${m}, ${seconds} s real time (logs in ${run}/)"
+  echo "bench: ${vendors}, M = ${m}, ${seconds} s real time (logs in ${run}/)"
   PIPELINE_LOGS="${run}"
-  pipeline_start estimator estimator --config "${cfg}" --domain "${domain}"
-  pipeline_start w1 predictor --config "${cfg}" --id w1 --domain "${domain}"
-  pipeline_start w2 predictor --config "${cfg}" --id w2 --domain "${domain}"
-  pipeline_start planner planner --config "${cfg}" --domain "${domain}"
-  "${PIPELINE_BIN}/sigmaplan-sim" --config "${cfg}" --domain "${domain}" --out-dir "${run}" \
+  flags=(--config "${cfg}" --domain "${domain}")
+  pipeline_role "${vendors}" estimator estimator "${flags[@]}"
+  pipeline_role "${vendors}" w1 predictor "${flags[@]}" --id w1
+  pipeline_role "${vendors}" w2 predictor "${flags[@]}" --id w2
+  pipeline_role "${vendors}" planner planner "${flags[@]}"
+  "${PIPELINE_BIN}/sigmaplan-sim" "${flags[@]}" --backend "$(pipeline_backend "${vendors}" sim)" \
+    --out-dir "${run}" \
     2> "${run}/sim.log" > "${run}/summary.txt"
   pipeline_stop
   cat "${run}/summary.txt"
@@ -66,7 +73,8 @@ for m in "${samples[@]}"; do
   missed="$(grep -m1 "^missed periods" "${run}/summary.txt" | sed 's/.*: *//; s/ .*//')"
   rate="$(grep -m1 "^control rate" "${run}/summary.txt" | sed 's/.*: *//; s/ (.*//')"
   rt="$(get shard_round_trip_ms | cut -d/ -f1)"
-  echo "| ${m} | ${lat} | ${missed} of ${steps} | ${rate} | $(get iteration_ms | sed 's#/# / #') | ${rt} | $(get transport_ms | sed 's#/# / #') | $(get worker_us_per_sample | cut -d/ -f1) / $(get local_us_per_sample | cut -d/ -f1) | ${inproc} |" >> "${table}"
+  echo "| ${vendors} | ${m} | ${lat} | ${missed} of ${steps} | ${rate} | $(get iteration_ms | sed 's#/# / #') | ${rt} | $(get transport_ms | sed 's#/# / #') | $(get worker_us_per_sample | cut -d/ -f1) / $(get local_us_per_sample | cut -d/ -f1) | ${inproc} |" >> "${table}"
+done
 done
 trap - EXIT
 echo

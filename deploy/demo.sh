@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
 # Builds sigmaplan and runs case 1 as the multi-process pipeline on loopback,
 # in real time at 20 Hz: simulator, estimator, two predictor workers and the
-# planner, each its own process talking over Fast DDS. Prints the run's
-# summary and writes CSVs, plots and every process's log.
+# planner, each its own process talking over DDS (Fast DDS unless VENDORS
+# says otherwise). Prints the run's summary and writes CSVs, plots and every
+# process's log.
 # Env: OUT (default: out/demo), SIGMAPLAN_BUILD_DIR (default: build),
 #      SIGMAPLAN_DOMAIN (default: the config's, 42), CONFIG (default:
-#      deploy/config/pipeline_case1.pbtxt).
+#      deploy/config/pipeline_case1.pbtxt), VENDORS (fastdds (default),
+#      cyclonedds, or mixed: sim and estimator on Cyclone DDS, the rest on
+#      Fast DDS).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
 out_dir="${OUT:-out/demo}"
 config="${CONFIG:-deploy/config/pipeline_case1.pbtxt}"
+vendors="${VENDORS:-fastdds}"
 domain=()
 [ -n "${SIGMAPLAN_DOMAIN:-}" ] && domain=(--domain "${SIGMAPLAN_DOMAIN}")
 
@@ -27,14 +31,15 @@ PIPELINE_BIN="${build_dir}/services/nodes"
 PIPELINE_LOGS="${out_dir}/logs"
 source deploy/pipeline.sh
 trap pipeline_stop EXIT
-echo "demo: starting estimator, predictor workers w1 and w2, planner (logs: ${PIPELINE_LOGS}/)"
-pipeline_start estimator estimator --config "${config}" "${domain[@]}"
-pipeline_start w1 predictor --config "${config}" --id w1 "${domain[@]}"
-pipeline_start w2 predictor --config "${config}" --id w2 "${domain[@]}"
-pipeline_start planner planner --config "${config}" "${domain[@]}"
+pipeline_backend "${vendors}" sim > /dev/null  # an unknown VENDORS fails here, before anything starts
+echo "demo: starting estimator, predictor workers w1 and w2, planner on ${vendors} (logs: ${PIPELINE_LOGS}/)"
+pipeline_role "${vendors}" estimator estimator --config "${config}" "${domain[@]}"
+pipeline_role "${vendors}" w1 predictor --config "${config}" --id w1 "${domain[@]}"
+pipeline_role "${vendors}" w2 predictor --config "${config}" --id w2 "${domain[@]}"
+pipeline_role "${vendors}" planner planner --config "${config}" "${domain[@]}"
 echo "demo: simulator running case 1 in real time"
 "${PIPELINE_BIN}/sigmaplan-sim" --config "${config}" "${domain[@]}" --out-dir "${out_dir}" \
-  2> "${PIPELINE_LOGS}/sim.log"
+  --backend "$(pipeline_backend "${vendors}" sim)" 2> "${PIPELINE_LOGS}/sim.log"
 pipeline_stop
 trap - EXIT
 grep -h " timings " "${PIPELINE_LOGS}/planner.log" | sed 's/^/demo: planner /' || true

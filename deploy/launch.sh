@@ -4,15 +4,17 @@
 # machines: run each role where it should live, all with the same pipeline
 # file (and a DDS profile that reaches the other hosts).
 #
-#   deploy/launch.sh ROLE --config FILE [--domain ID] [--id NAME] [--out-dir DIR]
+#   deploy/launch.sh ROLE --config FILE [--domain ID] [--backend NAME] [--id NAME] [--out-dir DIR]
 #
 # ROLE: estimator | predictor (needs --id, unique per worker) | planner | sim
+# --backend: fastdds or cyclonedds (else SIGMAPLAN_DDS_BACKEND, else the
+#            file's transport.backend); processes of both vendors interoperate.
 # Env:  SIGMAPLAN_BUILD_DIR (default: build); builds first if the binary is missing.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${SIGMAPLAN_BUILD_DIR:-${root}/build}"
 
-usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 role="${1:-}"
 case "${role}" in
   estimator | predictor | planner | sim) shift ;;

@@ -3,6 +3,9 @@
 #   pipeline_start NAME ROLE ARGS...   logs to ${PIPELINE_LOGS}/NAME.log
 #   pipeline_stop [NAME]               SIGTERM, then SIGKILL after 5 s
 #   pipeline_kill NAME                 SIGKILL (a crash)
+#   pipeline_backend VENDORS ROLE      the --backend of ROLE in a vendor
+#                                      configuration (below)
+#   pipeline_role VENDORS NAME ROLE ARGS...  pipeline_start with that --backend
 # Needs PIPELINE_BIN (folder of the sigmaplan-* binaries) and PIPELINE_LOGS.
 
 declare -gA PIPELINE_PIDS=()
@@ -39,4 +42,23 @@ pipeline_stop() {
     wait "${pid}" 2> /dev/null || true
     unset "PIPELINE_PIDS[${name}]"
   done
+}
+
+# Vendor configurations of a deployment: fastdds or cyclonedds (every
+# process on it), or mixed: the simulator and the estimator (the robot and
+# perception side) on Cyclone DDS, the predictor workers, the planner and
+# anything else (e.g. a user's tracker) on Fast DDS.
+pipeline_backend() {
+  case "$1" in
+    fastdds | cyclonedds) echo "$1" ;;
+    mixed) case "$2" in sim | estimator) echo cyclonedds ;; *) echo fastdds ;; esac ;;
+    *) echo "unknown vendor configuration '$1' (fastdds, cyclonedds or mixed)" >&2; return 2 ;;
+  esac
+}
+
+pipeline_role() {
+  local vendors="$1" name="$2" role="$3" backend
+  shift 3
+  backend="$(pipeline_backend "${vendors}" "${role}")"
+  pipeline_start "${name}" "${role}" --backend "${backend}" "$@"
 }

@@ -137,9 +137,11 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   c.params_hash = ScenarioHash(scenario_path);
 
   const Checker transport(path, p.transport(), nested("transport"), "transport");
-  c.transport.backend = p.transport().has_backend() ? p.transport().backend() : "fastdds";
-  if (c.transport.backend != "fastdds") {
-    transport.Fail("backend", "must be \"fastdds\", got \"" + c.transport.backend + "\"");
+  c.transport.backend =
+      p.transport().has_backend() ? p.transport().backend() : transport::kDefaultBackend;
+  if (!IsKnownBackend(c.transport.backend)) {
+    transport.Fail("backend", "must be \"fastdds\" or \"cyclonedds\", got \"" +
+                                  c.transport.backend + "\"");
   }
   c.transport.domain_id = p.transport().domain_id();
   if (c.transport.domain_id < 0 || c.transport.domain_id > 232) {
@@ -150,6 +152,9 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.transport.profiles_file = Resolve(path, p.transport().profiles_file());
   }
   c.transport.participant_profile = p.transport().participant_profile();
+  if (p.transport().has_cyclonedds_config()) {
+    c.transport.cyclonedds_config = Resolve(path, p.transport().cyclonedds_config());
+  }
 
   const Checker estimator(path, p.estimator(), nested("estimator"), "estimator");
   c.estimator.publish_rate_hz = p.estimator().publish_rate_hz();
@@ -202,5 +207,7 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   if (s.has_frame_id()) c.simulator.frame_id = s.frame_id();
   return c;
 }
+
+bool IsKnownBackend(const std::string& name) { return name == "fastdds" || name == "cyclonedds"; }
 
 }  // namespace sigmaplan

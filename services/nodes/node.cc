@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 
@@ -86,6 +87,10 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
               "pipeline configuration (text-format protobuf, idl/config/pipeline.proto)", "",
               true});
   parser.Add({"domain", "ID", "DDS domain id, overrides transport.domain_id", "", false});
+  parser.Add({"backend", "NAME",
+              "DDS implementation: fastdds or cyclonedds; overrides " +
+                  std::string(kBackendEnv) + " and transport.backend",
+              "", false});
   for (const tools::FlagSpec& flag : extra) parser.Add(flag);
   try {
     const tools::ParsedFlags flags = parser.Parse(argc, argv);
@@ -99,6 +104,21 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
       args.config.transport.domain_id =
           static_cast<int>(tools::ParseInt(flags.Get("domain"), "--domain", 0, 232));
     }
+    const char* env_backend = std::getenv(kBackendEnv);
+    std::string backend = args.config.transport.backend;
+    std::string backend_source = "transport.backend";
+    if (flags.Has("backend")) {
+      backend = flags.Get("backend");
+      backend_source = "--backend";
+    } else if (env_backend != nullptr && *env_backend != '\0') {
+      backend = env_backend;
+      backend_source = kBackendEnv;
+    }
+    if (!IsKnownBackend(backend)) {
+      throw std::runtime_error(backend_source + ": unknown DDS backend '" + backend +
+                               "' (fastdds or cyclonedds)");
+    }
+    args.config.transport.backend = backend;
     args.flags = flags;
     return args;
   } catch (const std::exception& e) {
@@ -121,7 +141,10 @@ std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& co
                                                         const std::string& role) {
   transport::ParticipantOptions options = config.transport;
   options.name = "sigmaplan_" + role;
-  return transport::CreateParticipant(options);
+  auto participant = transport::CreateParticipant(options);
+  Log(role, "participant",
+      "backend=" + options.backend + " domain=" + std::to_string(options.domain_id));
+  return participant;
 }
 
 }  // namespace sigmaplan::nodes

@@ -52,8 +52,13 @@ struct NodeArgs {
   tools::ParsedFlags flags;  ///< every flag, the role's own ones included
 };
 
-/// Parses argv for `role`: --config FILE, --domain ID and the role's `extra`
-/// flags. On --help prints usage and exits 0; on bad input prints one line
+/// Environment variable naming the DDS backend of every process started
+/// with it ("fastdds" or "cyclonedds"); --backend overrides it, and it
+/// overrides the pipeline file's transport.backend.
+inline constexpr const char* kBackendEnv = "SIGMAPLAN_DDS_BACKEND";
+
+/// Parses argv for `role`: --config FILE, --domain ID, --backend NAME and
+/// the role's `extra` flags. On --help prints usage and exits 0; on bad input prints one line
 /// and exits 2. `example_args` completes the usage example.
 NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
                        const std::string& description,

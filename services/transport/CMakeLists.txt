@@ -1,7 +1,20 @@
-# The vendor-neutral publish/subscribe layer and its Fast DDS backend.
-sigmaplan_add_library(sigmaplan_transport
-  SOURCES transport.cc fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc
+# The vendor-neutral publish/subscribe layer and its backends. Each backend
+# is its own library: both vendors' generated headers have the same paths
+# ("geometry_msgs/msg/Twist.h"), so no translation unit may see both trees.
+# The layer links them PRIVATE: its users see neither.
+sigmaplan_add_library(sigmaplan_transport_fastdds
+  SOURCES fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc
   DEPS sigmaplan_msgs_fastdds Eigen3::Eigen Threads::Threads)
+sigmaplan_add_library(sigmaplan_transport SOURCES transport.cc DEPS Eigen3::Eigen Threads::Threads)
+target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  sigmaplan_add_library(sigmaplan_transport_cyclonedds
+    SOURCES cyclonedds/cyclonedds_participant.cc cyclonedds/cyclonedds_convert.cc
+    DEPS sigmaplan_msgs_cyclonedds Eigen3::Eigen Threads::Threads)
+  target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_cyclonedds)
+endif()
+target_compile_definitions(sigmaplan_transport
+  PRIVATE SIGMAPLAN_WITH_CYCLONEDDS=$<BOOL:${SIGMAPLAN_WITH_CYCLONEDDS}>)
 
 # Its own target: the test cases share one DDS domain, so they must not run
 # in parallel (RESOURCE_LOCK).
@@ -11,6 +24,8 @@ if(SIGMAPLAN_BUILD_TESTS)
   target_link_libraries(transport_test PRIVATE sigmaplan_transport GTest::gtest GTest::gtest_main)
   gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 120 RESOURCE_LOCK dds_domain_101)
+  # Cyclone DDS uses domain 102 for a configuration error case.
   target_compile_definitions(transport_test PRIVATE SIGMAPLAN_TEST_DOMAIN=101
-    SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml")
+    SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml"
+    SIGMAPLAN_CYCLONEDDS_LOOPBACK="${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds_loopback.xml")
 endif()

@@ -1,7 +1,9 @@
 // A small vendor-neutral publish/subscribe layer: one participant per
 // process, typed writers and readers of the domain messages (messages.h),
-// named QoS profiles. Backends (Fast DDS; Cyclone DDS next) implement the
+// named QoS profiles. Backends (Fast DDS, Cyclone DDS) implement the
 // type-erased Participant; processes use only the typed templates below.
+// Processes of either backend talk to each other (same type names, XCDR1,
+// every QoS policy explicit).
 #pragma once
 
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "services/transport/messages.h"
 
@@ -32,15 +35,23 @@ inline constexpr Qos kSensorData{Reliability::kBestEffort, Durability::kVolatile
 /// Planner <-> worker traffic: nothing may be lost within a period.
 inline constexpr Qos kRollout{Reliability::kReliable, Durability::kVolatile, 32};
 
+inline constexpr const char* kDefaultBackend = "fastdds";
+
 struct ParticipantOptions {
-  std::string backend{"fastdds"};  ///< "fastdds" (Cyclone DDS: next)
-  int domain_id{0};                ///< 0..232
-  std::string name{"sigmaplan"};   ///< participant name (shows in tools)
+  std::string backend{kDefaultBackend};  ///< one of Backends()
+  int domain_id{0};                      ///< 0..232
+  std::string name{"sigmaplan"};         ///< participant name (shows in tools)
   /// Fast DDS XML profiles file and the participant profile in it; empty:
   /// FASTRTPS_DEFAULT_PROFILES_FILE or the library defaults.
   std::string profiles_file;
   std::string participant_profile;
+  /// Cyclone DDS XML configuration file; empty: CYCLONEDDS_URI or the
+  /// library defaults.
+  std::string cyclonedds_config;
 };
+
+/// The backends this build has, e.g. {"fastdds", "cyclonedds"}.
+const std::vector<std::string>& Backends();
 
 /// ROS 2 wire topic name: "rt/" + the ROS topic without a leading '/'.
 std::string RosTopic(const std::string& ros_name);

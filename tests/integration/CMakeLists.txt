@@ -1,16 +1,34 @@
-# Cross-process tests: real processes over Fast DDS on loopback, each test on
-# its own DDS domain. PROCESSORS 2: a pipeline test has the machine to itself
+# Cross-process tests: real processes on loopback, each test on its own DDS
+# domain, in three vendor configurations (lib.sh): Fast DDS only, Cyclone DDS
+# only, and mixed. PROCESSORS 2: a pipeline test has the machine to itself
 # under `ctest -j2` (its real-time checks need the CPU).
 add_executable(inject_detections inject_detections.cc)
 target_compile_options(inject_detections PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_detections PRIVATE sigmaplan_node)
 
-set(domain 111)
-foreach(test lockstep worker_kill estimator_kill planner_kill malformed_detections two_hosts)
-  add_test(NAME pipeline_${test}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.sh ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR} ${domain})
-  set_tests_properties(pipeline_${test} PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration
-                       SKIP_RETURN_CODE 77)
-  math(EXPR domain "${domain} + 1")
+set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections)
+set(vendor_configs fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  list(APPEND vendor_configs cyclonedds mixed)
+endif()
+set(first_domain_fastdds 111)
+set(first_domain_cyclonedds 131)
+set(first_domain_mixed 141)
+foreach(vendors ${vendor_configs})
+  set(domain ${first_domain_${vendors}})
+  foreach(test ${loopback_tests})
+    add_test(NAME pipeline_${vendors}_${test}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.sh ${PROJECT_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+    set_tests_properties(pipeline_${vendors}_${test} PROPERTIES
+      TIMEOUT 300 PROCESSORS 2 LABELS integration)
+    math(EXPR domain "${domain} + 1")
+  endforeach()
 endforeach()
+# Two hosts as network namespaces (Fast DDS: fixed peers and a discovery
+# server); skipped (77) where namespaces cannot be made.
+add_test(NAME pipeline_fastdds_two_hosts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 116 fastdds)
+set_tests_properties(pipeline_fastdds_two_hosts PROPERTIES
+  TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)

@@ -11,7 +11,7 @@ start_pipeline "${CONFIG_RT}" w1
   date -u +%H:%M:%S.%3NZ > "${PIPELINE_LOGS}/killed_at"  # just before: the delay is not understated
   pipeline_kill estimator
   sleep 1
-  pipeline_start estimator2 estimator --config "${CONFIG_RT}" --domain "${DOMAIN}"
+  role_start estimator2 estimator "${CONFIG_RT}"
   sleep 4
   pipeline_stop estimator2
 ) &

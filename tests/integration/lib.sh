@@ -1,15 +1,29 @@
 # Shared by the pipeline integration tests (sourced).
-# Args of every test: BUILD_DIR SOURCE_DIR DOMAIN
+# Args of every test: BUILD_DIR SOURCE_DIR DOMAIN [VENDORS]
+#   VENDORS: fastdds (default), cyclonedds or mixed (deploy/pipeline.sh,
+#   pipeline_backend).
 set -euo pipefail
 BUILD_DIR="$1"
 SOURCE_DIR="$2"
 DOMAIN="$3"
+VENDORS="${4:-fastdds}"
 PIPELINE_BIN="${BUILD_DIR}/services/nodes"
 PIPELINE_LOGS="$(mktemp -d "${TMPDIR:-/tmp}/sigmaplan_it.XXXXXX")"
 source "${SOURCE_DIR}/deploy/pipeline.sh"
 CONFIG_RT="${SOURCE_DIR}/deploy/config/pipeline_case1.pbtxt"
 CONFIG_LOCKSTEP="${SOURCE_DIR}/deploy/config/pipeline_case1_lockstep.pbtxt"
-echo "logs: ${PIPELINE_LOGS} (DDS domain ${DOMAIN})"
+echo "logs: ${PIPELINE_LOGS} (DDS domain ${DOMAIN}, vendors: ${VENDORS})"
+
+# backend_of ROLE: the DDS implementation ROLE runs on under VENDORS.
+backend_of() { pipeline_backend "${VENDORS}" "$1"; }
+
+# role_start NAME ROLE CONFIG ARGS...: one role in the background, on this
+# test's domain and its backend.
+role_start() {
+  local name="$1" role="$2" config="$3"
+  shift 3
+  pipeline_role "${VENDORS}" "${name}" "${role}" --config "${config}" --domain "${DOMAIN}" "$@"
+}
 
 on_exit() {
   local rc=$?
@@ -32,16 +46,17 @@ fail() {
 start_pipeline() {
   local config="$1" w
   shift
-  pipeline_start estimator estimator --config "${config}" --domain "${DOMAIN}"
+  role_start estimator estimator "${config}"
   for w in "$@"; do
-    pipeline_start "${w}" predictor --config "${config}" --id "${w}" --domain "${DOMAIN}"
+    role_start "${w}" predictor "${config}" --id "${w}"
   done
-  pipeline_start planner planner --config "${config}" --domain "${DOMAIN}"
+  role_start planner planner "${config}"
 }
 
 # run_sim CONFIG OUT_DIR: the simulator in the foreground; its summary on stdout.
 run_sim() {
   timeout 120 "${PIPELINE_BIN}/sigmaplan-sim" --config "$1" --domain "${DOMAIN}" --out-dir "$2" \
+    --backend "$(backend_of sim)" \
     2> "${PIPELINE_LOGS}/sim.log" | tee "$2/summary.txt"
 }
 

@@ -11,6 +11,7 @@ start_pipeline "${CONFIG_RT}" w1
   sleep 3
   rc=0
   "${BUILD_DIR}/tests/integration/inject_detections" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
+    --backend "$(backend_of tracker)" \
     > "${PIPELINE_LOGS}/inject.out" 2>&1 || rc=$?
   echo "${rc}" > "${PIPELINE_LOGS}/inject.rc"
 ) &

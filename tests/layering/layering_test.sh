@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The layers of ARCHITECTURE.md, checked on the includes:
 #  * predictor/, planner/, simulator/ include no DDS, protobuf or services header;
-#  * vendor (Fast DDS) headers and generated wire types appear only in
-#    services/transport/fastdds/ (and the generated code itself).
+#  * vendor (Fast DDS, Cyclone DDS) headers and generated wire types appear
+#    only in services/transport/fastdds/ and services/transport/cyclonedds/
+#    (and the generated code itself), and in tests/wire/, whose stand-in
+#    ROS 2 nodes use the vendor APIs directly on purpose.
 # Usage: layering_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1" || exit 2
@@ -16,7 +18,8 @@ maths="$(grep -rnE '#include *[<"](fastdds|fastrtps|fastcdr|dds/|google/protobuf
   predictor planner simulator)"
 [ -n "${maths}" ] && report "the maths folders include DDS, protobuf or services headers" "${maths}"
 vendor="$(grep -rnE '#include *[<"](fastdds|fastrtps|fastcdr|dds/|(geometry|nav|std|sigmaplan|visualization|rosgraph|builtin_interfaces|sensor)_msgs/)' \
-  services tests --include='*.h' --include='*.cc' | grep -v '^services/transport/fastdds/')"
-[ -n "${vendor}" ] && report "vendor or wire types outside services/transport/fastdds/" "${vendor}"
+  services tests --include='*.h' --include='*.cc' |
+  grep -vE '^(services/transport/(fastdds|cyclonedds)|tests/wire)/')"
+[ -n "${vendor}" ] && report "vendor or wire types outside the transport backends" "${vendor}"
 [ "${status}" -eq 0 ] && echo "layering: OK"
 exit "${status}"

@@ -269,7 +269,17 @@ TEST_F(PipelineConfigFiles, NegativePublishRate) {
 
 TEST_F(PipelineConfigFiles, UnknownBackend) {
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { backend: \"cyclone\" }\n"),
-            dir_ + "/p.pbtxt:2:13: transport.backend: must be \"fastdds\", got \"cyclone\"");
+            dir_ + "/p.pbtxt:2:13: transport.backend: must be \"fastdds\" or \"cyclonedds\", "
+                   "got \"cyclone\"");
+}
+
+TEST_F(PipelineConfigFiles, CycloneBackendAndConfigRelativeToTheFile) {
+  File("s.pbtxt", Slurp(kScenario));
+  const PipelineConfig c = LoadPipelineFile(
+      File("p.pbtxt", "scenario: \"s.pbtxt\"\n"
+                      "transport { backend: \"cyclonedds\" cyclonedds_config: \"dds/c.xml\" }\n"));
+  EXPECT_EQ(c.transport.backend, "cyclonedds");
+  EXPECT_EQ(c.transport.cyclonedds_config, dir_ + "/dds/c.xml");
 }
 
 TEST_F(PipelineConfigFiles, MissingScenario) {

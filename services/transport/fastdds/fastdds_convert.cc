@@ -1,27 +1,20 @@
 #include "services/transport/fastdds/fastdds_convert.h"
 
-#include <cmath>
+#include "services/transport/wire_common.h"
 
 namespace sigmaplan::transport::fastdds {
 namespace {
 
-constexpr std::int64_t kNanosPerSecond = 1'000'000'000;
-
 template <class WireTime>
 void TimeToWire(std::int64_t ns, WireTime* t) {
-  std::int64_t sec = ns / kNanosPerSecond;
-  std::int64_t rem = ns % kNanosPerSecond;
-  if (rem < 0) {  // builtin_interfaces/Time: nanosec in [0, 1e9)
-    rem += kNanosPerSecond;
-    --sec;
-  }
-  t->sec(static_cast<std::int32_t>(sec));
-  t->nanosec(static_cast<std::uint32_t>(rem));
+  const wire::SecNanosec split = wire::SplitNs(ns);
+  t->sec(split.sec);
+  t->nanosec(split.nanosec);
 }
 
 template <class WireTime>
 std::int64_t TimeFromWire(const WireTime& t) {
-  return static_cast<std::int64_t>(t.sec()) * kNanosPerSecond + t.nanosec();
+  return wire::JoinNs(t.sec(), t.nanosec());
 }
 
 template <class WireHeader>
@@ -55,17 +48,14 @@ void PoseToWire(const msgs::Pose2& in, WirePose* out) {
   out->position().z(0.0);
   out->orientation().x(0.0);
   out->orientation().y(0.0);
-  out->orientation().z(std::sin(0.5 * in.yaw));
-  out->orientation().w(std::cos(0.5 * in.yaw));
+  out->orientation().z(wire::QuaternionZ(in.yaw));
+  out->orientation().w(wire::QuaternionW(in.yaw));
 }
 
 template <class WirePose>
 msgs::Pose2 PoseFromWire(const WirePose& in) {
   const auto& q = in.orientation();
-  // Yaw of any unit quaternion (roll and pitch are dropped: planar robot).
-  const double yaw = std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                                1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-  return {in.position().x(), in.position().y(), yaw};
+  return {in.position().x(), in.position().y(), wire::YawOf(q.x(), q.y(), q.z(), q.w())};
 }
 
 template <class WireTwist>
@@ -115,11 +105,7 @@ std::vector<double> MatrixToSequence(const Eigen::Matrix<double, Rows, Eigen::Dy
 template <int Rows>
 bool MatrixFromSequence(const std::vector<double>& s, const char* field,
                         Eigen::Matrix<double, Rows, Eigen::Dynamic>* m, std::string* error) {
-  if (s.size() % Rows != 0) {
-    *error = std::string(field) + " has " + std::to_string(s.size()) +
-             " values, not a multiple of " + std::to_string(Rows);
-    return false;
-  }
+  if (!wire::CheckRows(s.size(), Rows, field, error)) return false;
   *m = Eigen::Map<const Eigen::Matrix<double, Rows, Eigen::Dynamic>>(
       s.data(), Rows, static_cast<Eigen::Index>(s.size() / Rows));
   return true;

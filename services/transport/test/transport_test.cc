@@ -1,6 +1,7 @@
-// The Fast DDS backend between two participants of one process, on the
-// loopback profile and a domain of its own (SIGMAPLAN_TEST_DOMAIN): every
-// message type makes the round trip field for field; wire names follow ROS 2.
+// Every backend pair (Fast DDS and Cyclone DDS, each way and with itself)
+// between participants of one process, on the loopback configurations and a
+// domain of its own (SIGMAPLAN_TEST_DOMAIN): every message type makes the
+// round trip field for field; wire names follow ROS 2.
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -9,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "services/transport/transport.h"
 
 namespace sigmaplan::transport {
@@ -16,36 +19,50 @@ namespace {
 
 constexpr auto kMatchTimeout = std::chrono::seconds(10);
 
-ParticipantOptions Options(const std::string& name) {
+ParticipantOptions Options(const std::string& backend, const std::string& name) {
   ParticipantOptions o;
+  o.backend = backend;
   o.domain_id = SIGMAPLAN_TEST_DOMAIN;
   o.name = name;
   o.profiles_file = SIGMAPLAN_LOOPBACK_PROFILE;
   o.participant_profile = "sigmaplan_loopback";
+  o.cyclonedds_config = SIGMAPLAN_CYCLONEDDS_LOOPBACK;
   return o;
 }
 
-Participant& A() {
-  static auto a = CreateParticipant(Options("transport_test_a"));
-  return *a;
-}
-Participant& B() {
-  static auto b = CreateParticipant(Options("transport_test_b"));
-  return *b;
+/// Two participants per backend ("a" writes, "b" reads), made on first use
+/// and deleted after the last test, before the vendors' own static state.
+class Participants : public testing::Environment {
+ public:
+  static Participant& Get(const std::string& backend, const std::string& role) {
+    auto& p = map_[backend + role];
+    if (!p) p = CreateParticipant(Options(backend, "transport_test_" + role + "_" + backend));
+    return *p;
+  }
+  void TearDown() override { map_.clear(); }
+
+ private:
+  static inline std::map<std::string, std::unique_ptr<Participant>> map_;
+};
+const testing::Environment* const kParticipants =
+    testing::AddGlobalTestEnvironment(new Participants);
+
+Participant& Get(const std::string& backend, const std::string& role) {
+  return Participants::Get(backend, role);
 }
 
-/// Sends `message` from one participant and returns what the other received.
+/// Sends `message` from a to b and returns what b received.
 template <class T>
-T RoundTrip(const std::string& topic, const T& message) {
+T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, const T& message) {
   std::mutex mutex;
   std::condition_variable cv;
   std::optional<T> received;
-  auto reader = B().CreateReader<T>(topic, kRos2Default, [&](const T& m) {
+  auto reader = b.CreateReader<T>(topic, kRos2Default, [&](const T& m) {
     std::lock_guard<std::mutex> lock(mutex);
     received = m;
     cv.notify_all();
   });
-  auto writer = A().CreateWriter<T>(topic, kRos2Default);
+  auto writer = a.CreateWriter<T>(topic, kRos2Default);
   const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
   while ((writer->matched() < 1 || reader->matched() < 1) &&
          std::chrono::steady_clock::now() < give_up) {
@@ -58,14 +75,43 @@ T RoundTrip(const std::string& topic, const T& message) {
   return received.value_or(T{});
 }
 
-TEST(Transport, WireNamesFollowRos2) {
+struct Pair {
+  std::string writer;  ///< backend of the writing participant
+  std::string reader;
+};
+
+std::vector<Pair> AllPairs() {
+  std::vector<Pair> pairs;
+  for (const std::string& w : Backends()) {
+    for (const std::string& r : Backends()) pairs.push_back({w, r});
+  }
+  return pairs;
+}
+
+std::string PairName(const testing::TestParamInfo<Pair>& info) {
+  return info.param.writer + "_to_" + info.param.reader;
+}
+
+void PrintTo(const Pair& p, std::ostream* os) { *os << p.writer << " -> " << p.reader; }
+
+class Transport : public testing::TestWithParam<Pair> {
+ protected:
+  /// Sends `message` from one participant and returns what the other received.
+  template <class T>
+  T RoundTrip(const std::string& topic, const T& message) {
+    return RoundTripBetween(Get(GetParam().writer, "a"), Get(GetParam().reader, "b"), topic,
+                            message);
+  }
+};
+
+TEST(TransportNames, WireNamesFollowRos2) {
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::Twist>::kDdsName, "geometry_msgs::msg::dds_::Twist_");
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::PlanMsg>::kDdsName, "sigmaplan_msgs::msg::dds_::Plan_");
   EXPECT_EQ(RosTopic("/cmd_vel"), "rt/cmd_vel");
   EXPECT_EQ(RosTopic("odom"), "rt/odom");
 }
 
-TEST(Transport, TwistAndOdometry) {
+TEST_P(Transport, TwistAndOdometry) {
   msgs::Twist t{{0.5, -0.25, 0.0}, {0.0, 0.0, 1.5}};
   const msgs::Twist t2 = RoundTrip("rt/test_cmd_vel", t);
   EXPECT_EQ(t2.linear, t.linear);
@@ -85,7 +131,7 @@ TEST(Transport, TwistAndOdometry) {
   EXPECT_EQ(o2.twist.linear, t.linear);
 }
 
-TEST(Transport, RolloutRequestAndCosts) {
+TEST_P(Transport, RolloutRequestAndCosts) {
   msgs::RolloutRequest r;
   r.header.stamp_ns = 123;
   r.iteration = 7;
@@ -127,7 +173,7 @@ TEST(Transport, RolloutRequestAndCosts) {
   EXPECT_EQ(c2.worker_id, "w1");
 }
 
-TEST(Transport, DetectionsForecastAndStatus) {
+TEST_P(Transport, DetectionsForecastAndStatus) {
   msgs::AgentDetections d;
   d.header = {5'000'000'000, "map"};
   d.detections.push_back({4, {1.0, 2.0}, true, Eigen::Matrix2d::Identity() * 0.01});
@@ -165,16 +211,160 @@ TEST(Transport, DetectionsForecastAndStatus) {
   EXPECT_EQ(p2.counters[0].count, 2u);
 }
 
-TEST(Transport, RejectsABadDomainAndAMissingProfile) {
-  ParticipantOptions o = Options("bad");
-  o.domain_id = 300;
-  EXPECT_THROW(CreateParticipant(o), std::runtime_error);
-  o = Options("bad");
+TEST_P(Transport, PathsMarkersPlansAndTheRest) {
+  msgs::PoseStamped goal{{7, "map"}, {3.0, -1.0, -2.5}};
+  const msgs::PoseStamped goal2 = RoundTrip("rt/test_goal", goal);
+  EXPECT_EQ(goal2.header.stamp_ns, 7);
+  EXPECT_EQ(goal2.pose.x, 3.0);
+  EXPECT_NEAR(goal2.pose.yaw, -2.5, 1e-15);
+
+  msgs::Path path;
+  path.header = {8, "map"};
+  path.poses = {goal, goal, goal};
+  path.poses[2].header.frame_id = "odom";
+  path.poses[2].pose.y = 1.0;
+  const msgs::Path path2 = RoundTrip("rt/test_path", path);
+  ASSERT_EQ(path2.poses.size(), 3u);
+  EXPECT_EQ(path2.poses[2].header.frame_id, "odom");
+  EXPECT_EQ(path2.poses[2].pose.y, 1.0);
+
+  EXPECT_EQ(RoundTrip("rt/test_clock", msgs::Clock{1'234'567'890'123}).clock_ns, 1'234'567'890'123);
+
+  msgs::MarkerArray markers;
+  msgs::Marker m;
+  m.header = {10, "map"};
+  m.ns = "forecast";
+  m.id = 5;
+  m.type = msgs::Marker::kLineStrip;
+  m.position = {1.0, 2.0, 0.1};
+  m.yaw = 0.3;
+  m.scale = {0.05, 0.0, 0.0};
+  m.color = {0.25f, 0.5f, 0.75f, 1.0f};
+  m.lifetime_ns = 250'000'000;
+  m.points = {{0.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  markers.markers = {m, msgs::Marker{}};
+  markers.markers[1].action = msgs::Marker::kDeleteAll;
+  const msgs::MarkerArray markers2 = RoundTrip("rt/test_markers", markers);
+  ASSERT_EQ(markers2.markers.size(), 2u);
+  const msgs::Marker& m2 = markers2.markers[0];
+  EXPECT_EQ(m2.ns, "forecast");
+  EXPECT_EQ(m2.type, msgs::Marker::kLineStrip);
+  EXPECT_EQ(m2.position, m.position);
+  EXPECT_NEAR(m2.yaw, 0.3, 1e-15);
+  EXPECT_EQ(m2.color, m.color);
+  EXPECT_EQ(m2.lifetime_ns, m.lifetime_ns);
+  EXPECT_EQ(m2.points, m.points);
+  EXPECT_EQ(markers2.markers[1].action, msgs::Marker::kDeleteAll);
+
+  msgs::PlanMsg plan;
+  plan.iteration = 3;
+  plan.detection_stamp_ns = -5;
+  plan.dt = 0.05;
+  plan.robot_state = {1.0, 2.0, 0.5};
+  plan.controls = Eigen::Matrix2Xd::Random(2, 40);
+  plan.states = Eigen::Matrix3Xd::Random(3, 41);
+  plan.min_cost = 12.5;
+  plan.effective_samples = 33.0;
+  const msgs::PlanMsg plan2 = RoundTrip("rt/test_plan", plan);
+  EXPECT_EQ(plan2.controls, plan.controls);
+  EXPECT_EQ(plan2.states, plan.states);
+  EXPECT_EQ(plan2.detection_stamp_ns, -5);
+  EXPECT_EQ(plan2.effective_samples, 33.0);
+
+  msgs::AgentBeliefs beliefs;
+  beliefs.detection_stamp_ns = 11;
+  msgs::AgentBeliefMsg b;
+  b.id = 2;
+  b.covariance << 0.1, 0.02, 0.02, 0.2;
+  beliefs.agents = {b};
+  const msgs::AgentBeliefs beliefs2 = RoundTrip("rt/test_beliefs", beliefs);
+  ASSERT_EQ(beliefs2.agents.size(), 1u);
+  EXPECT_EQ(beliefs2.agents[0].covariance, b.covariance);
+  EXPECT_EQ(beliefs2.detection_stamp_ns, 11);
+
+  msgs::WorkerStatus w;
+  w.worker_id = "w2";
+  w.params_hash = 0xabcdef0123456789ull;
+  w.threads = 2;
+  w.counters = {{"shards_stale", 4}};
+  const msgs::WorkerStatus w2 = RoundTrip("rt/test_worker_status", w);
+  EXPECT_EQ(w2.worker_id, "w2");
+  EXPECT_EQ(w2.params_hash, w.params_hash);
+  ASSERT_EQ(w2.counters.size(), 1u);
+  EXPECT_EQ(w2.counters[0].name, "shards_stale");
+
+  msgs::EstimatorStatus e;
+  e.tracks = 10;
+  e.detections_accepted = 99;
+  e.counters = {{"rejected_nan", 1}, {"rejected_frame", 2}};
+  const msgs::EstimatorStatus e2 = RoundTrip("rt/test_estimator_status", e);
+  EXPECT_EQ(e2.tracks, 10u);
+  ASSERT_EQ(e2.counters.size(), 2u);
+  EXPECT_EQ(e2.counters[1].count, 2u);
+
+  msgs::AgentStates truth;
+  truth.agents = {{1, {1.0, 2.0}, {0.5, 0.0}}};
+  const msgs::AgentStates truth2 = RoundTrip("rt/test_truth", truth);
+  ASSERT_EQ(truth2.agents.size(), 1u);
+  EXPECT_EQ(truth2.agents[0].velocity, Eigen::Vector2d(0.5, 0.0));
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Transport, testing::ValuesIn(AllPairs()), PairName);
+
+/// The message of the exception `make` throws; "" if none.
+template <class F>
+std::string ErrorOf(F make) {
+  try {
+    make();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TransportErrors, BadDomainMissingProfileOrConfigUnknownBackend) {
+  for (const std::string& backend : Backends()) {
+    ParticipantOptions o = Options(backend, "bad");
+    o.domain_id = 300;
+    EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("domain_id must be in [0, 232]"),
+              std::string::npos);
+  }
+  ParticipantOptions o = Options("fastdds", "bad");
   o.participant_profile = "no_such_profile";
-  EXPECT_THROW(CreateParticipant(o), std::runtime_error);
-  o = Options("bad");
+  EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("no Fast DDS participant profile"),
+            std::string::npos);
+  o = Options("fastdds", "bad");
   o.backend = "opendds";
-  EXPECT_THROW(CreateParticipant(o), std::runtime_error);
+  EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("unknown transport backend 'opendds'"),
+            std::string::npos);
+}
+
+TEST(TransportErrors, CycloneConfigMissingOrDifferentInOneProcess) {
+  if (Backends().size() < 2) GTEST_SKIP() << "built without Cyclone DDS";
+  ParticipantOptions o = Options("cyclonedds", "bad");
+  o.domain_id = SIGMAPLAN_TEST_DOMAIN + 1;  // a domain no participant here uses
+  o.cyclonedds_config = "/nonexistent/cyclonedds.xml";
+  EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("cannot create Cyclone DDS domain"),
+            std::string::npos);
+  // This process runs the test domain with the loopback configuration.
+  Get("cyclonedds", "a");
+  o.domain_id = SIGMAPLAN_TEST_DOMAIN;
+  o.cyclonedds_config = SIGMAPLAN_CYCLONEDDS_LOOPBACK + std::string(".other");
+  EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("already runs here with configuration"),
+            std::string::npos);
+}
+
+/// Two participants of one backend share its domain; deleting one keeps the
+/// other working (Cyclone: the domain lives until its last participant).
+TEST(TransportLifetime, AParticipantMayGoWhileAnotherStays) {
+  for (const std::string& backend : Backends()) {
+    auto extra = CreateParticipant(Options(backend, "transport_test_extra"));
+    extra.reset();
+    const msgs::Twist t{{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}};
+    EXPECT_EQ(RoundTripBetween(Get(backend, "a"), Get(backend, "b"), "rt/test_lifetime", t).linear,
+              t.linear)
+        << backend;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,281 @@
+#include "services/transport/cyclonedds/cyclonedds_participant.h"
+
+#include <dds/dds.h>
+
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "services/transport/cyclonedds/cyclonedds_convert.h"
+
+namespace sigmaplan::transport {
+namespace {
+
+namespace cdds = cyclonedds;
+
+std::string Reason(dds_return_t rc) { return dds_strretcode(rc); }
+
+/// A dds_qos_t that frees itself.
+struct QosHandle {
+  QosHandle() : qos(dds_create_qos()) {}
+  ~QosHandle() { dds_delete_qos(qos); }
+  QosHandle(const QosHandle&) = delete;
+  QosHandle& operator=(const QosHandle&) = delete;
+  dds_qos_t* qos;
+};
+
+/// Every policy the services rely on, set explicitly (vendor defaults
+/// differ, DDS-NOTES.md). Writers send XCDR1, the one encoding Fast DDS 2.9
+/// reads; readers accept what Cyclone accepts for @final types.
+void ApplyQos(const Qos& q, bool writer, dds_qos_t* qos) {
+  dds_qset_reliability(qos,
+                       q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                               : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(100));
+  dds_qset_durability(qos, q.durability == Durability::kTransientLocal
+                               ? DDS_DURABILITY_TRANSIENT_LOCAL
+                               : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  dds_qset_deadline(qos, DDS_INFINITY);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  if (writer) {
+    const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+    dds_qset_data_representation(qos, 1, &xcdr1);
+    dds_qset_lifespan(qos, DDS_INFINITY);
+  }
+}
+
+/// Domains this process created from a configuration file, shared by its
+/// participants on that domain id: deleting a domain deletes every
+/// participant in it, so the last participant deletes it.
+class DomainRegistry {
+ public:
+  static DomainRegistry& Get() {
+    static DomainRegistry registry;
+    return registry;
+  }
+
+  void Acquire(int domain_id, const std::string& config_file) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entry& entry = domains_[domain_id];
+    if (entry.users++ > 0) {
+      if (entry.config_file != config_file) {
+        --entry.users;
+        throw std::runtime_error("Cyclone DDS domain " + std::to_string(domain_id) +
+                                 " already runs here with configuration '" + entry.config_file +
+                                 "', not '" + config_file + "'");
+      }
+      return;
+    }
+    entry.config_file = config_file;
+    if (config_file.empty()) return;  // CYCLONEDDS_URI or Cyclone's defaults
+    const std::string uri = "file://" + config_file;
+    const dds_entity_t domain =
+        dds_create_domain(static_cast<dds_domainid_t>(domain_id), uri.c_str());
+    if (domain < 0) {
+      domains_.erase(domain_id);
+      throw std::runtime_error("cannot create Cyclone DDS domain " + std::to_string(domain_id) +
+                               " from " + config_file + ": " + Reason(domain));
+    }
+    entry.domain = domain;
+  }
+
+  void Release(int domain_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it == domains_.end() || --it->second.users > 0) return;
+    if (it->second.domain > 0) dds_delete(it->second.domain);
+    domains_.erase(it);
+  }
+
+ private:
+  struct Entry {
+    int users{0};
+    std::string config_file;
+    dds_entity_t domain{0};
+  };
+  std::mutex mutex_;
+  std::map<int, Entry> domains_;
+};
+
+/// Shared by the writers and readers of one participant.
+struct Context {
+  dds_entity_t participant{0};
+  std::mutex mutex;
+  std::map<std::string, std::pair<dds_entity_t, std::string>> topics;  ///< name: (topic, type)
+
+  /// The topic of `name`, created on first use.
+  template <class T>
+  dds_entity_t GetTopic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::string type_name = msgs::MessageTypeOf<T>::kDdsName;
+    auto it = topics.find(name);
+    if (it != topics.end()) {
+      if (it->second.second != type_name) {
+        throw std::runtime_error("topic " + name + " is already used with type " +
+                                 it->second.second + ", not " + type_name);
+      }
+      return it->second.first;
+    }
+    const dds_entity_t topic =
+        dds_create_topic(participant, cdds::Wire<T>::Descriptor(), name.c_str(), nullptr, nullptr);
+    if (topic < 0) throw std::runtime_error("cannot create topic " + name + ": " + Reason(topic));
+    topics[name] = {topic, type_name};
+    return topic;
+  }
+};
+
+template <class T>
+class CycloneWriter final : public RawWriter {
+ public:
+  CycloneWriter(Context* context, const std::string& topic, const Qos& q) {
+    QosHandle qos;
+    ApplyQos(q, /*writer=*/true, qos.qos);
+    writer_ = dds_create_writer(context->participant, context->GetTopic<T>(topic), qos.qos, nullptr);
+    if (writer_ < 0) {
+      throw std::runtime_error("cannot create a writer on " + topic + ": " + Reason(writer_));
+    }
+  }
+  ~CycloneWriter() override { dds_delete(writer_); }
+
+  bool Write(const void* message) override {
+    typename cdds::Wire<T>::Type wire{};
+    cdds::Arena arena;
+    cdds::ToWire(*static_cast<const T*>(message), &wire, &arena);
+    return dds_write(writer_, &wire) == DDS_RETCODE_OK;
+  }
+
+  int matched() const override {
+    dds_publication_matched_status_t status{};
+    dds_get_publication_matched_status(writer_, &status);
+    return static_cast<int>(status.current_count);
+  }
+
+ private:
+  dds_entity_t writer_{0};
+};
+
+template <class T>
+class CycloneReader final : public RawReader {
+ public:
+  CycloneReader(Context* context, const std::string& topic, const Qos& q,
+                std::function<void(const void*)> on_message, ErrorCallback on_error)
+      : topic_(topic), on_message_(std::move(on_message)), on_error_(std::move(on_error)) {
+    QosHandle qos;
+    ApplyQos(q, /*writer=*/false, qos.qos);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &CycloneReader::OnDataAvailable);
+    reader_ =
+        dds_create_reader(context->participant, context->GetTopic<T>(topic), qos.qos, listener);
+    dds_delete_listener(listener);
+    if (reader_ < 0) {
+      throw std::runtime_error("cannot create a reader on " + topic + ": " + Reason(reader_));
+    }
+  }
+  // dds_delete waits for a listener call in progress.
+  ~CycloneReader() override { dds_delete(reader_); }
+
+  int matched() const override {
+    dds_subscription_matched_status_t status{};
+    dds_get_subscription_matched_status(reader_, &status);
+    return static_cast<int>(status.current_count);
+  }
+
+ private:
+  static void OnDataAvailable(dds_entity_t reader, void* arg) {
+    static_cast<CycloneReader*>(arg)->TakeAll(reader);
+  }
+
+  void TakeAll(dds_entity_t reader) {
+    constexpr int kBatch = 16;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    for (;;) {
+      samples[0] = nullptr;  // loaned samples
+      const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+      if (n <= 0) return;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        T message;
+        std::string error;
+        if (cdds::FromWire(*static_cast<const typename cdds::Wire<T>::Type*>(samples[i]),
+                           &message, &error)) {
+          on_message_(&message);
+        } else if (on_error_) {
+          on_error_(topic_ + ": " + error);
+        }
+      }
+      dds_return_loan(reader, samples, n);
+    }
+  }
+
+  std::string topic_;
+  std::function<void(const void*)> on_message_;
+  ErrorCallback on_error_;
+  dds_entity_t reader_{0};
+};
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+    DomainRegistry::Get().Acquire(domain_id_, options.cyclonedds_config);
+    QosHandle qos;
+    dds_qset_entity_name(qos.qos, options.name.c_str());
+    const std::string enclave = "enclave=/;";  // what a ROS 2 node announces
+    dds_qset_userdata(qos.qos, enclave.data(), enclave.size());
+    context_.participant =
+        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.qos, nullptr);
+    if (context_.participant < 0) {
+      DomainRegistry::Get().Release(domain_id_);
+      throw std::runtime_error("cannot create a Cyclone DDS participant on domain " +
+                               std::to_string(domain_id_) + ": " + Reason(context_.participant));
+    }
+  }
+
+  ~CycloneParticipant() override {
+    // Writers and readers are deleted by their owners first.
+    dds_delete(context_.participant);
+    DomainRegistry::Get().Release(domain_id_);
+  }
+
+ protected:
+  std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic, msgs::MessageType type,
+                                             const Qos& qos) override {
+    switch (type) {
+#define SIGMAPLAN_CASE(domain, pkg, wire) \
+  case msgs::MessageType::k##domain:      \
+    return std::make_unique<CycloneWriter<msgs::domain>>(&context_, topic, qos);
+      SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
+#undef SIGMAPLAN_CASE
+    }
+    throw std::logic_error("unknown message type");
+  }
+
+  std::unique_ptr<RawReader> CreateRawReader(const std::string& topic, msgs::MessageType type,
+                                             const Qos& qos,
+                                             std::function<void(const void*)> on_message,
+                                             ErrorCallback on_error) override {
+    switch (type) {
+#define SIGMAPLAN_CASE(domain, pkg, wire)                                       \
+  case msgs::MessageType::k##domain:                                            \
+    return std::make_unique<CycloneReader<msgs::domain>>(&context_, topic, qos, \
+                                                         std::move(on_message), \
+                                                         std::move(on_error));
+      SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
+#undef SIGMAPLAN_CASE
+    }
+    throw std::logic_error("unknown message type");
+  }
+
+ private:
+  int domain_id_;
+  Context context_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> CreateCycloneDdsParticipant(const ParticipantOptions& options) {
+  return std::make_unique<CycloneParticipant>(options);
+}
+
+}  // namespace sigmaplan::transport
