@@ -20,6 +20,10 @@ set(SIGMAPLAN_MARCH "" CACHE STRING
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  find_package(CycloneDDS REQUIRED)
+  find_program(SIGMAPLAN_IDLC idlc REQUIRED)
+endif()
 
 # Warnings as errors for project code only.
 set(SIGMAPLAN_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor)
@@ -82,6 +86,7 @@ add_subdirectory(services)
 if(SIGMAPLAN_BUILD_TESTS)
   add_subdirectory(tests/idl)
   add_subdirectory(tests/integration)
+  add_subdirectory(tests/wire)
   add_subdirectory(tests/layering)
 endif()
 if(SIGMAPLAN_BUILD_BENCHMARKS)

@@ -116,8 +116,6 @@ target_link_libraries(sigmaplan_msgs_fastdds PUBLIC fastrtps fastcdr)
 # reads, DDS-NOTES.md). C++ includes "<pkg>/msg/<Type>.h" from this root, so
 # the Cyclone and Fast DDS headers never meet in one translation unit.
 if(SIGMAPLAN_WITH_CYCLONEDDS)
-  find_package(CycloneDDS REQUIRED)
-  find_program(SIGMAPLAN_IDLC idlc REQUIRED)
   set(SIGMAPLAN_CYCLONEDDS_OUT ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds)
   set(cyclonedds_srcs)
   foreach(idl ${SIGMAPLAN_IDL_FILES})

@@ -3,11 +3,18 @@ sigmaplan_add_library(sigmaplan_node
   SOURCES node.cc
   DEPS sigmaplan_transport sigmaplan_config sigmaplan_tools_common sigmaplan_planner)
 
+# RViz markers of the planner and the predictor (pure functions, unit-tested).
+sigmaplan_add_library(sigmaplan_node_markers
+  SOURCES markers.cc
+  DEPS sigmaplan_planner)
+
 foreach(role estimator predictor planner sim)
   add_executable(sigmaplan-${role} ${role}_main.cc)
   target_compile_options(sigmaplan-${role} PRIVATE ${SIGMAPLAN_WARNINGS})
   target_link_libraries(sigmaplan-${role} PRIVATE sigmaplan_node sigmaplan_simulator)
 endforeach()
+target_link_libraries(sigmaplan-planner PRIVATE sigmaplan_node_markers)
+target_link_libraries(sigmaplan-predictor PRIVATE sigmaplan_node_markers)
 
 if(SIGMAPLAN_BUILD_TESTS)
   # Flags and exit codes of the four processes; every case exits before DDS starts.
@@ -21,3 +28,7 @@ endif()
 sigmaplan_add_test(node_test
   SOURCES test/node_test.cc
   DEPS sigmaplan_node)
+
+sigmaplan_add_test(markers_test
+  SOURCES test/markers_test.cc
+  DEPS sigmaplan_node_markers)

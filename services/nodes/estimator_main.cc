@@ -59,8 +59,7 @@ class EstimatorNode {
 
  private:
   void Reject(const std::string& counter, const std::string& what) {
-    counters_.Add(counter);
-    Log(kRole, "rejected", counter + ": " + what);
+    CountRejection(kRole, &counters_, counter, what);
   }
 
   void OnDetections(const msgs::AgentDetections& m) {

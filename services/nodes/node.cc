@@ -58,9 +58,19 @@ double Percentile(std::vector<double> values, double q) {
   return values[std::min(values.size(), std::max<size_t>(rank, 1)) - 1];
 }
 
-void Counters::Add(const std::string& name, std::uint64_t n) {
+std::uint64_t Counters::Add(const std::string& name, std::uint64_t n) {
   std::lock_guard<std::mutex> lock(mutex_);
-  counts_[name] += n;
+  return counts_[name] += n;
+}
+
+void CountRejection(const std::string& role, Counters* counters, const std::string& counter,
+                    const std::string& what) {
+  const std::uint64_t count = counters->Add(counter);
+  std::uint64_t n = count;
+  while (n % 10 == 0) n /= 10;
+  if (n != 1) return;  // not a power of ten
+  Log(role, "rejected",
+      counter + ": " + what + (count > 1 ? " (" + std::to_string(count) + " so far)" : ""));
 }
 
 std::uint64_t Counters::Get(const std::string& name) const {

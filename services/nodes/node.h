@@ -37,7 +37,8 @@ double Percentile(std::vector<double> values, double q);
 /// Thread-safe named counters (published in status messages).
 class Counters {
  public:
-  void Add(const std::string& name, std::uint64_t n = 1);
+  /// Returns the new count.
+  std::uint64_t Add(const std::string& name, std::uint64_t n = 1);
   std::uint64_t Get(const std::string& name) const;
   std::vector<msgs::Counter> Snapshot() const;
 
@@ -45,6 +46,12 @@ class Counters {
   mutable std::mutex mutex_;
   std::map<std::string, std::uint64_t> counts_;
 };
+
+/// Counts a rejected input under `counter` and logs it ("rejected counter:
+/// what") the 1st, 10th, 100th, ... time, so a source that keeps sending bad
+/// data cannot flood the log; the count is in the role's status message.
+void CountRejection(const std::string& role, Counters* counters, const std::string& counter,
+                    const std::string& what);
 
 /// Parsed command line of a role: the pipeline file plus role flags.
 struct NodeArgs {
@@ -91,6 +98,7 @@ inline constexpr const char* kPlan = "sigmaplan/plan";
 inline constexpr const char* kPlannerStatus = "sigmaplan/planner_status";
 inline constexpr const char* kForecast = "sigmaplan/forecast";
 inline constexpr const char* kForecastMarkers = "sigmaplan/forecast_markers";
+inline constexpr const char* kSampleMarkers = "sigmaplan/sample_markers";
 inline constexpr const char* kGroundTruth = "sigmaplan/ground_truth";
 }  // namespace topics
 

@@ -11,12 +11,19 @@
 
 #include "planner/mppi.h"
 #include "planner/robot_model.h"
+#include "services/nodes/markers.h"
 #include "services/nodes/node.h"
 
 namespace sigmaplan::nodes {
 namespace {
 
 constexpr const char* kRole = "planner";
+
+/// sigmaplan/sample_markers: how many sampled trajectories, how often.
+struct SampleMarkerFlags {
+  int count{30};  ///< 0: not published
+  int every{5};   ///< iterations between two arrays (5: 4 Hz at 20 Hz)
+};
 
 struct WorkerEntry {
   std::int64_t last_heard_ns{0};  ///< steady clock
@@ -28,8 +35,9 @@ struct WorkerEntry {
 
 class PlannerNode {
  public:
-  explicit PlannerNode(const PipelineConfig& config)
+  PlannerNode(const PipelineConfig& config, const SampleMarkerFlags& sample_markers)
       : config_(config),
+        sample_flags_(sample_markers),
         planner_(config.scenario.planner, config.scenario.predictor_model,
                  config.scenario.obstacles),
         participant_(MakeParticipant(config, kRole)) {
@@ -41,15 +49,24 @@ class PlannerNode {
     status_ = participant_->CreateWriter<msgs::PlannerStatus>(RosTopic(topics::kPlannerStatus), q);
     request_ = participant_->CreateWriter<msgs::RolloutRequest>(RosTopic(topics::kRolloutRequest),
                                                                 transport::kRollout);
-    auto error = [this](const std::string& what) {
-      counters_.Add("rejected_malformed");
-      Log(kRole, "rejected", what);
-    };
+    if (sample_flags_.count > 0) {
+      sample_markers_ =
+          participant_->CreateWriter<msgs::MarkerArray>(RosTopic(topics::kSampleMarkers), q);
+      // Lifetime: a few periods of the array, so a stopped planner's vanish
+      // and a live planner's never flicker.
+      sample_options_.count = sample_flags_.count;
+      sample_options_.lifetime_ns = std::max<std::int64_t>(
+          1'000'000'000, 3 * static_cast<std::int64_t>(sample_flags_.every) * period_ns_);
+    }
+    auto error = [this](const std::string& what) { Reject("rejected_malformed", what); };
     readers_.push_back(participant_->CreateReader<msgs::AgentBeliefs>(
         RosTopic(topics::kBeliefs), q, [this](const msgs::AgentBeliefs& m) { OnBeliefs(m); },
         error));
+    // Best effort: matches the reliable and the best-effort odometry of
+    // robot drivers (docs/ROS2.md, QoS).
     readers_.push_back(participant_->CreateReader<msgs::Odometry>(
-        RosTopic(topics::kOdom), q, [this](const msgs::Odometry& m) { OnOdometry(m); }, error));
+        RosTopic(topics::kOdom), transport::kSensorData,
+        [this](const msgs::Odometry& m) { OnOdometry(m); }, error));
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
         RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); }, error));
     readers_.push_back(participant_->CreateReader<msgs::Path>(
@@ -122,6 +139,12 @@ class PlannerNode {
       Reject("rejected_odometry_non_finite", "odometry pose is not finite");
       return;
     }
+    // The pose is planned on as it is (no tf): it must be in the planning frame.
+    if (m.header.frame_id != config_.planner.frame_id) {
+      Reject("rejected_odometry_frame", "odometry in frame '" + m.header.frame_id +
+                                            "', expected '" + config_.planner.frame_id + "'");
+      return;
+    }
     odom_ = m;
     odom_rx_ns_ = SteadyNs();
     cv_.notify_all();
@@ -133,13 +156,22 @@ class PlannerNode {
       Reject("rejected_goal_non_finite", "goal is not finite");
       return;
     }
+    // RViz stamps goals with its fixed frame; an empty frame is taken as the
+    // planning frame (`ros2 topic pub` without a header).
+    if (!m.header.frame_id.empty() && m.header.frame_id != config_.planner.frame_id) {
+      Reject("rejected_goal_frame", "goal in frame '" + m.header.frame_id + "', expected '" +
+                                        config_.planner.frame_id + "'");
+      return;
+    }
     planner_.SetGoal({m.pose.x, m.pose.y});
     Log(kRole, "goal", std::to_string(m.pose.x) + " " + std::to_string(m.pose.y));
   }
 
   void OnGlobalPlan(const msgs::Path& m) {
     if (m.poses.empty()) return;
-    OnGoal(m.poses.back());  // the local goal: where the global path ends
+    msgs::PoseStamped end = m.poses.back();  // the local goal: where the global path ends
+    if (end.header.frame_id.empty()) end.header.frame_id = m.header.frame_id;
+    OnGoal(end);
   }
 
   void OnCosts(const msgs::RolloutCosts& m) {
@@ -186,8 +218,7 @@ class PlannerNode {
   }
 
   void Reject(const std::string& counter, const std::string& what) {
-    counters_.Add(counter);
-    Log(kRole, "rejected", counter + ": " + what);
+    CountRejection(kRole, &counters_, counter, what);
   }
 
   // ---- the loop (main thread, mutex held except while evaluating) ----
@@ -283,6 +314,7 @@ class PlannerNode {
     const MppiParams& mppi = config_.scenario.planner.mppi;
     const msgs::AgentBeliefs beliefs = *beliefs_;
     const Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
+    const std::int64_t odom_stamp = odom_->header.stamp_ns;
     std::vector<AgentBelief> agents;
     for (const msgs::AgentBeliefMsg& b : beliefs.agents) {
       agents.push_back({b.position, b.covariance, b.velocity});
@@ -397,13 +429,7 @@ class PlannerNode {
       return;
     }
     const Eigen::Vector2d u = ClipControl(config_.scenario.planner.robot, result.command);
-    msgs::Twist cmd;
-    cmd.linear.head<2>() = u;
-    if (config_.scenario.planner.robot.kind == RobotKind::kUnicycle) {
-      cmd.linear = {u.x(), 0.0, 0.0};
-      cmd.angular = {0.0, 0.0, u.y()};
-    }
-    cmd_vel_->Write(cmd);
+    cmd_vel_->Write(CommandTwist(config_.scenario.planner.robot.kind, u, robot.z()));
     if (stopped_) Log(kRole, "planning", "resumed");
     stopped_ = false;
 
@@ -419,7 +445,9 @@ class PlannerNode {
     plan.states.resize(3, mppi.horizon + 1);
     plan.states.col(0) = robot;
     msgs::Path path;
-    path.header = plan.header;
+    // On the clock of the odometry the plan starts from (the simulator's or
+    // the robot's: what RViz and tf2 look the frame up at).
+    path.header = {odom_stamp, config_.planner.frame_id};
     for (int k = 0; k < mppi.horizon; ++k) {
       plan.states.col(k + 1) =
           RobotStep(config_.scenario.planner.robot.kind, plan.states.col(k),
@@ -427,7 +455,7 @@ class PlannerNode {
     }
     for (int k = 0; k <= mppi.horizon; ++k) {
       path.poses.push_back(
-          {plan.header, {plan.states(0, k), plan.states(1, k), plan.states(2, k)}});
+          {path.header, {plan.states(0, k), plan.states(1, k), plan.states(2, k)}});
     }
     plan.min_cost = result.min_cost;
     plan.effective_samples = result.effective_samples;
@@ -445,6 +473,31 @@ class PlannerNode {
     status.samples_remote = static_cast<std::uint32_t>(remote);
     status.samples_local = static_cast<std::uint32_t>(mppi.samples - remote);
     status_->Write(status);
+
+    // After the command and the status, so it delays neither; timed.
+    if (sample_markers_ && result.iteration % sample_flags_.every == 0) {
+      const std::int64_t m0 = SteadyNs();
+      sample_markers_->Write(SampleMarkers({odom_stamp, config_.planner.frame_id},
+                                           config_.scenario.planner.robot.kind, mppi.dt,
+                                           planner_.input().robot, planner_.samples(),
+                                           planner_.costs(), plan.states, sample_options_));
+      sample_marker_ms_.push_back((SteadyNs() - m0) * 1e-6);
+    }
+  }
+
+  /// cmd_vel in the robot's frame (REP 103, as Nav2's controllers send it):
+  /// unicycle u = (v, omega) as linear.x and angular.z; single integrator
+  /// u = planning-frame velocity, rotated into the body frame by -yaw.
+  static msgs::Twist CommandTwist(RobotKind kind, const Eigen::Vector2d& u, double yaw) {
+    msgs::Twist cmd;
+    if (kind == RobotKind::kUnicycle) {
+      cmd.linear = {u.x(), 0.0, 0.0};
+      cmd.angular = {0.0, 0.0, u.y()};
+    } else {
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      cmd.linear = {c * u.x() + s * u.y(), -s * u.x() + c * u.y(), 0.0};
+    }
+    return cmd;
   }
 
   static std::string Percentiles(const std::vector<double>& v, double scale = 1.0) {
@@ -465,7 +518,8 @@ class PlannerNode {
             " transport_ms=" + Percentiles(transport_ms_) +
             " worker_us_per_sample=" + Percentiles(worker_ms_per_sample_, 1e3) +
             " local_us_per_sample=" + Percentiles(local_ms_per_sample_, 1e3) +
-            " missed_periods=" + std::to_string(missed_periods_));
+            " sample_markers=" + std::to_string(sample_marker_ms_.size()) + " sample_markers_ms=" +
+            Percentiles(sample_marker_ms_) + " missed_periods=" + std::to_string(missed_periods_));
   }
 
   void WorkerHealth(const std::string& id, bool returned) {
@@ -475,6 +529,8 @@ class PlannerNode {
   }
 
   PipelineConfig config_;
+  SampleMarkerFlags sample_flags_;
+  SampleMarkerOptions sample_options_;
   MppiPlanner planner_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::Twist>> cmd_vel_;
@@ -482,6 +538,7 @@ class PlannerNode {
   std::unique_ptr<transport::Writer<msgs::Path>> local_plan_;
   std::unique_ptr<transport::Writer<msgs::PlannerStatus>> status_;
   std::unique_ptr<transport::Writer<msgs::RolloutRequest>> request_;
+  std::unique_ptr<transport::Writer<msgs::MarkerArray>> sample_markers_;  ///< null: off
   std::vector<std::unique_ptr<transport::Reader>> readers_;
 
   std::mutex mutex_;
@@ -503,6 +560,7 @@ class PlannerNode {
   double local_ns_per_sample_{0.0};              ///< moving average, local evaluation
   std::vector<double> iteration_ms_, round_trip_ms_, transport_ms_;
   std::vector<double> worker_ms_per_sample_, local_ms_per_sample_;
+  std::vector<double> sample_marker_ms_;  ///< building and writing one array
 };
 
 }  // namespace
@@ -514,9 +572,26 @@ int main(int argc, char** argv) {
       argc, argv, "planner",
       "The MPPI coordinator: AgentBeliefs, odom, goal_pose and an optional global plan in; "
       "rollout shards to live predictor workers with a deadline, the rest evaluated here; "
-      "cmd_vel, sigmaplan/plan, local_plan and sigmaplan/planner_status out.");
+      "cmd_vel, sigmaplan/plan, local_plan, sigmaplan/planner_status and "
+      "sigmaplan/sample_markers (RViz: sampled trajectories coloured by cost) out.",
+      {{"sample-markers", "N", "sampled trajectories drawn on sigmaplan/sample_markers (0: off)",
+        "30", false},
+       {"sample-markers-every", "K", "publish sigmaplan/sample_markers every K iterations", "5",
+        false}},
+      " --sample-markers 30 --sample-markers-every 5");
+  SampleMarkerFlags sample_markers;
+  try {
+    namespace tools = sigmaplan::tools;
+    sample_markers.count = static_cast<int>(
+        tools::ParseInt(args.flags.Get("sample-markers", "30"), "--sample-markers", 0, 10000));
+    sample_markers.every = static_cast<int>(tools::ParseInt(
+        args.flags.Get("sample-markers-every", "5"), "--sample-markers-every", 1, 1000000));
+  } catch (const std::exception& e) {
+    std::cerr << "sigmaplan-planner: " << e.what() << " (see --help)" << std::endl;
+    return sigmaplan::tools::kExitUsage;
+  }
   return RunRole("planner", [&] {
-    PlannerNode(args.config).Run();
+    PlannerNode(args.config, sample_markers).Run();
     return 0;
   });
 }

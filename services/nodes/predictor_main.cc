@@ -2,34 +2,21 @@
 // RolloutRequest assigns to it (ECUT inside every rollout, samples
 // regenerated from the counter RNG) and returns RolloutCosts; predicts the
 // people along each committed Plan (AgentForecast and RViz markers).
-#include <Eigen/Eigenvalues>
-#include <cmath>
 #include <condition_variable>
 #include <optional>
 
 #include "planner/rollout_worker.h"
+#include "services/nodes/markers.h"
 #include "services/nodes/node.h"
 
 namespace sigmaplan::nodes {
 namespace {
 
 constexpr const char* kRole = "predictor";
-
-/// Outline of the 2-sigma ellipse of a 2x2 covariance around `mean`.
-std::vector<Eigen::Vector3d> Ellipse(const Eigen::Vector2d& mean, const Eigen::Matrix2d& cov) {
-  constexpr int kPoints = 24;
-  constexpr double kSigmas = 2.0;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (cov + cov.transpose()));
-  const Eigen::Matrix2d axes =
-      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-  std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i <= kPoints; ++i) {
-    const double a = 2.0 * M_PI * i / kPoints;
-    const Eigen::Vector2d p = mean + kSigmas * axes * Eigen::Vector2d(std::cos(a), std::sin(a));
-    out.emplace_back(p.x(), p.y(), 0.0);
-  }
-  return out;
-}
+/// Forecast markers: an ellipse every kMarkerEvery steps; RViz drops them
+/// kMarkerLifetimeNs after the last forecast (a stopped planner's vanish).
+constexpr int kMarkerEvery = 10;
+constexpr std::int64_t kMarkerLifetimeNs = 1'000'000'000;
 
 class WorkerNode {
  public:
@@ -45,10 +32,7 @@ class WorkerNode {
     status_ = participant_->CreateWriter<msgs::WorkerStatus>(RosTopic(topics::kWorkerStatus), q);
     forecast_ = participant_->CreateWriter<msgs::AgentForecast>(RosTopic(topics::kForecast), q);
     markers_ = participant_->CreateWriter<msgs::MarkerArray>(RosTopic(topics::kForecastMarkers), q);
-    auto error = [this](const std::string& what) {
-      counters_.Add("rejected_malformed");
-      Log(Role(), "rejected", what);
-    };
+    auto error = [this](const std::string& what) { Reject("rejected_malformed", what); };
     readers_.push_back(participant_->CreateReader<msgs::RolloutRequest>(
         RosTopic(topics::kRolloutRequest), transport::kRollout,
         [this](const msgs::RolloutRequest& m) {
@@ -106,8 +90,7 @@ class WorkerNode {
   std::string Role() const { return std::string(kRole) + "[" + id_ + "]"; }
 
   void Reject(const std::string& counter, const std::string& what) {
-    counters_.Add(counter);
-    Log(Role(), "rejected", counter + ": " + what);
+    CountRejection(Role(), &counters_, counter, what);
   }
 
   void Evaluate(const msgs::RolloutRequest& r) {
@@ -181,11 +164,6 @@ class WorkerNode {
     f.header = {WallNs(), plan.header.frame_id};
     f.iteration = plan.iteration;
     f.dt = plan.dt;
-    msgs::MarkerArray markers;
-    msgs::Marker clear;
-    clear.header = f.header;
-    clear.action = msgs::Marker::kDeleteAll;
-    markers.markers.push_back(clear);
     const size_t agents = input.agents.size();
     for (size_t a = 0; a < agents; ++a) {
       msgs::AgentPrediction p;
@@ -200,30 +178,13 @@ class WorkerNode {
         s.min_lcb = k < trace.min_lcb.size() ? trace.min_lcb[k] : 0.0;
         p.steps.push_back(std::move(s));
       }
-      // Markers: 2-sigma ellipses every 10 steps and the sigma points.
-      for (size_t k = 9; k < p.steps.size(); k += 10) {
-        msgs::Marker m;
-        m.header = f.header;
-        m.ns = "forecast_ellipses";
-        m.id = static_cast<std::int32_t>(a * 100 + k);
-        m.type = msgs::Marker::kLineStrip;
-        m.scale = {0.02, 0.0, 0.0};
-        m.color = {1.0f, 0.4f, 0.0f, 0.8f};
-        m.points = Ellipse(p.steps[k].mean, p.steps[k].covariance);
-        markers.markers.push_back(std::move(m));
-        msgs::Marker pts;
-        pts.header = f.header;
-        pts.ns = "forecast_sigma_points";
-        pts.id = m.id;
-        pts.type = msgs::Marker::kSphereList;
-        pts.scale = {0.05, 0.05, 0.05};
-        pts.color = {0.8f, 0.0f, 0.8f, 1.0f};
-        for (const Eigen::Vector2d& sp : p.steps[k].sigma_points)
-          pts.points.emplace_back(sp.x(), sp.y(), 0.0);
-        if (!pts.points.empty()) markers.markers.push_back(std::move(pts));
-      }
       f.agents.push_back(std::move(p));
     }
+    // Markers on the clock of the detections the beliefs came from (the
+    // simulator's or the tracker's: what RViz and tf2 look the frame up at).
+    const msgs::Header marker_header{plan.detection_stamp_ns, plan.header.frame_id};
+    const msgs::MarkerArray markers =
+        ForecastMarkers(marker_header, f, kMarkerEvery, kMarkerLifetimeNs);
     forecast_->Write(f);
     markers_->Write(markers);
   }

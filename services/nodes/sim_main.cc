@@ -49,7 +49,7 @@ class SimNode {
           }
           cmd_ = m;
           cmd_rx_ns_ = SteadyNs();
-          cmd_log_.push_back({WallNs(), Command(m)});
+          cmd_log_.push_back({WallNs(), m});
           if (cmd_log_.size() > 256) cmd_log_.pop_front();
           ++cmd_count_;
           cv_.notify_all();
@@ -116,6 +116,7 @@ class SimNode {
       fresh_commands += CommandCount() > cmds_before;
       MatchLatencies();
       const Eigen::Vector2d applied = world_.Step(u);
+      applied_ = applied;
       RecordStep(world_, applied, 0.0, std::nan(""), &result);
     }
     const double wall_s = (SteadyNs() - start) * 1e-9;
@@ -125,10 +126,40 @@ class SimNode {
   }
 
  private:
+  bool Unicycle() const { return config_.scenario.planner.robot.kind == RobotKind::kUnicycle; }
+
+  /// The control a cmd_vel asks for, as World::Step takes it. cmd_vel is in
+  /// the robot's frame (REP 103): unicycle (linear.x, angular.z); single
+  /// integrator (linear.x, linear.y) rotated into the world by the robot's
+  /// yaw. Main thread only (reads the world).
   Eigen::Vector2d Command(const msgs::Twist& m) const {
-    return config_.scenario.planner.robot.kind == RobotKind::kUnicycle
-               ? Eigen::Vector2d(m.linear.x(), m.angular.z())
-               : Eigen::Vector2d(m.linear.x(), m.linear.y());
+    if (Unicycle()) return {m.linear.x(), m.angular.z()};
+    const double yaw = world_.robot().z();
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    return {c * m.linear.x() - s * m.linear.y(), s * m.linear.x() + c * m.linear.y()};
+  }
+
+  /// Whether a cmd_vel is the plan's first control `u`: bit-equal at yaw 0;
+  /// else equal but for the rounding of the two rotations.
+  bool IsCommand(const msgs::Twist& m, const Eigen::Vector2d& u) const {
+    const Eigen::Vector2d v = Command(m);
+    return v == u ||
+           (v - u).lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + u.lpNorm<Eigen::Infinity>());
+  }
+
+  /// The odometry twist, in child_frame_id (base_link): the control applied
+  /// in the last step.
+  msgs::Twist BodyTwist() const {
+    msgs::Twist t;
+    if (Unicycle()) {
+      t.linear = {applied_.x(), 0.0, 0.0};
+      t.angular = {0.0, 0.0, applied_.y()};
+      return t;
+    }
+    const double yaw = world_.robot().z();
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    t.linear = {c * applied_.x() + s * applied_.y(), -s * applied_.x() + c * applied_.y(), 0.0};
+    return t;
   }
 
   std::uint64_t CommandCount() {
@@ -165,11 +196,12 @@ class SimNode {
       sent_.push_back({stamp, WallNs()});
       if (sent_.size() > 256) sent_.pop_front();
     }
-    clock_->Write(msgs::Clock{world_.stamp_ns()});
+    clock_->Write(msgs::Clock{stamp});  // the clock every stamp is on
     msgs::Odometry odom;
     odom.header = {stamp, frame};
     odom.child_frame_id = "base_link";
     odom.pose = {world_.robot().x(), world_.robot().y(), world_.robot().z()};
+    odom.twist = BodyTwist();
     odom_->Write(odom);
     msgs::AgentStates truth;
     truth.header = {stamp, frame};
@@ -205,7 +237,7 @@ class SimNode {
         if (p.detection_stamp_ns != stamp) continue;
         const Eigen::Vector2d c = p.controls.col(0);
         for (const auto& [at, v] : cmd_log_) {
-          if (v == c) {
+          if (IsCommand(v, c)) {
             *out = c;
             return true;
           }
@@ -230,7 +262,7 @@ class SimNode {
       }
       std::optional<std::int64_t> arrived;
       for (const auto& [at, v] : cmd_log_) {
-        if (v == c) arrived = at;
+        if (IsCommand(v, c)) arrived = at;
       }
       if (!arrived && WallNs() - p.header.stamp_ns < 200'000'000) break;  // not here yet
       if (sent && arrived && *arrived >= *sent) latencies_ms_.push_back((*arrived - *sent) * 1e-6);
@@ -318,8 +350,9 @@ class SimNode {
   std::condition_variable cv_;
   static constexpr std::int64_t kCommandTimeoutNs = 500'000'000;
   msgs::Twist cmd_;
-  std::int64_t cmd_rx_ns_{0};                                     ///< steady clock
-  std::deque<std::pair<std::int64_t, Eigen::Vector2d>> cmd_log_;  ///< arrival, command
+  std::int64_t cmd_rx_ns_{0};                                 ///< steady clock
+  std::deque<std::pair<std::int64_t, msgs::Twist>> cmd_log_;  ///< arrival, command
+  Eigen::Vector2d applied_{Eigen::Vector2d::Zero()};          ///< control of the last step
   std::uint64_t cmd_count_{0};
   std::deque<msgs::PlanMsg> plans_;
   std::deque<std::pair<std::int64_t, std::int64_t>> sent_;  ///< stamp, wall time sent

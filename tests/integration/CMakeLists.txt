@@ -26,9 +26,15 @@ foreach(vendors ${vendor_configs})
   endforeach()
 endforeach()
 # Two hosts as network namespaces (Fast DDS: fixed peers and a discovery
-# server); skipped (77) where namespaces cannot be made.
-add_test(NAME pipeline_fastdds_two_hosts
+# server; with Cyclone DDS also mixed vendors); skipped (77) where
+# namespaces cannot be made.
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  set(two_hosts_vendors mixed)
+else()
+  set(two_hosts_vendors fastdds)
+endif()
+add_test(NAME pipeline_two_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 116 fastdds)
-set_tests_properties(pipeline_fastdds_two_hosts PROPERTIES
+          ${PROJECT_SOURCE_DIR} 116 ${two_hosts_vendors})
+set_tests_properties(pipeline_two_hosts PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)

@@ -4,8 +4,9 @@
 # workers and the planner, with deploy/dds/fastdds_peers.xml's fixed-peer
 # discovery (the addresses replaced by the namespaces'), then with a
 # discovery server on host A (fastdds_discovery_client.xml), then with the
-# vendors mixed: host A on Cyclone DDS (deploy/dds/cyclonedds_peers.xml),
-# host B on Fast DDS (fixed peers). Needs root for `ip netns`; exit 77
+# vendors mixed (VENDORS=mixed, when built with Cyclone DDS): host A on
+# Cyclone DDS (deploy/dds/cyclonedds_peers.xml), host B on Fast DDS (fixed
+# peers). Needs root for `ip netns`; exit 77
 # (skipped) where namespaces cannot be made.
 source "$(dirname "$0")/lib.sh"
 ns_a="spA$$"
@@ -79,6 +80,8 @@ sleep 0.5
 run_two_hosts discovery_server fastdds "${PIPELINE_LOGS}/client.xml" sigmaplan_discovery_client
 pipeline_stop discovery_server
 
+# With the Cyclone DDS backend (VENDORS=mixed): host A on Cyclone DDS.
+[ "${VENDORS}" = mixed ] || exit 0
 sed -e "s/192.0.2.10/${addr_a}/; s/192.0.2.11/${addr_b}/" \
   "${SOURCE_DIR}/deploy/dds/cyclonedds_peers.xml" > "${PIPELINE_LOGS}/cyclonedds_peers.xml"
 run_two_hosts mixed_peers mixed "${PIPELINE_LOGS}/peers.xml" sigmaplan_peers \

@@ -69,9 +69,10 @@ for role in estimator predictor planner sim; do
   # --help: exit 0, usage on stdout naming the flags, nothing on stderr.
   expect_exit 0 "" -- "$bin" --help
   grep -qF "usage: sigmaplan-$role" "$tmp/out" || fail "$role --help: no usage line: $(cat "$tmp/out")"
-  flags=(--config --domain --help)
+  flags=(--config --domain --backend --help)
   [[ $role == predictor ]] && flags+=(--id)
   [[ $role == sim ]] && flags+=(--out-dir)
+  [[ $role == planner ]] && flags+=(--sample-markers --sample-markers-every)
   for flag in "${flags[@]}"; do
     grep -qF -- "$flag" "$tmp/out" || fail "$role --help does not name $flag"
   done
@@ -101,6 +102,13 @@ for role in estimator predictor planner sim; do
   grep -qF "999" "$tmp/err" || fail "$role --domain 999: value not named: $(cat "$tmp/err")"
   expect_exit 2 "--domain" -- "$bin" --config "$config" "${id[@]}" --domain -1
   expect_exit 2 "--domain" -- "$bin" --config "$config" "${id[@]}" --domain x1
+  # The backend: --backend over SIGMAPLAN_DDS_BACKEND over transport.backend.
+  expect_exit 2 "--backend: unknown DDS backend 'opendds' (fastdds or cyclonedds)" -- \
+    "$bin" --config "$config" "${id[@]}" --backend opendds
+  expect_exit 2 "SIGMAPLAN_DDS_BACKEND: unknown DDS backend 'rti'" -- \
+    env SIGMAPLAN_DDS_BACKEND=rti "$bin" --config "$config" "${id[@]}"
+  expect_exit 2 "--backend: unknown DDS backend 'opendds'" -- \
+    env SIGMAPLAN_DDS_BACKEND=rti "$bin" --config "$config" "${id[@]}" --backend opendds
 done
 
 # The predictor needs --id; the others do not take it.
@@ -110,6 +118,11 @@ for role in estimator planner sim; do
   bin=${!role}
   expect_exit 2 "unknown flag '--id'" -- "$bin" --config "$config" --id w1
 done
+
+# The planner's marker flags: counts in range, numbers only.
+expect_exit 2 "--sample-markers" -- "$planner" --config "$config" --sample-markers -1
+expect_exit 2 "--sample-markers" -- "$planner" --config "$config" --sample-markers many
+expect_exit 2 "--sample-markers-every" -- "$planner" --config "$config" --sample-markers-every 0
 
 if [[ $failures -ne 0 ]]; then
   echo "nodes_cli_test: $failures failure(s)" >&2

@@ -1,5 +1,5 @@
-// The helpers every process shares: percentiles of reported figures and the
-// named counters of the status messages.
+// The helpers every process shares: percentiles of reported figures, the
+// named counters of the status messages and the throttled rejection log.
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -39,6 +39,21 @@ TEST(Counters, CountByNameFromManyThreads) {
   EXPECT_EQ(snapshot[0].name, "rejected_nan");
   EXPECT_EQ(snapshot[1].name, "tracks_born");
   EXPECT_EQ(snapshot[1].count, 3u);
+}
+
+// Every rejection is counted; only the 1st, 10th, 100th, ... is logged.
+TEST(CountRejection, CountsAllLogsPowersOfTen) {
+  Counters counters;
+  testing::internal::CaptureStderr();
+  for (int i = 0; i < 150; ++i) CountRejection("planner", &counters, "rejected_frame", "in 'odom'");
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(counters.Get("rejected_frame"), 150u);
+  size_t lines = 0;
+  for (char c : log) lines += c == '\n';
+  EXPECT_EQ(lines, 3u) << log;
+  EXPECT_NE(log.find("planner rejected rejected_frame: in 'odom'\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_frame: in 'odom' (10 so far)"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_frame: in 'odom' (100 so far)"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -15,6 +15,9 @@ namespace cdds = cyclonedds;
 
 std::string Reason(dds_return_t rc) { return dds_strretcode(rc); }
 
+/// How long a writer being deleted waits for its samples to be acknowledged.
+constexpr dds_duration_t kLastSamplesWait = DDS_MSECS(200);
+
 /// A dds_qos_t that frees itself.
 struct QosHandle {
   QosHandle() : qos(dds_create_qos()) {}
@@ -136,7 +139,12 @@ class CycloneWriter final : public RawWriter {
       throw std::runtime_error("cannot create a writer on " + topic + ": " + Reason(writer_));
     }
   }
-  ~CycloneWriter() override { dds_delete(writer_); }
+  ~CycloneWriter() override {
+    // A process's last samples (the planner's stop) reach matched reliable
+    // readers before the writer goes.
+    dds_wait_for_acks(writer_, kLastSamplesWait);
+    dds_delete(writer_);
+  }
 
   bool Write(const void* message) override {
     typename cdds::Wire<T>::Type wire{};

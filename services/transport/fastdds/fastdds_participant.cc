@@ -22,6 +22,9 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+/// How long a writer being deleted waits for its samples to be acknowledged.
+constexpr std::uint32_t kLastSamplesWaitNs = 200'000'000;
+
 void ApplyQos(const Qos& q, dds::ReliabilityQosPolicy* reliability,
               dds::DurabilityQosPolicy* durability, dds::HistoryQosPolicy* history) {
   reliability->kind = q.reliability == Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
@@ -78,7 +81,12 @@ class FastWriter final : public RawWriter {
     writer_ = context->publisher->create_datawriter(context->GetTopic<T>(topic), qos);
     if (writer_ == nullptr) throw std::runtime_error("cannot create a writer on " + topic);
   }
-  ~FastWriter() override { context_->publisher->delete_datawriter(writer_); }
+  ~FastWriter() override {
+    // A process's last samples (the planner's stop) reach matched reliable
+    // readers before the writer goes.
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, kLastSamplesWaitNs));
+    context_->publisher->delete_datawriter(writer_);
+  }
 
   bool Write(const void* message) override {
     typename fastdds::Wire<T>::Type wire;

@@ -1,0 +1,274 @@
+// ros2_wire_fastdds: a fake ROS 2 node on the raw Fast DDS 2.9 API (one
+// participant with user_data "enclave=/;", topics rt/<name>, types
+// <pkg>::msg::dds_::<Type>_ from tests/wire/humble/*.idl by fastddsgen,
+// rclcpp::QoS(10) set explicitly). UDPv4 on 127.0.0.1 only, initial peer
+// 127.0.0.1 (DDS-NOTES.md, loopback). Modes and checks: wire_node.h.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "ros2_humblePubSubTypes.h"
+#include "sigmaplan_detectionsPubSubTypes.h"
+#include "tests/wire/wire_node.h"
+
+namespace sigmaplan::wire {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+namespace gm = geometry_msgs::msg::dds_;
+
+void Check(bool ok, const std::string& what) {
+  if (!ok) throw std::runtime_error("Fast DDS: " + what);
+}
+
+template <class WireTime>
+void StampToWire(std::int64_t ns, WireTime* t) {
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+  SplitStamp(ns, &sec, &nanosec);
+  t->sec(sec);
+  t->nanosec(nanosec);
+}
+
+template <class WireHeader>
+void HeaderToWire(const Header& in, WireHeader* out) {
+  StampToWire(in.stamp_ns, &out->stamp());
+  out->frame_id(in.frame_id);
+}
+
+template <class WireHeader>
+Header HeaderFromWire(const WireHeader& in) {
+  return {JoinStamp(in.stamp().sec(), in.stamp().nanosec()), in.frame_id()};
+}
+
+void Vec3ToWire(const Vec3& v, gm::Vector3_* out) {
+  out->x(v.x);
+  out->y(v.y);
+  out->z(v.z);
+}
+Vec3 Vec3FromWire(const gm::Vector3_& v) { return {v.x(), v.y(), v.z()}; }
+
+void PoseToWire(const Vec3& p, const Quat& q, gm::Pose_* out) {
+  out->position().x(p.x);
+  out->position().y(p.y);
+  out->position().z(p.z);
+  out->orientation().x(q.x);
+  out->orientation().y(q.y);
+  out->orientation().z(q.z);
+  out->orientation().w(q.w);
+}
+
+/// One topic: its type registered, a writer or a reader with rclcpp::QoS(10).
+class FastDdsEndpoints : public Endpoints {
+ public:
+  explicit FastDdsEndpoints(const Options& options) {
+    dds::DomainParticipantFactory* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+    qos.name("ros2_wire_fastdds");
+    const std::string user_data = kRosUserData;
+    qos.user_data().data_vec(
+        std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
+    // Loopback only: UDPv4 on 127.0.0.1, discovery by the initial peer
+    // 127.0.0.1 without a port (participant ids 0..31 of the domain).
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    udp->maxInitialPeersRange = 32;
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(udp);
+    eprosima::fastrtps::rtps::Locator_t peer;
+    peer.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
+    qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+    participant_ = factory->create_participant(options.domain, qos);
+    Check(participant_ != nullptr,
+          "create_participant failed on domain " + std::to_string(options.domain));
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    Check(publisher_ && subscriber_, "create_publisher/subscriber failed");
+    if (options.mode == Mode::kSim) {
+      cmd_vel_w_ = Writer("rt/cmd_vel", new gm::Twist_PubSubType());
+      odom_r_ = Reader("rt/odom", new nav_msgs::msg::dds_::Odometry_PubSubType());
+    } else {
+      odom_w_ = Writer("rt/odom", new nav_msgs::msg::dds_::Odometry_PubSubType());
+      goal_w_ = Writer("rt/goal_pose", new gm::PoseStamped_PubSubType());
+      detections_w_ = Writer("rt/sigmaplan/detections",
+                             new sigmaplan_msgs::msg::dds_::AgentDetections_PubSubType());
+      cmd_vel_r_ = Reader("rt/cmd_vel", new gm::Twist_PubSubType());
+    }
+  }
+
+  ~FastDdsEndpoints() override {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  int CmdVelMatched() override {
+    return cmd_vel_w_ ? Matched(cmd_vel_w_) : Matched(Need(cmd_vel_r_, "cmd_vel reader"));
+  }
+  int OdomMatched() override {
+    return odom_r_ ? Matched(odom_r_) : Matched(Need(odom_w_, "odom writer"));
+  }
+  int GoalMatched() override { return Matched(Need(goal_w_, "goal_pose writer")); }
+  int DetectionsMatched() override { return Matched(Need(detections_w_, "detections writer")); }
+
+  void WriteCmdVel(const Twist& m) override {
+    gm::Twist_ w;
+    Vec3ToWire(m.linear, &w.linear());
+    Vec3ToWire(m.angular, &w.angular());
+    Check(Need(cmd_vel_w_, "cmd_vel writer")->write(&w), "write cmd_vel");
+  }
+
+  void WriteOdom(const Odom& m) override {
+    nav_msgs::msg::dds_::Odometry_ w;  // covariances stay zero
+    HeaderToWire(m.header, &w.header());
+    w.child_frame_id(m.child_frame_id);
+    PoseToWire(m.position, m.orientation, &w.pose().pose());
+    Vec3ToWire(m.linear, &w.twist().twist().linear());
+    Vec3ToWire(m.angular, &w.twist().twist().angular());
+    Check(Need(odom_w_, "odom writer")->write(&w), "write odom");
+  }
+
+  void WriteGoal(const PoseStamped& m) override {
+    gm::PoseStamped_ w;
+    HeaderToWire(m.header, &w.header());
+    PoseToWire(m.position, m.orientation, &w.pose());
+    Check(Need(goal_w_, "goal_pose writer")->write(&w), "write goal_pose");
+  }
+
+  void WriteNoDetections(const Header& h) override {
+    sigmaplan_msgs::msg::dds_::AgentDetections_ w;
+    HeaderToWire(h, &w.header());
+    Check(Need(detections_w_, "detections writer")->write(&w), "write detections");
+  }
+
+  bool TakeOdom(Odom* m) override {
+    nav_msgs::msg::dds_::Odometry_ w;
+    if (!Take(Need(odom_r_, "odom reader"), &w)) return false;
+    m->header = HeaderFromWire(w.header());
+    m->child_frame_id = w.child_frame_id();
+    const gm::Pose_& p = w.pose().pose();
+    m->position = {p.position().x(), p.position().y(), p.position().z()};
+    m->orientation = {p.orientation().x(), p.orientation().y(), p.orientation().z(),
+                      p.orientation().w()};
+    m->linear = Vec3FromWire(w.twist().twist().linear());
+    m->angular = Vec3FromWire(w.twist().twist().angular());
+    return true;
+  }
+
+  bool TakeCmdVel(Twist* m) override {
+    gm::Twist_ w;
+    if (!Take(Need(cmd_vel_r_, "cmd_vel reader"), &w)) return false;
+    *m = {Vec3FromWire(w.linear()), Vec3FromWire(w.angular())};
+    return true;
+  }
+
+ private:
+  template <class T>
+  static T* Need(T* endpoint, const char* what) {
+    if (endpoint == nullptr) throw std::logic_error(std::string("no ") + what + " in this mode");
+    return endpoint;
+  }
+
+  dds::Topic* MakeTopic(const std::string& name, dds::TopicDataType* type) {
+    dds::TypeSupport support(type);
+    Check(support.register_type(participant_) == ReturnCode_t::RETCODE_OK,
+          "register_type " + support.get_type_name());
+    dds::Topic* topic =
+        participant_->create_topic(name, support.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    Check(topic != nullptr, "create_topic " + name);
+    std::cout << "topic " << name << " type " << support.get_type_name() << "\n";
+    return topic;
+  }
+
+  // rclcpp::QoS(10): reliable, volatile, keep last 10 (the rest default:
+  // infinite deadline and lifespan, automatic liveliness).
+  template <class Qos>
+  static void Ros2Default(Qos* q) {
+    q->reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+    q->durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    q->history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q->history().depth = kRosHistoryDepth;
+  }
+
+  dds::DataWriter* Writer(const std::string& name, dds::TopicDataType* type) {
+    dds::Topic* topic = MakeTopic(name, type);
+    dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+    Ros2Default(&q);
+    dds::DataWriter* w = publisher_->create_datawriter(topic, q);
+    Check(w != nullptr, "create_datawriter " + name);
+    return w;
+  }
+
+  dds::DataReader* Reader(const std::string& name, dds::TopicDataType* type) {
+    dds::Topic* topic = MakeTopic(name, type);
+    dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+    Ros2Default(&q);
+    dds::DataReader* r = subscriber_->create_datareader(topic, q);
+    Check(r != nullptr, "create_datareader " + name);
+    return r;
+  }
+
+  static int Matched(dds::DataWriter* w) {
+    dds::PublicationMatchedStatus s;
+    w->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  static int Matched(dds::DataReader* r) {
+    dds::SubscriptionMatchedStatus s;
+    r->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+
+  template <class T>
+  static bool Take(dds::DataReader* r, T* sample) {
+    dds::SampleInfo info;
+    while (r->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+    }
+    return false;
+  }
+
+  dds::DomainParticipant* participant_{nullptr};
+  dds::Publisher* publisher_{nullptr};
+  dds::Subscriber* subscriber_{nullptr};
+  dds::DataWriter* cmd_vel_w_{nullptr};
+  dds::DataWriter* odom_w_{nullptr};
+  dds::DataWriter* goal_w_{nullptr};
+  dds::DataWriter* detections_w_{nullptr};
+  dds::DataReader* cmd_vel_r_{nullptr};
+  dds::DataReader* odom_r_{nullptr};
+};
+
+}  // namespace
+}  // namespace sigmaplan::wire
+
+int main(int argc, char** argv) {
+  using namespace sigmaplan::wire;
+  const Options options = ParseOptions(argc, argv, "ros2_wire_fastdds");
+  std::cout << "ros2_wire_fastdds: Fast DDS, domain " << options.domain << ", mode "
+            << (options.mode == Mode::kSim ? "sim" : "planner") << std::endl;
+  try {
+    FastDdsEndpoints endpoints(options);
+    return Run(options, &endpoints);
+  } catch (const std::exception& e) {
+    std::cout << "FAIL: " << e.what() << std::endl;
+    return 1;
+  }
+}

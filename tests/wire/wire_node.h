@@ -1,0 +1,108 @@
+// A fake ROS 2 node for the wire-level interoperability test
+// (tests/wire/ros2_wire_test.sh): what both vendor programs share. The
+// messages here are plain C++ mirrors of the ROS 2 Humble fields the test
+// uses; each vendor program
+// (ros2_wire_fastdds.cc, ros2_wire_cyclonedds.cc) moves them to and from
+// its own generated types (tests/wire/humble/*.idl) and implements Endpoints
+// with the raw vendor API. Options, the two modes and every check live here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace sigmaplan::wire {
+
+struct Vec3 {
+  double x{0.0}, y{0.0}, z{0.0};
+};
+struct Quat {
+  double x{0.0}, y{0.0}, z{0.0}, w{1.0};
+};
+struct Header {
+  std::int64_t stamp_ns{0};  ///< builtin_interfaces/Time as nanoseconds
+  std::string frame_id;
+};
+/// nav_msgs/Odometry without the covariances.
+struct Odom {
+  Header header;
+  std::string child_frame_id;
+  Vec3 position;
+  Quat orientation;
+  Vec3 linear, angular;  ///< twist.twist
+};
+/// geometry_msgs/Twist.
+struct Twist {
+  Vec3 linear, angular;
+};
+/// geometry_msgs/PoseStamped.
+struct PoseStamped {
+  Header header;
+  Vec3 position;
+  Quat orientation;
+};
+
+enum class Mode { kSim, kPlanner };
+
+struct Options {
+  int domain{-1};
+  Mode mode{Mode::kSim};
+  double match_timeout_s{30.0};  ///< discovery of the service's endpoints
+  // --mode sim
+  double vx{0.6}, vy{-0.4};  ///< [m/s] cmd_vel linear (body frame = map frame at yaw 0)
+  double drive_s{4.0};       ///< cmd_vel published this long at 20 Hz
+  double settle_s{1.0};      ///< the first part of driving is left out of the speed fit
+  double observe_s{2.5};     ///< odom watched this long after the last cmd_vel
+  double expect_yaw{0.0};    ///< [rad] the robot's (constant) heading
+  std::string frame_id{"map"};
+  std::string child_frame_id{"base_link"};
+  // --mode planner
+  double robot_x{-4.0}, robot_y{4.0};  ///< [m] the odometry published (clear of obstacles)
+  /// [m] goal A at robot + (dx, dy), B at robot - (dx, dy). Along an axis:
+  /// the planner clips each axis to u_max, so off the axes its commands lean
+  /// towards the diagonal (seen 14 deg off at (3, 1.5)).
+  double goal_dx{3.0}, goal_dy{0.0};
+  double phase_timeout_s{30.0};  ///< per goal
+};
+
+/// Parses the command line; prints usage and exits 2 on an error, 0 on --help.
+Options ParseOptions(int argc, char** argv, const char* program);
+
+/// The endpoints of one mode, made by a vendor program with its raw API:
+/// sim mode: writer cmd_vel, reader odom; planner mode: writers odom,
+/// goal_pose and sigmaplan/detections, reader cmd_vel. Every one with
+/// rclcpp::QoS(10): reliable, volatile, keep last 10. A call for an
+/// endpoint the mode does not have is a programming error (throws).
+class Endpoints {
+ public:
+  virtual ~Endpoints() = default;
+  /// Remote endpoints matched with ours on that topic.
+  virtual int CmdVelMatched() = 0;
+  virtual int OdomMatched() = 0;
+  virtual int GoalMatched() = 0;
+  virtual int DetectionsMatched() = 0;
+  virtual void WriteCmdVel(const Twist& m) = 0;
+  virtual void WriteOdom(const Odom& m) = 0;
+  virtual void WriteGoal(const PoseStamped& m) = 0;
+  /// An empty sigmaplan_msgs/AgentDetections batch (a tracker seeing nobody).
+  virtual void WriteNoDetections(const Header& h) = 0;
+  /// The next received sample, false when none is waiting.
+  virtual bool TakeOdom(Odom* m) = 0;
+  virtual bool TakeCmdVel(Twist* m) = 0;
+};
+
+/// Runs the mode; prints what it saw and "PASS: ..." or "FAIL: reason".
+/// Returns the exit status: 0 pass, 1 fail.
+int Run(const Options& options, Endpoints* endpoints);
+
+/// System clock [ns since the epoch]: ROS time of a stamp.
+std::int64_t WallNs();
+
+/// builtin_interfaces/Time <-> ns.
+void SplitStamp(std::int64_t ns, std::int32_t* sec, std::uint32_t* nanosec);
+std::int64_t JoinStamp(std::int32_t sec, std::uint32_t nanosec);
+
+/// The participant's user_data, as a ROS 2 node (rmw) sets it.
+inline constexpr const char* kRosUserData = "enclave=/;";
+inline constexpr int kRosHistoryDepth = 10;  ///< rclcpp::QoS(10)
+
+}  // namespace sigmaplan::wire
