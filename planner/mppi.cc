@@ -21,16 +21,21 @@ const char* PlanStatusName(PlanStatus status) {
   return "unknown";
 }
 
-double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
-                   std::vector<double>* weights) {
+std::pair<double, double> FiniteRange(const std::vector<double>& values) {
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
-  for (double c : costs) {
-    if (std::isfinite(c)) {
-      lo = std::min(lo, c);
-      hi = std::max(hi, c);
+  for (double v : values) {
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
     }
   }
+  return {lo, hi};
+}
+
+double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
+                   std::vector<double>* weights) {
+  const auto [lo, hi] = FiniteRange(costs);
   const double range = hi - lo;
   const double scale = params.normalize_costs ? (range > 0.0 ? 1.0 / range : 0.0) : 1.0;
   weights->resize(costs.size());

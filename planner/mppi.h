@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -91,6 +92,9 @@ class MppiPlanner {
   Eigen::Vector2d goal_;
   std::uint32_t iteration_{0};
 };
+
+/// Smallest and largest finite value of `values` (+inf, -inf if none).
+std::pair<double, double> FiniteRange(const std::vector<double>& values);
 
 /// Softmax weights of MPPI: exp(-(S - min)/lambda), after optional
 /// normalisation of S to [0, 1]. Writes weights (not normalised) and returns

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "planner/mppi.h"
 #include "planner/robot_model.h"
 
 namespace sigmaplan::nodes {
@@ -83,14 +84,7 @@ msgs::MarkerArray SampleMarkers(const msgs::Header& header, RobotKind kind, doub
   msgs::MarkerArray out;
   out.markers.push_back(DeleteAll(header, kSampledNamespace));
   out.markers.push_back(DeleteAll(header, kChosenPlanNamespace));
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (double c : costs) {
-    if (std::isfinite(c)) {
-      lo = std::min(lo, c);
-      hi = std::max(hi, c);
-    }
-  }
+  const auto [lo, hi] = FiniteRange(costs);
   const std::vector<int> picked = PickSamplesByCost(costs, options.count);
   for (size_t i = 0; i < picked.size(); ++i) {
     const int m = picked[i];

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "services/transport/backend.h"
 #include "services/transport/cyclonedds/cyclonedds_convert.h"
 
 namespace sigmaplan::transport {
@@ -249,30 +250,15 @@ class CycloneParticipant final : public Participant {
  protected:
   std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic, msgs::MessageType type,
                                              const Qos& qos) override {
-    switch (type) {
-#define SIGMAPLAN_CASE(domain, pkg, wire) \
-  case msgs::MessageType::k##domain:      \
-    return std::make_unique<CycloneWriter<msgs::domain>>(&context_, topic, qos);
-      SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
-#undef SIGMAPLAN_CASE
-    }
-    throw std::logic_error("unknown message type");
+    return MakeForType<CycloneWriter, RawWriter>(type, &context_, topic, qos);
   }
 
   std::unique_ptr<RawReader> CreateRawReader(const std::string& topic, msgs::MessageType type,
                                              const Qos& qos,
                                              std::function<void(const void*)> on_message,
                                              ErrorCallback on_error) override {
-    switch (type) {
-#define SIGMAPLAN_CASE(domain, pkg, wire)                                       \
-  case msgs::MessageType::k##domain:                                            \
-    return std::make_unique<CycloneReader<msgs::domain>>(&context_, topic, qos, \
-                                                         std::move(on_message), \
-                                                         std::move(on_error));
-      SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
-#undef SIGMAPLAN_CASE
-    }
-    throw std::logic_error("unknown message type");
+    return MakeForType<CycloneReader, RawReader>(type, &context_, topic, qos, std::move(on_message),
+                                      std::move(on_error));
   }
 
  private:
