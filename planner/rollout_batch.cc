@@ -14,6 +14,9 @@ namespace {
 
 constexpr int L = BatchRolloutEvaluator::kLanes;
 
+/// [m] A robot position no agent's attention reaches (shared trajectories).
+constexpr double kFarAway = 1e6;
+
 struct alignas(64) Lane {
   double v[L];
   double& operator[](int l) { return v[l]; }
@@ -63,9 +66,9 @@ void NormalsLanes(const RngKey& key, Lane out[4]) {
 inline void RobotFieldAndClip(const double* __restrict px, const double* __restrict py,
                               const double* __restrict rx, const double* __restrict ry,
                               const double* __restrict d, const double* __restrict attentive,
-                              double gain, double radius, double u_max,
-                              const double* __restrict hx, const double* __restrict hy,
-                              double* __restrict vx, double* __restrict vy) {
+                              double gain, double radius, double u_max, const double* __restrict hx,
+                              const double* __restrict hy, double* __restrict vx,
+                              double* __restrict vy) {
   for (int l = 0; l < L; ++l) {
     const double floor_d = std::max(d[l], kDistanceFloor);
     const double t = gain * fast::TanhNonNegative(1.0 / floor_d);
@@ -83,6 +86,9 @@ struct BatchRolloutEvaluator::Block {
   std::vector<Lane> sx, sy;  ///< sigma points, [agent * kSigma2 + i]
   std::vector<Lane> px, py;  ///< Monte Carlo particles, [agent * K + j]
   std::vector<Lane> lcb;     ///< per agent
+  /// ECUT, per agent: 0 while every lane follows shared_sigma_, 1 once a
+  /// lane's robot came within attention range (then sx, sy hold the lanes').
+  std::vector<char> diverged;
 };
 
 bool BatchRolloutEvaluator::Supports(const PlannerParams&, const AgentModelParams& model,
@@ -103,6 +109,16 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
   std::string why;
   if (!Supports(params_, model_, &why)) throw std::invalid_argument("batch evaluator: " + why);
   weights_ = ComputeUtWeights(2, params_.prediction.ut);
+  // Beyond the largest range an attentive mode needs, no point is attentive.
+  double range = -std::numeric_limits<double>::infinity();
+  for (const Mode& mode : model_.modes) {
+    if (!mode.attentive) continue;
+    double needs = std::numeric_limits<double>::infinity();
+    for (const Activation& act : mode.activations) needs = std::min(needs, act.range);
+    range = std::max(range, needs);
+  }
+  // A margin far above rounding: the test is conservative, never wrong.
+  attention_range2_ = range < 0.0 ? -1.0 : std::pow(range * (1.0 + 1e-9) + 1e-9, 2);
 }
 
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
@@ -115,6 +131,7 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
   }
+  ComputeSharedTrajectory();
   cv_sigma_.clear();
   if (pred.variant == PredictionVariant::kConstVelocity) {
     // The const-velocity forecast does not depend on the robot: once per input.
@@ -126,6 +143,51 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
       }
       cv_sigma_.push_back(std::move(step));
     }
+  }
+}
+
+void BatchRolloutEvaluator::ComputeSharedTrajectory() {
+  const PredictionVariant variant = params_.prediction.variant;
+  shared_sigma_.clear();
+  shared_mean_.clear();
+  shared_repaired_.clear();
+  if (variant == PredictionVariant::kMonteCarlo || variant == PredictionVariant::kConstVelocity) {
+    return;
+  }
+  const int agents = static_cast<int>(input_.agents.size());
+  const int horizon = params_.mppi.horizon;
+  const Switching switching = SwitchingOf(variant);
+  // The robot far from every agent: no point is attentive, and the robot's
+  // position enters the step only multiplied by that zero.
+  const Lane far = Broadcast(kFarAway);
+  Block block;
+  block.sx.resize(static_cast<size_t>(agents) * kSigma2);
+  block.sy.resize(static_cast<size_t>(agents) * kSigma2);
+  for (int a = 0; a < agents; ++a) {
+    for (int i = 0; i < kSigma2; ++i) {
+      block.sx[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].x());
+      block.sy[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].y());
+    }
+  }
+  shared_sigma_.push_back(initial_sigma_);
+  for (int k = 0; k < horizon; ++k) {
+    std::vector<char> repaired(agents, 0);
+    std::vector<Sigma2> next(agents);
+    for (int a = 0; a < agents; ++a) {
+      long jittered = 0;
+      EcutAgentStep(&block, a, far.v, far.v, switching, 1, &jittered);
+      repaired[a] = jittered > 0 ? 1 : 0;
+      for (int i = 0; i < kSigma2; ++i) {
+        next[a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
+      }
+    }
+    shared_repaired_.push_back(std::move(repaired));
+    shared_sigma_.push_back(std::move(next));
+  }
+  for (const std::vector<Sigma2>& step : shared_sigma_) {
+    std::vector<Eigen::Vector2d> means;
+    for (const Sigma2& points : step) means.push_back(SigmaMean2(points, weights_));
+    shared_mean_.push_back(std::move(means));
   }
 }
 
@@ -187,7 +249,8 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
           for (int l = 0; l < L; ++l) {
             const double h = std::sqrt(hx[l] * hx[l] + hy[l] * hy[l]);
             const double dot = hx[l] * (rx[l] - px[l]) + hy[l] * (ry[l] - py[l]);
-            const double sees = (h <= kSpeedFloor ? 1.0 : 0.0) + (d[l] <= kDistanceFloor ? 1.0 : 0.0) +
+            const double sees = (h <= kSpeedFloor ? 1.0 : 0.0) +
+                                (d[l] <= kDistanceFloor ? 1.0 : 0.0) +
                                 (dot >= cos_half * h * d[l] ? 1.0 : 0.0);
             holds[l] *= (d[l] - range <= 0.0 ? 1.0 : 0.0) * (sees > 0.0 ? 1.0 : 0.0);
           }
@@ -215,6 +278,85 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
   }
 }
 
+void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, const double* ry,
+                                          Switching switching, int count, long* jittered) const {
+  const UtWeights& w = weights_;
+  const double sigma_wc[kSigma2] = {w.cov0, w.other, w.other, w.other, w.other};
+  const double dt = params_.mppi.dt;
+  const bool diagonal = params_.prediction.diagonal_covariance;
+  Lane* sx = &b->sx[a * kSigma2];
+  Lane* sy = &b->sy[a * kSigma2];
+  Lane fx[kSigma2], fy[kSigma2], q[kSigma2];
+  if (switching == Switching::kMean) {
+    Lane mx, my, vx, vy, var;
+    for (int l = 0; l < L; ++l) {
+      mx[l] = w.mean0 * sx[0][l];
+      my[l] = w.mean0 * sy[0][l];
+    }
+    for (int i = 1; i < kSigma2; ++i) {
+      for (int l = 0; l < L; ++l) {
+        mx[l] += w.other * sx[i][l];
+        my[l] += w.other * sy[i][l];
+      }
+    }
+    AgentVelocity(mx.v, my.v, rx, ry, true, vx.v, vy.v, var.v);
+    for (int i = 0; i < kSigma2; ++i) {
+      for (int l = 0; l < L; ++l) {
+        fx[i][l] = sx[i][l] + dt * vx[l];
+        fy[i][l] = sy[i][l] + dt * vy[l];
+        q[i][l] = dt * dt * var[l];
+      }
+    }
+  } else {
+    for (int i = 0; i < kSigma2; ++i) {
+      Lane vx, vy, var;
+      AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, vx.v, vy.v, var.v);
+      for (int l = 0; l < L; ++l) {
+        fx[i][l] = sx[i][l] + dt * vx[l];
+        fy[i][l] = sy[i][l] + dt * vy[l];
+        q[i][l] = dt * dt * var[l];
+      }
+    }
+  }
+  // Closed-form compression, then new sigma points (2x2 Cholesky with repair).
+  for (int l = 0; l < L; ++l) {
+    double mux = w.mean0 * fx[0][l], muy = w.mean0 * fy[0][l];
+    for (int i = 1; i < kSigma2; ++i) {
+      mux += w.other * fx[i][l];
+      muy += w.other * fy[i][l];
+    }
+    double cxx = 0.0, cxy = 0.0, cyy = 0.0;
+    for (int i = 0; i < kSigma2; ++i) {
+      const double dx = fx[i][l] - mux, dy = fy[i][l] - muy;
+      cxx += sigma_wc[i] * (q[i][l] + dx * dx);
+      cxy += sigma_wc[i] * (dx * dy);
+      cyy += sigma_wc[i] * (q[i][l] + dy * dy);
+    }
+    if (diagonal) cxy = 0.0;
+    const double half_trace = 0.5 * (cxx + cyy);
+    const double radius = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    const double margin = kRelativeJitter * std::max(std::max(std::abs(cxx), std::abs(cyy)), 1e-12);
+    const double min_eig = half_trace - radius;
+    const bool repair = !(min_eig > margin);
+    const double shift = repair ? margin - min_eig : 0.0;
+    *jittered += static_cast<int>(repair) & static_cast<int>(l < count);
+    const double l00 = std::sqrt(cxx + shift);
+    const double l10 = cxy / l00;
+    const double l11 = std::sqrt(std::max(cyy + shift - l10 * l10, 0.0));
+    const double c0x = w.spread * l00, c0y = w.spread * l10, c1y = w.spread * l11;
+    sx[0][l] = mux;
+    sy[0][l] = muy;
+    sx[1][l] = mux + c0x;
+    sy[1][l] = muy + c0y;
+    sx[2][l] = mux;
+    sy[2][l] = muy + c1y;
+    sx[3][l] = mux - c0x;
+    sy[3][l] = muy - c0y;
+    sx[4][l] = mux;
+    sy[4][l] = muy - c1y;
+  }
+}
+
 void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end,
                                      double* costs, RepairStats* stats) const {
   Block block;
@@ -222,6 +364,7 @@ void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, i
   block.sx.resize(agents * kSigma2);
   block.sy.resize(agents * kSigma2);
   block.lcb.resize(agents);
+  block.diverged.resize(agents);
   if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
     block.px.resize(agents * params_.prediction.mc_particles);
     block.py.resize(agents * params_.prediction.mc_particles);
@@ -240,7 +383,6 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const int agents = static_cast<int>(input_.agents.size());
   const UtWeights& w = weights_;
   const double sigma_w[kSigma2] = {w.mean0, w.other, w.other, w.other, w.other};
-  const double sigma_wc[kSigma2] = {w.cov0, w.other, w.other, w.other, w.other};
   const int particles = pred.mc_particles;
   const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
   const bool ecut = !monte_carlo && pred.variant != PredictionVariant::kConstVelocity;
@@ -249,15 +391,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const int ipa = ParticleIndicesPerAgent(particles);
   long jittered = 0;
 
-  // Initial agent state.
-  if (ecut) {
-    for (int a = 0; a < agents; ++a) {
-      for (int i = 0; i < kSigma2; ++i) {
-        b->sx[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].x());
-        b->sy[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].y());
-      }
-    }
-  }
+  // Initial agent state: ECUT agents start on the shared trajectory.
+  std::fill(b->diverged.begin(), b->diverged.end(), 0);
   if (monte_carlo) {
     for (int a = 0; a < agents; ++a) {
       const Eigen::Vector2d& mu = input_.agents[a].mean;
@@ -294,78 +429,34 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     // Agents step with the robot where it is now.
     if (ecut) {
       for (int a = 0; a < agents; ++a) {
-        Lane* sx = &b->sx[a * kSigma2];
-        Lane* sy = &b->sy[a * kSigma2];
-        Lane fx[kSigma2], fy[kSigma2], q[kSigma2];
-        if (switching == Switching::kMean) {
-          Lane mx, my, vx, vy, var;
-          for (int l = 0; l < L; ++l) {
-            mx[l] = w.mean0 * sx[0][l];
-            my[l] = w.mean0 * sy[0][l];
-          }
-          for (int i = 1; i < kSigma2; ++i) {
-            for (int l = 0; l < L; ++l) {
-              mx[l] += w.other * sx[i][l];
-              my[l] += w.other * sy[i][l];
+        if (!b->diverged[a]) {
+          // Every lane's agent is on the shared trajectory (robot far away)
+          // until a lane's robot comes within attention range of a point
+          // whose mode decides the step: then the block goes its own way.
+          bool near = false;
+          if (switching != Switching::kNever) {
+            const Sigma2& shared = shared_sigma_[k][a];
+            const int points = switching == Switching::kMean ? 1 : kSigma2;
+            for (int i = 0; i < points; ++i) {
+              const Eigen::Vector2d p =
+                  switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
+              for (int l = 0; l < L; ++l) {
+                const double tx = rx[l] - p.x(), ty = ry[l] - p.y();
+                near |= tx * tx + ty * ty <= attention_range2_;
+              }
             }
           }
-          AgentVelocity(mx.v, my.v, rx.v, ry.v, true, vx.v, vy.v, var.v);
+          if (!near) {
+            jittered += shared_repaired_[k][a] ? count : 0;
+            continue;
+          }
+          b->diverged[a] = 1;
           for (int i = 0; i < kSigma2; ++i) {
-            for (int l = 0; l < L; ++l) {
-              fx[i][l] = sx[i][l] + dt * vx[l];
-              fy[i][l] = sy[i][l] + dt * vy[l];
-              q[i][l] = dt * dt * var[l];
-            }
-          }
-        } else {
-          for (int i = 0; i < kSigma2; ++i) {
-            Lane vx, vy, var;
-            AgentVelocity(sx[i].v, sy[i].v, rx.v, ry.v, switching != Switching::kNever, vx.v,
-                          vy.v, var.v);
-            for (int l = 0; l < L; ++l) {
-              fx[i][l] = sx[i][l] + dt * vx[l];
-              fy[i][l] = sy[i][l] + dt * vy[l];
-              q[i][l] = dt * dt * var[l];
-            }
+            b->sx[a * kSigma2 + i] = Broadcast(shared_sigma_[k][a][i].x());
+            b->sy[a * kSigma2 + i] = Broadcast(shared_sigma_[k][a][i].y());
           }
         }
-        // Closed-form compression, then new sigma points (2x2 Cholesky with repair).
-        for (int l = 0; l < L; ++l) {
-          double mux = w.mean0 * fx[0][l], muy = w.mean0 * fy[0][l];
-          for (int i = 1; i < kSigma2; ++i) {
-            mux += w.other * fx[i][l];
-            muy += w.other * fy[i][l];
-          }
-          double cxx = 0.0, cxy = 0.0, cyy = 0.0;
-          for (int i = 0; i < kSigma2; ++i) {
-            const double dx = fx[i][l] - mux, dy = fy[i][l] - muy;
-            cxx += sigma_wc[i] * (q[i][l] + dx * dx);
-            cxy += sigma_wc[i] * (dx * dy);
-            cyy += sigma_wc[i] * (q[i][l] + dy * dy);
-          }
-          if (pred.diagonal_covariance) cxy = 0.0;
-          const double half_trace = 0.5 * (cxx + cyy);
-          const double radius = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-          const double margin = kRelativeJitter * std::max(std::max(std::abs(cxx), std::abs(cyy)), 1e-12);
-          const double min_eig = half_trace - radius;
-          const bool repair = !(min_eig > margin);
-          const double shift = repair ? margin - min_eig : 0.0;
-          jittered += static_cast<int>(repair) & static_cast<int>(l < count);
-          const double l00 = std::sqrt(cxx + shift);
-          const double l10 = cxy / l00;
-          const double l11 = std::sqrt(std::max(cyy + shift - l10 * l10, 0.0));
-          const double c0x = w.spread * l00, c0y = w.spread * l10, c1y = w.spread * l11;
-          sx[0][l] = mux;
-          sy[0][l] = muy;
-          sx[1][l] = mux + c0x;
-          sy[1][l] = muy + c0y;
-          sx[2][l] = mux;
-          sy[2][l] = muy + c1y;
-          sx[3][l] = mux - c0x;
-          sy[3][l] = muy - c0y;
-          sx[4][l] = mux;
-          sy[4][l] = muy - c1y;
-        }
+        EcutAgentStep(b, a, rx.v, ry.v, switching, count, &jittered);
       }
     } else if (monte_carlo) {
       for (int a = 0; a < agents; ++a) {
@@ -396,8 +487,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       }
     } else {
       for (int l = 0; l < L; ++l) {
-        const Eigen::Vector3d x = RobotStep(RobotKind::kUnicycle, {rx[l], ry[l], rt[l]},
-                                            {ux[l], uy[l]}, dt);
+        const Eigen::Vector3d x =
+            RobotStep(RobotKind::kUnicycle, {rx[l], ry[l], rt[l]}, {ux[l], uy[l]}, dt);
         rx[l] = x.x();
         ry[l] = x.y();
         rt[l] = x.z();
@@ -434,8 +525,14 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         double px[kSigma2][L], py[kSigma2][L];
         for (int i = 0; i < kSigma2; ++i) {
           for (int l = 0; l < L; ++l) {
-            px[i][l] = ecut ? b->sx[a * kSigma2 + i][l] : cv_sigma_[k][a][i].x();
-            py[i][l] = ecut ? b->sy[a * kSigma2 + i][l] : cv_sigma_[k][a][i].y();
+            if (ecut && b->diverged[a]) {
+              px[i][l] = b->sx[a * kSigma2 + i][l];
+              py[i][l] = b->sy[a * kSigma2 + i][l];
+            } else {
+              const Sigma2& p = ecut ? shared_sigma_[k + 1][a] : cv_sigma_[k][a];
+              px[i][l] = p[i].x();
+              py[i][l] = p[i].y();
+            }
           }
         }
         for (int l = 0; l < L; ++l) {
@@ -476,7 +573,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           clear[l] = std::min(clear[l], (std::sqrt(dx * dx + dy * dy) - sub) - cost.robot_radius);
         }
       }
-      for (int l = 0; l < L; ++l) qh[l] += cost.obstacle_weight / std::max(clear[l], cost.barrier_floor);
+      for (int l = 0; l < L; ++l)
+        qh[l] += cost.obstacle_weight / std::max(clear[l], cost.barrier_floor);
     }
     const double vkx = input_.nominal(0, k) * inv_noise, vky = input_.nominal(1, k) * inv_noise;
     for (int l = 0; l < L; ++l) {

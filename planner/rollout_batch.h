@@ -32,20 +32,35 @@ class BatchRolloutEvaluator {
 
  private:
   struct Block;
-  void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block,
-                     double* costs, RepairStats* stats) const;
+  void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block, double* costs,
+                     RepairStats* stats) const;
   void AgentVelocity(const double* px, const double* py, const double* rx, const double* ry,
                      bool robot_allowed, double* __restrict vx, double* __restrict vy,
                      double* __restrict var) const;
+  /// One ECUT step of agent a's sigma points in b (kLanes lanes), with the
+  /// lanes' robot at (rx, ry); counts covariance repairs of lanes < count.
+  void EcutAgentStep(Block* b, int a, const double* rx, const double* ry, Switching switching,
+                     int count, long* jittered) const;
+  /// shared_sigma_ and co. for the current input.
+  void ComputeSharedTrajectory();
 
   PlannerParams params_;
   AgentModelParams model_;
   std::vector<Circle> obstacles_;
   UtWeights weights_;
   RolloutInput input_;
-  std::vector<Sigma2> initial_sigma_;            ///< per agent
-  std::vector<std::vector<Sigma2>> cv_sigma_;    ///< [step][agent], const-velocity
-  std::vector<Eigen::Matrix2d> belief_factor_;   ///< Cholesky factors, Monte Carlo
+  std::vector<Sigma2> initial_sigma_;           ///< per agent
+  std::vector<std::vector<Sigma2>> cv_sigma_;   ///< [step][agent], const-velocity
+  std::vector<Eigen::Matrix2d> belief_factor_;  ///< Cholesky factors, Monte Carlo
+  // ECUT agents whose points no lane's robot has come near follow the
+  // trajectory they have with the robot far away: computed once per input,
+  // bit for bit what each lane would compute (no point attentive).
+  std::vector<std::vector<Sigma2>> shared_sigma_;          ///< [step 0..H][agent]
+  std::vector<std::vector<Eigen::Vector2d>> shared_mean_;  ///< [step 0..H][agent]
+  std::vector<std::vector<char>> shared_repaired_;         ///< [step 0..H-1][agent]
+  /// Squared distance beyond which no point is attentive, with a margin;
+  /// negative: no attentive mode.
+  double attention_range2_{0.0};
 };
 
 }  // namespace sigmaplan

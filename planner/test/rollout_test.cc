@@ -162,6 +162,41 @@ INSTANTIATE_TEST_SUITE_P(
                       BatchCase{"aware_unicycle", "ecut-aware", Unicycle}),
     [](const ::testing::TestParamInfo<BatchCase>& p) { return p.param.name; });
 
+// The batched path lets agents that no sample's robot comes near follow one
+// trajectory shared by all samples, and switches a block of samples to its
+// own agent state once a robot gets within attention range. With the robot
+// next to the crowd (agents attend from the first step), at the start of
+// case 1 (they attend later, or never) and far away (never), it must still
+// equal the reference on every sample.
+TEST(BatchRolloutEvaluator, SharedAgentTrajectoriesMatchReference) {
+  constexpr double kRelativeTolerance = 1e-9;
+  const Eigen::Vector3d robots[] = {{-1.0, -0.2, 0.0}, {2.7, 1.3, 0.0}, {30.0, 30.0, 0.0}};
+  for (const char* variant : {"ecut-aware", "ecut-mean", "ecut-unaware"}) {
+    for (const Eigen::Vector3d& robot : robots) {
+      Case1Problem problem;
+      problem.robot = robot;
+      problem.params.mppi.samples = 96;
+      problem.params.prediction = ParsePredictionVariant(variant);
+      const RolloutInput in = problem.Input(5, 1);
+      const ControlSamples samples = MakeSamples(problem.params, in);
+      RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
+      BatchRolloutEvaluator batch(problem.params, problem.model, problem.obstacles);
+      reference.SetInput(in);
+      batch.SetInput(in);
+      const int m = problem.params.mppi.samples;
+      std::vector<double> want(m), got(m);
+      RepairStats ref_stats, batch_stats;
+      reference.Evaluate(samples, 0, m, want.data(), &ref_stats);
+      batch.Evaluate(samples, 0, m, got.data(), &batch_stats);
+      for (int i = 0; i < m; ++i) {
+        ASSERT_LE(std::abs(got[i] - want[i]), kRelativeTolerance * std::abs(want[i]))
+            << variant << " robot " << robot.transpose() << " sample " << i;
+      }
+      EXPECT_EQ(ref_stats.jittered, batch_stats.jittered) << variant;
+    }
+  }
+}
+
 TEST(BatchRolloutEvaluator, RejectsAgentRepulsion) {
   Case1Problem problem;
   problem.model.agent_repulsion = true;
