@@ -1,6 +1,11 @@
-// ms per MPPI iteration for case 1 per prediction variant and sample count,
-// batched evaluator and reference path in the same run.
+// ms per MPPI iteration for case 1 (10 agents, 2 obstacles, H = 40,
+// dt = 0.05, 5 sigma points per agent), batched evaluator against the
+// reference path in the same run, and how the batched cost per sample, step
+// and agent scales. deploy/bench_rollouts.sh runs them and writes the
+// summary table.
 //   build/tests/benchmarks/sigmaplan_bench --benchmark_filter=Iteration
+//   Iteration/<batched|reference>/<variant>/<M>/<threads>
+//   Scaling/<agents>/<H>: ecut-aware, M = 2000, one thread
 #include <benchmark/benchmark.h>
 
 #include "planner/mppi.h"
@@ -9,16 +14,11 @@
 namespace sigmaplan {
 namespace {
 
-const char* const kVariants[] = {"ecut-aware", "ecut-mean",      "ecut-unaware",
-                                 "mc-20",      "mc-100",         "const-velocity"};
+const char* const kVariants[] = {"ecut-aware", "ecut-mean", "ecut-unaware",
+                                 "mc-20",      "mc-100",    "const-velocity"};
 
-void MppiIteration(benchmark::State& state, bool reference) {
-  const Scenario s = Case1PaperScenario();
-  PlannerParams p = s.planner;
-  p.prediction = ParsePredictionVariant(kVariants[state.range(0)]);
-  p.mppi.samples = static_cast<int>(state.range(1));
-  p.mppi.reference_evaluator = reference;
-  MppiPlanner planner(p, s.predictor_model, s.obstacles);
+/// The case-1 beliefs as the paper's tracker gives them at the start.
+std::vector<AgentBelief> Case1Beliefs(const Scenario& s) {
   std::vector<AgentBelief> agents;
   for (const AgentStart& a : s.agents) {
     AgentBelief b;
@@ -27,26 +27,83 @@ void MppiIteration(benchmark::State& state, bool reference) {
     b.velocity = s.predictor_model.u_nominal;
     agents.push_back(b);
   }
+  return agents;
+}
+
+void Run(benchmark::State& state, const PlannerParams& p, const Scenario& s,
+         const std::vector<AgentBelief>& agents) {
+  MppiPlanner planner(p, s.predictor_model, s.obstacles);
+  planner.Plan(s.robot_start, agents);  // warm-up: first-use allocations
   for (auto _ : state) {
     PlanResult r = planner.Plan(s.robot_start, agents);
     benchmark::DoNotOptimize(r.command);
   }
+  const double samples = p.mppi.samples, steps = p.mppi.horizon;
+  const double n = std::max<double>(1.0, static_cast<double>(agents.size()));
+  state.counters["samples"] = samples;
+  state.counters["threads"] = p.mppi.threads;
+  // Wall time per (sample, step, agent) [s], printed with an SI prefix (n).
+  state.counters["per_sample_step_agent"] = benchmark::Counter(
+      samples * steps * n,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void Iteration(benchmark::State& state, bool reference) {
+  const Scenario s = Case1PaperScenario();
+  PlannerParams p = s.planner;
+  p.prediction = ParsePredictionVariant(kVariants[state.range(0)]);
+  p.mppi.samples = static_cast<int>(state.range(1));
+  p.mppi.threads = static_cast<int>(state.range(2));
+  p.mppi.reference_evaluator = reference;
   state.SetLabel(std::string(kVariants[state.range(0)]) + (reference ? " reference" : " batched"));
-  state.counters["samples"] = static_cast<double>(p.mppi.samples);
+  Run(state, p, s, Case1Beliefs(s));
 }
 
-void Batched(benchmark::State& state) { MppiIteration(state, false); }
-void Reference(benchmark::State& state) { MppiIteration(state, true); }
+void Batched(benchmark::State& state) { Iteration(state, false); }
+void Reference(benchmark::State& state) { Iteration(state, true); }
 
-void Args(benchmark::internal::Benchmark* b) {
+/// ecut-aware (0) and the Monte Carlo baselines mc-20 (3), mc-100 (4) over M
+/// and 1 or 2 threads; the other variants at M = 500 and 2000.
+void IterationArgs(benchmark::internal::Benchmark* b) {
   for (int v = 0; v < 6; ++v) {
-    for (int m : {500, 2000}) b->Args({v, m});
+    const bool full = v == 0 || v == 3 || v == 4;
+    for (int m : {500, 2000, 5000, 10000, 20000}) {
+      if (!full && m > 2000) continue;
+      for (int threads : {1, 2}) b->Args({v, m, threads});
+    }
   }
-  b->Unit(benchmark::kMillisecond)->MinTime(0.5);
+  b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
 }
 
-BENCHMARK(Batched)->Name("Iteration/batched")->Apply(Args);
-BENCHMARK(Reference)->Name("Iteration/reference")->Apply(Args);
+/// Scaling of the batched ecut-aware cost with the number of agents (the
+/// case-1 crowd repeated, shifted 4 m per copy along y) and the horizon.
+void Scaling(benchmark::State& state) {
+  const Scenario s = Case1PaperScenario();
+  PlannerParams p = s.planner;
+  p.prediction = ParsePredictionVariant("ecut-aware");
+  p.mppi.samples = 2000;
+  p.mppi.horizon = static_cast<int>(state.range(1));
+  const std::vector<AgentBelief> crowd = Case1Beliefs(s);
+  std::vector<AgentBelief> agents;
+  for (int i = 0; static_cast<int>(agents.size()) < state.range(0); ++i) {
+    AgentBelief b = crowd[i % crowd.size()];
+    b.mean.y() += 4.0 * static_cast<double>(i / crowd.size());
+    agents.push_back(b);
+  }
+  state.SetLabel("ecut-aware batched, " + std::to_string(agents.size()) + " agents, H " +
+                 std::to_string(p.mppi.horizon));
+  Run(state, p, s, agents);
+}
+
+void ScalingArgs(benchmark::internal::Benchmark* b) {
+  for (int agents : {1, 5, 10, 20, 40}) b->Args({agents, 40});
+  for (int horizon : {10, 20, 80}) b->Args({10, horizon});
+  b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
+}
+
+BENCHMARK(Batched)->Name("Iteration/batched")->Apply(IterationArgs);
+BENCHMARK(Reference)->Name("Iteration/reference")->Apply(IterationArgs);
+BENCHMARK(Scaling)->Name("Scaling")->Apply(ScalingArgs);
 
 }  // namespace
 }  // namespace sigmaplan
