@@ -78,6 +78,7 @@ MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& mo
                          std::vector<Circle> obstacles)
     : params_(params), worker_(params, model, std::move(obstacles)), goal_(params.cost.goal) {
   costs_.resize(params_.mppi.samples);
+  weighted_.resize(params_.mppi.horizon);
   Reset();
 }
 
@@ -88,24 +89,42 @@ void MppiPlanner::Reset() {
 PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
                              const std::vector<AgentBelief>& agents) {
   PlanResult result;
-  if (Begin(robot, agents, &result)) {
-    EvaluateLocal(0, params_.mppi.samples, &result);
-    Finish(&result);
-  }
+  Plan(robot, agents, &result);
   return result;
+}
+
+void MppiPlanner::Plan(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+                       PlanResult* result) {
+  if (Begin(robot, agents, result)) {
+    EvaluateLocal(0, params_.mppi.samples, result);
+    Finish(result);
+  }
 }
 
 bool MppiPlanner::Begin(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
                         PlanResult* result) {
   const MppiParams& mppi = params_.mppi;
-  *result = PlanResult{};
+  // Field by field: the plan keeps its storage.
+  result->status = PlanStatus::kOk;
+  result->message.clear();
+  result->non_finite_costs = 0;
+  result->command.setZero();
+  result->min_cost = 0.0;
+  result->effective_samples = 0.0;
+  result->repairs = RepairStats{};
   result->iteration = iteration_++;
   result->message = CheckInput(robot, agents, &result->status);
   if (result->status != PlanStatus::kOk) {
     result->plan = nominal_;
     return false;  // zero command: stop; nominal untouched
   }
-  input_ = RolloutInput{robot, agents, nominal_, goal_, mppi.seed, result->iteration};
+  // Assigned in place: the vectors keep their storage.
+  input_.robot = robot;
+  input_.agents = agents;
+  input_.nominal = nominal_;
+  input_.goal = goal_;
+  input_.seed = mppi.seed;
+  input_.iteration = result->iteration;
   worker_.SetInput(input_, 0, mppi.samples);
   return true;
 }
@@ -132,8 +151,10 @@ void MppiPlanner::Finish(PlanResult* result) {
   }
   const Eigen::Map<const Eigen::VectorXd> w(weights_.data(), mppi.samples);
   result->plan.resize(2, mppi.horizon);
-  result->plan.row(0) = (samples.ux.matrix().transpose() * w).transpose() / sum;
-  result->plan.row(1) = (samples.uy.matrix().transpose() * w).transpose() / sum;
+  weighted_.noalias() = samples.ux.matrix().transpose() * w;
+  result->plan.row(0) = weighted_.transpose() / sum;
+  weighted_.noalias() = samples.uy.matrix().transpose() * w;
+  result->plan.row(1) = weighted_.transpose() / sum;
   result->min_cost = *std::min_element(costs_.begin(), costs_.end(), [](double a, double b) {
     return std::isfinite(a) && (!std::isfinite(b) || a < b);
   });

@@ -52,6 +52,10 @@ class MppiPlanner {
   /// sequence is left as it was. Samples with a non-finite cost get weight 0.
   /// Same as Begin + EvaluateLocal(0, M) + Finish.
   PlanResult Plan(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents);
+  /// The same into *result, reusing its storage: with the batched evaluator,
+  /// an iteration allocates nothing once the first has run (tested).
+  void Plan(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+            PlanResult* result);
 
   /// The stages of Plan, for costs evaluated elsewhere (remote workers):
   /// Begin checks the input and samples; if it returns false, *result is the
@@ -88,6 +92,7 @@ class MppiPlanner {
   RolloutInput input_;
   Eigen::Matrix2Xd nominal_;
   std::vector<double> costs_;
+  Eigen::VectorXd weighted_;  ///< H, scratch of Finish
   std::vector<double> weights_;
   Eigen::Vector2d goal_;
   std::uint32_t iteration_{0};

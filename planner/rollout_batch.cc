@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "planner/counter_rng.h"
@@ -91,6 +92,12 @@ struct BatchRolloutEvaluator::Block {
   std::vector<char> diverged;
 };
 
+BatchRolloutEvaluator::Workspace::Workspace() : block_(std::make_unique<Block>()) {}
+BatchRolloutEvaluator::Workspace::~Workspace() = default;
+BatchRolloutEvaluator::Workspace::Workspace(Workspace&&) noexcept = default;
+BatchRolloutEvaluator::Workspace& BatchRolloutEvaluator::Workspace::operator=(
+    Workspace&&) noexcept = default;
+
 bool BatchRolloutEvaluator::Supports(const PlannerParams&, const AgentModelParams& model,
                                      std::string* why) {
   if (model.agent_repulsion) {
@@ -132,62 +139,61 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
   }
   ComputeSharedTrajectory();
-  cv_sigma_.clear();
   if (pred.variant == PredictionVariant::kConstVelocity) {
     // The const-velocity forecast does not depend on the robot: once per input.
+    cv_sigma_.resize(params_.mppi.horizon);
     for (int k = 0; k < params_.mppi.horizon; ++k) {
-      std::vector<Sigma2> step;
-      for (const AgentBelief& b : input_.agents) {
-        const AgentMoments m = ConstVelocityMoments(b, k + 1, params_.mppi.dt, pred);
-        step.push_back(SigmaPoints2(m.mean, m.cov, weights_, nullptr));
+      cv_sigma_[k].resize(input_.agents.size());
+      for (size_t a = 0; a < input_.agents.size(); ++a) {
+        const AgentMoments m = ConstVelocityMoments(input_.agents[a], k + 1, params_.mppi.dt, pred);
+        cv_sigma_[k][a] = SigmaPoints2(m.mean, m.cov, weights_, nullptr);
       }
-      cv_sigma_.push_back(std::move(step));
     }
   }
 }
 
 void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   const PredictionVariant variant = params_.prediction.variant;
-  shared_sigma_.clear();
-  shared_mean_.clear();
-  shared_repaired_.clear();
   if (variant == PredictionVariant::kMonteCarlo || variant == PredictionVariant::kConstVelocity) {
     return;
   }
   const int agents = static_cast<int>(input_.agents.size());
   const int horizon = params_.mppi.horizon;
   const Switching switching = SwitchingOf(variant);
+  // Sized in place: after the first input nothing is allocated here.
+  shared_sigma_.resize(horizon + 1);
+  shared_mean_.resize(horizon + 1);
+  shared_repaired_.resize(horizon);
+  for (int k = 0; k <= horizon; ++k) {
+    shared_sigma_[k].resize(agents);
+    shared_mean_[k].resize(agents);
+    if (k < horizon) shared_repaired_[k].resize(agents);
+  }
   // The robot far from every agent: no point is attentive, and the robot's
   // position enters the step only multiplied by that zero.
   const Lane far = Broadcast(kFarAway);
-  Block block;
+  Block& block = *shared_workspace_.block_;
   block.sx.resize(static_cast<size_t>(agents) * kSigma2);
   block.sy.resize(static_cast<size_t>(agents) * kSigma2);
   for (int a = 0; a < agents; ++a) {
+    shared_sigma_[0][a] = initial_sigma_[a];
     for (int i = 0; i < kSigma2; ++i) {
       block.sx[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].x());
       block.sy[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].y());
     }
   }
-  shared_sigma_.push_back(initial_sigma_);
   for (int k = 0; k < horizon; ++k) {
-    std::vector<char> repaired(agents, 0);
-    std::vector<Sigma2> next(agents);
     for (int a = 0; a < agents; ++a) {
       long jittered = 0;
       EcutAgentStep(&block, a, far.v, far.v, switching, 1, &jittered);
-      repaired[a] = jittered > 0 ? 1 : 0;
+      shared_repaired_[k][a] = jittered > 0 ? 1 : 0;
       for (int i = 0; i < kSigma2; ++i) {
-        next[a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
+        shared_sigma_[k + 1][a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
       }
     }
-    shared_repaired_.push_back(std::move(repaired));
-    shared_sigma_.push_back(std::move(next));
   }
-  for (const std::vector<Sigma2>& step : shared_sigma_) {
-    std::vector<Eigen::Vector2d> means;
-    for (const Sigma2& points : step) means.push_back(SigmaMean2(points, weights_));
-    shared_mean_.push_back(std::move(means));
+  for (int k = 0; k <= horizon; ++k) {
+    for (int a = 0; a < agents; ++a) shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
   }
 }
 
@@ -358,8 +364,11 @@ void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, con
 }
 
 void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end,
-                                     double* costs, RepairStats* stats) const {
-  Block block;
+                                     double* costs, RepairStats* stats,
+                                     Workspace* workspace) const {
+  std::optional<Workspace> local;
+  if (workspace == nullptr) workspace = &local.emplace();
+  Block& block = *workspace->block_;
   const size_t agents = input_.agents.size();
   block.sx.resize(agents * kSigma2);
   block.sy.resize(agents * kSigma2);

@@ -4,6 +4,7 @@
 // (the reference) in planner/test/rollout_batch_test.cc.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,12 +27,27 @@ class BatchRolloutEvaluator {
 
   void SetInput(const RolloutInput& input);
 
-  /// Costs of samples [begin, end) into costs[begin..end). Thread-safe (const).
+  struct Block;
+  /// Scratch memory of one evaluation at a time (one per thread or shard):
+  /// sized by its first use, reused without allocating by later ones.
+  class Workspace {
+   public:
+    Workspace();
+    ~Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+
+   private:
+    friend class BatchRolloutEvaluator;
+    std::unique_ptr<Block> block_;
+  };
+
+  /// Costs of samples [begin, end) into costs[begin..end). Thread-safe
+  /// (const) with a workspace per concurrent call; none: a temporary one.
   void Evaluate(const ControlSamples& samples, int begin, int end, double* costs,
-                RepairStats* stats) const;
+                RepairStats* stats, Workspace* workspace = nullptr) const;
 
  private:
-  struct Block;
   void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block, double* costs,
                      RepairStats* stats) const;
   void AgentVelocity(const double* px, const double* py, const double* rx, const double* ry,
@@ -61,6 +77,7 @@ class BatchRolloutEvaluator {
   /// Squared distance beyond which no point is attentive, with a margin;
   /// negative: no attentive mode.
   double attention_range2_{0.0};
+  Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
 };
 
 }  // namespace sigmaplan

@@ -12,6 +12,7 @@ RolloutWorker::RolloutWorker(const PlannerParams& params, const AgentModelParams
     batch_.emplace(params_, evaluator_.model(), evaluator_.obstacles());
   }
   if (params_.mppi.threads > 1) pool_ = std::make_unique<ThreadPool>(params_.mppi.threads);
+  workspaces_.resize(pool_ ? static_cast<size_t>(pool_->threads() * kShardsPerThread) : 1);
   samples_.ux.resize(params_.mppi.samples, params_.mppi.horizon);
   samples_.uy.resize(params_.mppi.samples, params_.mppi.horizon);
 }
@@ -25,9 +26,10 @@ void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
   }
 }
 
-void RolloutWorker::EvaluateSerial(int begin, int end, double* costs, RepairStats* stats) const {
+void RolloutWorker::EvaluateSerial(int begin, int end, double* costs, RepairStats* stats,
+                                   BatchRolloutEvaluator::Workspace* workspace) const {
   if (batch_) {
-    batch_->Evaluate(samples_, begin, end, costs, stats);
+    batch_->Evaluate(samples_, begin, end, costs, stats, workspace);
   } else {
     evaluator_.Evaluate(samples_, begin, end, costs, stats);
   }
@@ -35,11 +37,10 @@ void RolloutWorker::EvaluateSerial(int begin, int end, double* costs, RepairStat
 
 void RolloutWorker::Evaluate(int begin, int end, double* costs, RepairStats* stats) {
   if (!pool_) {
-    EvaluateSerial(begin, end, costs, stats);
+    EvaluateSerial(begin, end, costs, stats, &workspaces_[0]);
     return;
   }
   // Shards of whole lanes, a few per thread.
-  constexpr int kShardsPerThread = 4;
   const int lanes = BatchRolloutEvaluator::kLanes;
   const int shards = pool_->threads() * kShardsPerThread;
   const int count = end - begin;
@@ -47,7 +48,7 @@ void RolloutWorker::Evaluate(int begin, int end, double* costs, RepairStats* sta
   shard_stats_.assign(shards, RepairStats{});
   pool_->ParallelFor(shards, [&](int i) {
     const int b = std::min(begin + i * per, end);
-    EvaluateSerial(b, std::min(b + per, end), costs, &shard_stats_[i]);
+    EvaluateSerial(b, std::min(b + per, end), costs, &shard_stats_[i], &workspaces_[i]);
   });
   for (const RepairStats& s : shard_stats_) {
     stats->jittered += s.jittered;

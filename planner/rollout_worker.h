@@ -39,7 +39,10 @@ class RolloutWorker {
   bool batched() const { return batch_.has_value(); }
 
  private:
-  void EvaluateSerial(int begin, int end, double* costs, RepairStats* stats) const;
+  void EvaluateSerial(int begin, int end, double* costs, RepairStats* stats,
+                      BatchRolloutEvaluator::Workspace* workspace) const;
+
+  static constexpr int kShardsPerThread = 4;
 
   PlannerParams params_;
   RolloutEvaluator evaluator_;                  ///< reference: traces, fallback
@@ -47,6 +50,9 @@ class RolloutWorker {
   std::unique_ptr<ThreadPool> pool_;            ///< with mppi.threads > 1
   ControlSamples samples_;                      ///< M x H, rows [begin, end) valid
   std::vector<RepairStats> shard_stats_;
+  /// One per shard (a shard runs on one thread at a time): no allocation
+  /// once each has been used.
+  std::vector<BatchRolloutEvaluator::Workspace> workspaces_;
 };
 
 }  // namespace sigmaplan

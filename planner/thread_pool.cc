@@ -28,7 +28,7 @@ void ThreadPool::RunTasks() {
     const int i = next_++;
     ++running_;
     lock.unlock();
-    (*task_)(i);
+    invoke_(task_, i);
     lock.lock();
     --running_;
   }
@@ -49,13 +49,14 @@ void ThreadPool::WorkerLoop() {
   }
 }
 
-void ThreadPool::ParallelFor(int count, const std::function<void(int)>& task) {
+void ThreadPool::Run(int count, Invoke invoke, const void* task) {
   if (workers_.empty() || count <= 1) {
-    for (int i = 0; i < count; ++i) task(i);
+    for (int i = 0; i < count; ++i) invoke(task, i);
     return;
   }
   std::unique_lock<std::mutex> lock(mutex_);
-  task_ = &task;
+  invoke_ = invoke;
+  task_ = task;
   count_ = count;
   next_ = 0;
   ++generation_;
@@ -64,6 +65,7 @@ void ThreadPool::ParallelFor(int count, const std::function<void(int)>& task) {
   RunTasks();
   lock = std::unique_lock<std::mutex>(mutex_, std::adopt_lock);
   done_.wait(lock, [&] { return next_ >= count_ && running_ == 0; });
+  invoke_ = nullptr;
   task_ = nullptr;
   count_ = 0;
 }

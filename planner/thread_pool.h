@@ -3,7 +3,6 @@
 #pragma once
 
 #include <condition_variable>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -21,17 +20,25 @@ class ThreadPool {
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
   /// Calls task(i) for i in [0, count), spread over the threads; returns when
-  /// all are done. Not reentrant: one ParallelFor at a time.
-  void ParallelFor(int count, const std::function<void(int)>& task);
+  /// all are done. Not reentrant: one ParallelFor at a time. Allocates
+  /// nothing (the task is passed by reference, not as a std::function).
+  template <class Task>
+  void ParallelFor(int count, const Task& task) {
+    Run(
+        count, [](const void* t, int i) { (*static_cast<const Task*>(t))(i); }, &task);
+  }
 
  private:
+  using Invoke = void (*)(const void* task, int i);
+  void Run(int count, Invoke invoke, const void* task);
   void WorkerLoop();
   void RunTasks();
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  const std::function<void(int)>* task_{nullptr};
+  Invoke invoke_{nullptr};
+  const void* task_{nullptr};
   int count_{0};
   int next_{0};
   int running_{0};

@@ -43,9 +43,9 @@ void Run(benchmark::State& state, const PlannerParams& p, const Scenario& s,
   state.counters["samples"] = samples;
   state.counters["threads"] = p.mppi.threads;
   // Wall time per (sample, step, agent) [s], printed with an SI prefix (n).
-  state.counters["per_sample_step_agent"] = benchmark::Counter(
-      samples * steps * n,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_sample_step_agent"] =
+      benchmark::Counter(samples * steps * n, benchmark::Counter::kIsIterationInvariantRate |
+                                                  benchmark::Counter::kInvert);
 }
 
 void Iteration(benchmark::State& state, bool reference) {
