@@ -225,7 +225,11 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
         orad[l] = nearer ? cr : orad[l];
       }
     }
-    for (int l = 0; l < L; ++l) {
+    // No lane within the nearest obstacle's influence: the field is zero
+    // there (inv = 0), so its tanh and divisions are skipped.
+    bool any_near = false;
+    for (int l = 0; l < L; ++l) any_near |= best[l] < radius;
+    for (int l = 0; any_near && l < L; ++l) {
       const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
       const double t = gain * fast::TanhNonNegative(1.0 / clearance);
       const double inv = best[l] < radius ? 1.0 / std::max(best[l], kDistanceFloor) : 0.0;
@@ -270,7 +274,18 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
       }
     }
   }
-  RobotFieldAndClip(px, py, rx, ry, d, attentive, gain, radius, u_max, hx, hy, vx, vy);
+  // No lane attentive within the robot's influence: the robot's field is
+  // zero (on = 0), so only the clip is left.
+  bool any_on = false;
+  for (int l = 0; l < L; ++l) any_on |= d[l] < radius && attentive[l] != 0.0;
+  if (any_on) {
+    RobotFieldAndClip(px, py, rx, ry, d, attentive, gain, radius, u_max, hx, hy, vx, vy);
+  } else {
+    for (int l = 0; l < L; ++l) {
+      vx[l] = fast::Clamp(hx[l], -u_max, u_max);
+      vy[l] = fast::Clamp(hy[l], -u_max, u_max);
+    }
+  }
   if (model_.noise == NoiseModel::kConstant) {
     const double constant = model_.noise_constant_variance;
     for (int l = 0; l < L; ++l) var[l] = constant;
