@@ -8,7 +8,9 @@
 # Usage: deploy/bench_rollouts.sh [google-benchmark filter regex]
 #        (default: everything, about 10 minutes on 2 cores; e.g.
 #        'Iteration/.*/0/|Scaling' for ecut-aware and the scaling only)
-# Env: OUT (default out/bench_rollouts), SIGMAPLAN_BUILD_DIR (default build).
+# Env: OUT (default out/bench_rollouts), SIGMAPLAN_BUILD_DIR (default build),
+#      REPETITIONS (default 1; more: the summary shows medians, as this VM's
+#      timings vary by up to 25 % from run to run).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
@@ -17,6 +19,7 @@ filter="${1:-Iteration|Scaling}"
 deploy/build.sh > /dev/null
 mkdir -p "${out}"
 "${build_dir}/tests/benchmarks/sigmaplan_bench" --benchmark_filter="${filter}" \
+  --benchmark_repetitions="${REPETITIONS:-1}" \
   --benchmark_out="${out}/bench.json" --benchmark_out_format=json >&2
 /usr/bin/python3 deploy/plots/bench_summary.py "${out}/bench.json" > "${out}/summary.md"
 cat "${out}/summary.md"

@@ -229,12 +229,14 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
     // there (inv = 0), so its tanh and divisions are skipped.
     bool any_near = false;
     for (int l = 0; l < L; ++l) any_near |= best[l] < radius;
-    for (int l = 0; any_near && l < L; ++l) {
-      const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
-      const double t = gain * fast::TanhNonNegative(1.0 / clearance);
-      const double inv = best[l] < radius ? 1.0 / std::max(best[l], kDistanceFloor) : 0.0;
-      hx[l] += t * (px[l] - ox[l]) * inv;
-      hy[l] += t * (py[l] - oy[l]) * inv;
+    if (any_near) {
+      for (int l = 0; l < L; ++l) {
+        const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
+        const double t = gain * fast::TanhNonNegative(1.0 / clearance);
+        const double inv = best[l] < radius ? 1.0 / std::max(best[l], kDistanceFloor) : 0.0;
+        hx[l] += t * (px[l] - ox[l]) * inv;
+        hy[l] += t * (py[l] - oy[l]) * inv;
+      }
     }
   }
   // Mode: the first whose activations all hold. Masks are 0.0 / 1.0 doubles

@@ -4,7 +4,7 @@
 Iteration/<batched|reference>/<variant>/<M>/<threads>: one row per variant,
 M and thread count, with batched and reference ms per iteration from the same
 run and their ratio. Scaling/<agents>/<H>: the batched ecut-aware ns per
-(sample, step, agent).
+(sample, step, agent). With repetitions, the medians.
 Usage: bench_summary.py bench.json > summary.md
 """
 import json
@@ -24,8 +24,11 @@ def main():
     ms = {}
     per_unit = {}
     scaling = []
-    for b in data["benchmarks"]:
-        parts = parse(b["name"])
+    runs = data["benchmarks"]
+    if any(b.get("aggregate_name") == "median" for b in runs):
+        runs = [b for b in runs if b.get("aggregate_name") == "median"]  # repetitions: medians
+    for b in runs:
+        parts = parse(b.get("run_name", b["name"]))
         scale = {"ms": 1.0, "us": 1e-3, "ns": 1e-6, "s": 1e3}[b["time_unit"]]
         t = b["real_time"] * scale
         if parts[0] == "Iteration":
