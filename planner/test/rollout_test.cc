@@ -117,6 +117,25 @@ void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.u_max = {1.5, 2.0};
 }
 
+/// Every sample's cost from the reference (want) and the batched (got) path.
+struct BothEvaluators {
+  std::vector<double> want, got;
+  RepairStats want_stats, got_stats;
+};
+
+BothEvaluators EvaluateBoth(const Case1Problem& problem, const RolloutInput& in) {
+  const ControlSamples samples = MakeSamples(problem.params, in);
+  RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
+  BatchRolloutEvaluator batch(problem.params, problem.model, problem.obstacles);
+  reference.SetInput(in);
+  batch.SetInput(in);
+  const int m = problem.params.mppi.samples;
+  BothEvaluators e{std::vector<double>(m), std::vector<double>(m, -1.0), {}, {}};
+  reference.Evaluate(samples, 0, m, e.want.data(), &e.want_stats);
+  batch.Evaluate(samples, 0, m, e.got.data(), &e.got_stats);
+  return e;
+}
+
 class BatchMatchesReference : public ::testing::TestWithParam<BatchCase> {};
 
 TEST_P(BatchMatchesReference, OnEverySample) {
@@ -127,25 +146,15 @@ TEST_P(BatchMatchesReference, OnEverySample) {
   problem.params.mppi.samples = 203;  // not a multiple of the lane width
   problem.params.prediction = ParsePredictionVariant(GetParam().variant);
   GetParam().configure(&problem.params, &problem.model);
-  const RolloutInput in = problem.Input(99, 2);
-  const ControlSamples samples = MakeSamples(problem.params, in);
-  RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
-  BatchRolloutEvaluator batch(problem.params, problem.model, problem.obstacles);
-  reference.SetInput(in);
-  batch.SetInput(in);
-  const int m = problem.params.mppi.samples;
-  std::vector<double> want(m), got(m, -1.0);
-  RepairStats ref_stats, batch_stats;
-  reference.Evaluate(samples, 0, m, want.data(), &ref_stats);
-  batch.Evaluate(samples, 0, m, got.data(), &batch_stats);
+  const BothEvaluators e = EvaluateBoth(problem, problem.Input(99, 2));
   double worst = 0.0;
-  for (int i = 0; i < m; ++i) {
-    ASSERT_TRUE(std::isfinite(got[i])) << "sample " << i;
-    worst = std::max(worst, std::abs(got[i] - want[i]) / std::abs(want[i]));
+  for (size_t i = 0; i < e.got.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(e.got[i])) << "sample " << i;
+    worst = std::max(worst, std::abs(e.got[i] - e.want[i]) / std::abs(e.want[i]));
   }
   std::cout << GetParam().name << ": worst relative difference " << worst << "\n";
   EXPECT_LE(worst, kRelativeTolerance);
-  EXPECT_EQ(ref_stats.jittered, batch_stats.jittered);
+  EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -177,22 +186,12 @@ TEST(BatchRolloutEvaluator, SharedAgentTrajectoriesMatchReference) {
       problem.robot = robot;
       problem.params.mppi.samples = 96;
       problem.params.prediction = ParsePredictionVariant(variant);
-      const RolloutInput in = problem.Input(5, 1);
-      const ControlSamples samples = MakeSamples(problem.params, in);
-      RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
-      BatchRolloutEvaluator batch(problem.params, problem.model, problem.obstacles);
-      reference.SetInput(in);
-      batch.SetInput(in);
-      const int m = problem.params.mppi.samples;
-      std::vector<double> want(m), got(m);
-      RepairStats ref_stats, batch_stats;
-      reference.Evaluate(samples, 0, m, want.data(), &ref_stats);
-      batch.Evaluate(samples, 0, m, got.data(), &batch_stats);
-      for (int i = 0; i < m; ++i) {
-        ASSERT_LE(std::abs(got[i] - want[i]), kRelativeTolerance * std::abs(want[i]))
+      const BothEvaluators e = EvaluateBoth(problem, problem.Input(5, 1));
+      for (size_t i = 0; i < e.got.size(); ++i) {
+        ASSERT_LE(std::abs(e.got[i] - e.want[i]), kRelativeTolerance * std::abs(e.want[i]))
             << variant << " robot " << robot.transpose() << " sample " << i;
       }
-      EXPECT_EQ(ref_stats.jittered, batch_stats.jittered) << variant;
+      EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered) << variant;
     }
   }
 }
