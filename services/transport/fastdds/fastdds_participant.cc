@@ -37,6 +37,13 @@ void ApplyQos(const Qos& q, dds::ReliabilityQosPolicy* reliability,
   history->depth = q.depth;
 }
 
+/// Fast DDS turns data sharing on by itself for bounded types between
+/// processes of one host (shared memory guarded by interprocess mutexes). A
+/// peer killed while holding such a mutex made the other side throw
+/// boost::interprocess "owner died" and terminate (seen when the planner was
+/// SIGKILLed): off, samples go over the configured transport (UDP).
+void NoDataSharing(dds::DataSharingQosPolicy* policy) { policy->off(); }
+
 /// Shared by the writers and readers of one participant.
 struct Context {
   dds::DomainParticipant* participant{nullptr};
@@ -79,6 +86,7 @@ class FastWriter final : public RawWriter {
   FastWriter(Context* context, const std::string& topic, const Qos& q) : context_(context) {
     dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
     ApplyQos(q, &qos.reliability(), &qos.durability(), &qos.history());
+    NoDataSharing(&qos.data_sharing());
     writer_ = context->publisher->create_datawriter(context->GetTopic<T>(topic), qos);
     if (writer_ == nullptr) throw std::runtime_error("cannot create a writer on " + topic);
   }
@@ -117,6 +125,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
         on_error_(std::move(on_error)) {
     dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
     ApplyQos(q, &qos.reliability(), &qos.durability(), &qos.history());
+    NoDataSharing(&qos.data_sharing());
     reader_ = context->subscriber->create_datareader(context->GetTopic<T>(topic), qos, this,
                                                      dds::StatusMask::data_available());
     if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
