@@ -25,6 +25,35 @@ if(SIGMAPLAN_WITH_CYCLONEDDS)
   find_program(SIGMAPLAN_IDLC idlc REQUIRED)
 endif()
 
+# sigmaplan_idlc_library(TARGET IDL_ROOT OUT_ROOT IDL...): a static library of
+# the Cyclone DDS C types idlc generates at build time from IDL files below
+# IDL_ROOT, into the same relative folders below OUT_ROOT (the library's
+# include root). `-x final` is idlc's default and what the IDL says anyway
+# (@final: XCDR1, the one encoding Fast DDS 2.9 reads). Generated code: no
+# project warnings; a SYSTEM include for its users.
+function(sigmaplan_idlc_library target idl_root out_root)
+  set(srcs)
+  foreach(idl ${ARGN})
+    file(RELATIVE_PATH rel ${idl_root} ${idl})
+    get_filename_component(rel_dir ${rel} DIRECTORY)
+    get_filename_component(stem ${idl} NAME_WE)
+    set(out_dir ${out_root}/${rel_dir})
+    add_custom_command(
+      OUTPUT ${out_dir}/${stem}.c ${out_dir}/${stem}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+      COMMAND ${SIGMAPLAN_IDLC} -x final -I ${idl_root} -o ${out_dir} ${idl}
+      # Included types are referenced, not regenerated: depend on all IDL.
+      DEPENDS ${ARGN}
+      COMMENT "idlc ${rel}"
+      VERBATIM)
+    list(APPEND srcs ${out_dir}/${stem}.c)
+  endforeach()
+  add_library(${target} STATIC ${srcs})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${target} SYSTEM PUBLIC ${out_root})
+  target_link_libraries(${target} PUBLIC CycloneDDS::ddsc)
+endfunction()
+
 # Warnings as errors for project code only.
 set(SIGMAPLAN_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor)
 # errno from sqrt & co. is never read and floating-point traps are never

@@ -110,31 +110,10 @@ set_target_properties(sigmaplan_msgs_fastdds PROPERTIES POSITION_INDEPENDENT_COD
 target_include_directories(sigmaplan_msgs_fastdds SYSTEM PUBLIC ${SIGMAPLAN_FASTDDS_OUT})
 target_link_libraries(sigmaplan_msgs_fastdds PUBLIC fastrtps fastcdr)
 
-# Cyclone DDS (C) type support from the same IDL, generated with idlc at build
-# time into cyclonedds/<pkg>/msg/<Type>.{c,h}. `-x final` is idlc's default
-# and what the IDL says anyway (@final: XCDR1, the one encoding Fast DDS 2.9
-# reads, DDS-NOTES.md). C++ includes "<pkg>/msg/<Type>.h" from this root, so
-# the Cyclone and Fast DDS headers never meet in one translation unit.
+# Cyclone DDS (C) type support from the same IDL, in cyclonedds/<pkg>/msg/.
+# C++ includes "<pkg>/msg/<Type>.h" from that root, so the Cyclone and Fast
+# DDS headers never meet in one translation unit.
 if(SIGMAPLAN_WITH_CYCLONEDDS)
-  set(SIGMAPLAN_CYCLONEDDS_OUT ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds)
-  set(cyclonedds_srcs)
-  foreach(idl ${SIGMAPLAN_IDL_FILES})
-    file(RELATIVE_PATH rel ${SIGMAPLAN_IDL_ROOT} ${idl})
-    get_filename_component(rel_dir ${rel} DIRECTORY)
-    get_filename_component(stem ${idl} NAME_WE)
-    set(out_dir ${SIGMAPLAN_CYCLONEDDS_OUT}/${rel_dir})
-    add_custom_command(
-      OUTPUT ${out_dir}/${stem}.c ${out_dir}/${stem}.h
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-      COMMAND ${SIGMAPLAN_IDLC} -x final -I ${SIGMAPLAN_IDL_ROOT} -o ${out_dir} ${idl}
-      # Included types are referenced, not regenerated: depend on all IDL.
-      DEPENDS ${SIGMAPLAN_IDL_FILES}
-      COMMENT "idlc idl/dds/${rel}"
-      VERBATIM)
-    list(APPEND cyclonedds_srcs ${out_dir}/${stem}.c)
-  endforeach()
-  add_library(sigmaplan_msgs_cyclonedds STATIC ${cyclonedds_srcs})
-  set_target_properties(sigmaplan_msgs_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(sigmaplan_msgs_cyclonedds SYSTEM PUBLIC ${SIGMAPLAN_CYCLONEDDS_OUT})
-  target_link_libraries(sigmaplan_msgs_cyclonedds PUBLIC CycloneDDS::ddsc)
+  sigmaplan_idlc_library(sigmaplan_msgs_cyclonedds ${SIGMAPLAN_IDL_ROOT}
+                         ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds ${SIGMAPLAN_IDL_FILES})
 endif()

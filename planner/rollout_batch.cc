@@ -192,8 +192,10 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
       }
     }
   }
-  for (int k = 0; k <= horizon; ++k) {
-    for (int a = 0; a < agents; ++a) shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
+  if (switching == Switching::kMean) {  // mean-based switching tests the mean
+    for (int k = 0; k <= horizon; ++k) {
+      for (int a = 0; a < agents; ++a) shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
+    }
   }
 }
 
@@ -548,14 +550,19 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           lcb[l] = mu[l] - cost.risk_alpha * std::sqrt(std::max(var[l], 0.0));
         }
       } else {
+        // The lanes' own points, or the points all lanes share (broadcast).
         double px[kSigma2][L], py[kSigma2][L];
-        for (int i = 0; i < kSigma2; ++i) {
-          for (int l = 0; l < L; ++l) {
-            if (ecut && b->diverged[a]) {
+        if (ecut && b->diverged[a]) {
+          for (int i = 0; i < kSigma2; ++i) {
+            for (int l = 0; l < L; ++l) {
               px[i][l] = b->sx[a * kSigma2 + i][l];
               py[i][l] = b->sy[a * kSigma2 + i][l];
-            } else {
-              const Sigma2& p = ecut ? shared_sigma_[k + 1][a] : cv_sigma_[k][a];
+            }
+          }
+        } else {
+          const Sigma2& p = ecut ? shared_sigma_[k + 1][a] : cv_sigma_[k][a];
+          for (int i = 0; i < kSigma2; ++i) {
+            for (int l = 0; l < L; ++l) {
               px[i][l] = p[i].x();
               py[i][l] = p[i].y();
             }

@@ -72,7 +72,7 @@ class BatchRolloutEvaluator {
   // trajectory they have with the robot far away: computed once per input,
   // bit for bit what each lane would compute (no point attentive).
   std::vector<std::vector<Sigma2>> shared_sigma_;          ///< [step 0..H][agent]
-  std::vector<std::vector<Eigen::Vector2d>> shared_mean_;  ///< [step 0..H][agent]
+  std::vector<std::vector<Eigen::Vector2d>> shared_mean_;  ///< [step 0..H][agent], ecut-mean
   std::vector<std::vector<char>> shared_repaired_;         ///< [step 0..H-1][agent]
   /// Squared distance beyond which no point is attentive, with a margin;
   /// negative: no attentive mode.

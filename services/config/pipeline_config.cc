@@ -139,7 +139,7 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   const Checker transport(path, p.transport(), nested("transport"), "transport");
   c.transport.backend =
       p.transport().has_backend() ? p.transport().backend() : transport::kDefaultBackend;
-  if (!IsKnownBackend(c.transport.backend)) {
+  if (!transport::IsKnownBackend(c.transport.backend)) {
     transport.Fail("backend", "must be \"fastdds\" or \"cyclonedds\", got \"" +
                                   c.transport.backend + "\"");
   }
@@ -207,7 +207,5 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   if (s.has_frame_id()) c.simulator.frame_id = s.frame_id();
   return c;
 }
-
-bool IsKnownBackend(const std::string& name) { return name == "fastdds" || name == "cyclonedds"; }
 
 }  // namespace sigmaplan

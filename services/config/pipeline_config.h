@@ -59,8 +59,4 @@ struct PipelineConfig {
 /// Throws ConfigError ("file:line:col: field: what").
 PipelineConfig LoadPipelineFile(const std::string& path);
 
-/// "fastdds" or "cyclonedds" (whether this build has it is checked when the
-/// participant is created).
-bool IsKnownBackend(const std::string& name);
-
 }  // namespace sigmaplan

@@ -124,7 +124,7 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
       backend = env_backend;
       backend_source = kBackendEnv;
     }
-    if (!IsKnownBackend(backend)) {
+    if (!transport::IsKnownBackend(backend)) {
       throw std::runtime_error(backend_source + ": unknown DDS backend '" + backend +
                                "' (fastdds or cyclonedds)");
     }

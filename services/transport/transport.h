@@ -53,6 +53,12 @@ struct ParticipantOptions {
 /// The backends this build has, e.g. {"fastdds", "cyclonedds"}.
 const std::vector<std::string>& Backends();
 
+/// Whether `name` is a backend of the project, "fastdds" or "cyclonedds"
+/// (whether this build has it is checked when the participant is created).
+inline bool IsKnownBackend(const std::string& name) {
+  return name == "fastdds" || name == "cyclonedds";
+}
+
 /// ROS 2 wire topic name: "rt/" + the ROS topic without a leading '/'.
 std::string RosTopic(const std::string& ros_name);
 

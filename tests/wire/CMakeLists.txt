@@ -42,25 +42,10 @@ add_executable(ros2_wire_fastdds ros2_wire_fastdds.cc)
 target_compile_options(ros2_wire_fastdds PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(ros2_wire_fastdds PRIVATE ros2_wire_common ros2_wire_fastdds_types)
 
-# ---- Cyclone DDS: idlc -x final (SIGMAPLAN_IDLC: idl/CMakeLists.txt) ----
+# ---- Cyclone DDS: idlc (sigmaplan_idlc_library, top-level CMakeLists.txt) ----
 if(SIGMAPLAN_WITH_CYCLONEDDS)
-  set(wire_cyclone_out ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds)
-  set(wire_cyclone_srcs)
-  foreach(stem ${wire_idl_stems})
-    add_custom_command(
-      OUTPUT ${wire_cyclone_out}/${stem}.c ${wire_cyclone_out}/${stem}.h
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${wire_cyclone_out}
-      COMMAND ${SIGMAPLAN_IDLC} -x final -I ${wire_idl_dir} -o ${wire_cyclone_out}
-              ${wire_idl_dir}/${stem}.idl
-      DEPENDS ${wire_idls}
-      COMMENT "idlc tests/wire/humble/${stem}.idl"
-      VERBATIM)
-    list(APPEND wire_cyclone_srcs ${wire_cyclone_out}/${stem}.c)
-  endforeach()
-  add_library(ros2_wire_cyclonedds_types STATIC ${wire_cyclone_srcs})
-  target_include_directories(ros2_wire_cyclonedds_types SYSTEM PUBLIC ${wire_cyclone_out})
-  target_link_libraries(ros2_wire_cyclonedds_types PUBLIC CycloneDDS::ddsc)
-
+  sigmaplan_idlc_library(ros2_wire_cyclonedds_types ${wire_idl_dir}
+                         ${CMAKE_CURRENT_BINARY_DIR}/cyclonedds ${wire_idls})
   add_executable(ros2_wire_cyclonedds ros2_wire_cyclonedds.cc)
   target_compile_options(ros2_wire_cyclonedds PRIVATE ${SIGMAPLAN_WARNINGS})
   target_link_libraries(ros2_wire_cyclonedds PRIVATE ros2_wire_common ros2_wire_cyclonedds_types)

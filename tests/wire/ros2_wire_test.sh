@@ -13,49 +13,22 @@
 #            (empty sigmaplan/detections: they keep the beliefs fresh), and
 #            checks cmd_vel.
 # Exit 0 pass, 1 fail (logs printed).
-set -euo pipefail
 if [ $# -lt 5 ]; then
   echo "usage: $0 BUILD_DIR SOURCE_DIR DOMAIN VENDOR MODE [SERVICES_VENDOR]" >&2
   exit 2
 fi
-BUILD_DIR="$1"
-SOURCE_DIR="$2"
-DOMAIN="$3"
 VENDOR="$4"
 MODE="$5"
 SERVICES="${6:-$4}"
-PIPELINE_BIN="${BUILD_DIR}/services/nodes"
-PIPELINE_LOGS="$(mktemp -d "${TMPDIR:-/tmp}/sigmaplan_wire.XXXXXX")"
-source "${SOURCE_DIR}/deploy/pipeline.sh"
+# The integration tests' harness: PIPELINE_*, fail, logs printed on failure,
+# role_start on this domain with the services' backend.
+source "$2/tests/integration/lib.sh" "$1" "$2" "$3" "${SERVICES}"
 CONFIG="${SOURCE_DIR}/tests/wire/pipeline_wire.pbtxt"
 FAKE="${BUILD_DIR}/tests/wire/ros2_wire_${VENDOR}"
-echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}, DDS domain ${DOMAIN}," \
-  "logs: ${PIPELINE_LOGS}"
-
-on_exit() {
-  local rc=$?
-  pipeline_stop
-  if [ "${rc}" -ne 0 ]; then
-    for f in "${PIPELINE_LOGS}"/*.log; do
-      [ -e "${f}" ] || continue
-      echo "==== ${f} (last 20 lines)"
-      tail -n 20 "${f}"
-    done
-  else
-    rm -rf "${PIPELINE_LOGS}"
-  fi
-}
-trap on_exit EXIT
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}"
 
 [ -x "${FAKE}" ] || fail "${FAKE} is not built"
 case "${MODE}" in sim | planner) ;; *) fail "MODE must be sim or planner, got '${MODE}'" ;; esac
-
-args=(--config "${CONFIG}" --domain "${DOMAIN}" --backend "${SERVICES}")
 
 # wait_log NAME PATTERN SECONDS: until the service's log has PATTERN.
 wait_log() {
@@ -68,10 +41,10 @@ wait_log() {
   fail "no '$2' from $1 after $3 s"
 }
 
-pipeline_start estimator estimator "${args[@]}"
-pipeline_start planner planner "${args[@]}"
+role_start estimator estimator "${CONFIG}"
+role_start planner planner "${CONFIG}"
 if [ "${MODE}" = sim ]; then
-  pipeline_start sim sim "${args[@]}"
+  role_start sim sim "${CONFIG}"
   # The simulator steps once it has heard the planner; then the planner
   # goes (its last command is a stop), and only the fake node drives. The
   # fake node checks that the robot stands before it sends anything.
