@@ -13,11 +13,11 @@ namespace sigmaplan {
 
 /// What a draw is for; keeps streams of different purposes apart.
 enum class RngPurpose : std::uint32_t {
-  kControl = 0,        ///< MPPI control perturbation
-  kParticleInit = 1,   ///< Monte Carlo particles drawn from the belief
-  kParticleStep = 2,   ///< Monte Carlo particle process noise
-  kTruth = 3,          ///< ground-truth agent noise in the simulator
-  kSensor = 4,         ///< detection noise of the simulated people sensor
+  kControl = 0,       ///< MPPI control perturbation
+  kParticleInit = 1,  ///< Monte Carlo particles drawn from the belief
+  kParticleStep = 2,  ///< Monte Carlo particle process noise
+  kTruth = 3,         ///< ground-truth agent noise in the simulator
+  kSensor = 4,        ///< detection noise of the simulated people sensor
 };
 
 struct RngKey {
@@ -82,6 +82,53 @@ inline std::array<double, 4> Normals4(const RngKey& k) {
   std::array<double, 4> out;
   BoxMuller4(r[0], r[1], r[2], r[3], out.data());
   return out;
+}
+
+/// Philox4x32-10 of the keys of N consecutive samples, key.sample + l for
+/// lane l: words[w][l] is word w of lane l. The same words as Philox4x32,
+/// laid out so that the compiler vectorises over lanes.
+template <int N>
+inline void PhiloxLanes(const RngKey& key, std::uint32_t words[4][N]) {
+  std::uint32_t* c0 = words[0];
+  std::uint32_t* c1 = words[1];
+  std::uint32_t* c2 = words[2];
+  std::uint32_t* c3 = words[3];
+  for (int l = 0; l < N; ++l) {
+    c0[l] = key.iteration;
+    c1[l] = key.sample + static_cast<std::uint32_t>(l);
+    c2[l] = key.step;
+    c3[l] = CounterWord3(key.purpose, key.index);
+  }
+  std::array<std::uint32_t, 2> k = KeyWords(key.seed);
+  for (int round = 0; round < 10; ++round) {
+    for (int l = 0; l < N; ++l) {
+      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * c0[l];
+      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * c2[l];
+      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1[l] ^ k[0];
+      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3[l] ^ k[1];
+      c1[l] = static_cast<std::uint32_t>(p1);
+      c3[l] = static_cast<std::uint32_t>(p0);
+      c0[l] = n0;
+      c2[l] = n2;
+    }
+    k[0] += kPhiloxW0;
+    k[1] += kPhiloxW1;
+  }
+}
+
+/// Draws 0 and 1 of Normals4 for the N samples key.sample + l (same bits),
+/// without computing draws 2 and 3.
+template <int N>
+inline void NormalPairLanes(const RngKey& key, double* __restrict n0, double* __restrict n1) {
+  std::uint32_t words[4][N];
+  PhiloxLanes<N>(key, words);
+  for (int l = 0; l < N; ++l) {
+    const double r = std::sqrt(-2.0 * fast::LogUnit(UnitOpen(words[0][l])));
+    double s, c;
+    fast::SinCos2Pi(UnitOpen(words[1][l]), &s, &c);
+    n0[l] = r * c;
+    n1[l] = r * s;
+  }
 }
 
 /// `count` standard normals, four per index: out[i] is draw i % 4 of index

@@ -9,8 +9,8 @@
 // (no FMA contraction under -std=c++17, which disables -ffp-contract=fast).
 #pragma once
 
-#include <cstdint>
 #include <algorithm>
+#include <cstdint>
 
 namespace sigmaplan::fast {
 
@@ -21,7 +21,10 @@ inline constexpr double kRoundMagic = 6755399441055744.0;  // 2^52 + 2^51
 inline std::int64_t Bits(double x) { return __builtin_bit_cast(std::int64_t, x); }
 inline double FromBits(std::int64_t i) { return __builtin_bit_cast(double, i); }
 
-inline double Clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
+template <typename T>
+inline T Clamp(T x, T lo, T hi) {
+  return std::min(std::max(x, lo), hi);
+}
 
 /// e^x for x in [-700, 700] (clamped outside).
 inline double Exp(double x) {
@@ -54,6 +57,41 @@ inline double Exp(double x) {
 inline double TanhNonNegative(double x) {
   x = std::min(x, 20.0);  // tanh(20) == 1 in double precision
   return 1.0 - 2.0 / (Exp(2.0 * x) + 1.0);
+}
+
+// Single precision, for the float rollouts (relative error below 3e-7 for
+// Exp(float) on [-87, 88] and TanhNonNegative(float) for x >= 0.05; measured in
+// fast_math_test.cc against the double versions).
+inline std::int32_t BitsF(float x) { return __builtin_bit_cast(std::int32_t, x); }
+inline float FromBitsF(std::int32_t i) { return __builtin_bit_cast(float, i); }
+
+/// e^x for x in [-87, 88] (clamped outside), single precision.
+inline float Exp(float x) {
+  constexpr float kRoundMagicF = 12582912.0f;  // 2^23 + 2^22
+  constexpr float kLog2e = 1.44269504f;
+  constexpr float kLn2Hi = 0.693359375f;  // 10 significant bits: n * kLn2Hi is exact
+  constexpr float kLn2Lo = -2.12194440e-4f;
+  x = Clamp(x, -87.0f, 88.0f);
+  const float t = x * kLog2e + kRoundMagicF;
+  const float n = t - kRoundMagicF;
+  const float r = (x - n * kLn2Hi) - n * kLn2Lo;  // |r| <= ln2/2
+  // Taylor polynomial of degree 7: truncation < 0.35^8/8! ~ 6e-9.
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const std::int32_t k = BitsF(t) - BitsF(kRoundMagicF);
+  return p * FromBitsF((k + 127) << 23);
+}
+
+/// tanh(x) for x >= 0, single precision.
+inline float TanhNonNegative(float x) {
+  x = std::min(x, 9.0f);  // 1 - tanh(9) = 3e-8 < half an ulp of 1
+  return 1.0f - 2.0f / (Exp(2.0f * x) + 1.0f);
 }
 
 /// Natural logarithm for x in (0, 1] (normal doubles only).
@@ -97,29 +135,31 @@ inline void SinCos2Pi(double u, double* sin_out, double* cos_out) {
   const double a = (4.0 * u - q) * kHalfPi;
   const double a2 = a * a;
   // Taylor to a^17 (sin) and a^18 (cos): truncation < (pi/4)^19/19! ~ 1e-19.
-  double ps = -1.0 / 355687428096000.0;    // -a^16/17!
-  ps = ps * a2 + 1.0 / 1307674368000.0;    // a^14/15!
-  ps = ps * a2 - 1.0 / 6227020800.0;       // -a^12/13!
-  ps = ps * a2 + 1.0 / 39916800.0;         // a^10/11!
-  ps = ps * a2 - 1.0 / 362880.0;           // -a^8/9!
-  ps = ps * a2 + 1.0 / 5040.0;             // a^6/7!
-  ps = ps * a2 - 1.0 / 120.0;              // -a^4/5!
-  ps = ps * a2 + 1.0 / 6.0;                // a^2/3!
+  double ps = -1.0 / 355687428096000.0;  // -a^16/17!
+  ps = ps * a2 + 1.0 / 1307674368000.0;  // a^14/15!
+  ps = ps * a2 - 1.0 / 6227020800.0;     // -a^12/13!
+  ps = ps * a2 + 1.0 / 39916800.0;       // a^10/11!
+  ps = ps * a2 - 1.0 / 362880.0;         // -a^8/9!
+  ps = ps * a2 + 1.0 / 5040.0;           // a^6/7!
+  ps = ps * a2 - 1.0 / 120.0;            // -a^4/5!
+  ps = ps * a2 + 1.0 / 6.0;              // a^2/3!
   const double sin_a = a - a * a2 * ps;
-  double pc = 1.0 / 6402373705728000.0;    // a^18/18!
-  pc = pc * a2 - 1.0 / 20922789888000.0;   // -a^16/16!
-  pc = pc * a2 + 1.0 / 87178291200.0;      // a^14/14!
-  pc = pc * a2 - 1.0 / 479001600.0;        // -a^12/12!
-  pc = pc * a2 + 1.0 / 3628800.0;          // a^10/10!
-  pc = pc * a2 - 1.0 / 40320.0;            // -a^8/8!
-  pc = pc * a2 + 1.0 / 720.0;              // a^6/6!
-  pc = pc * a2 - 1.0 / 24.0;               // -a^4/4!
-  pc = pc * a2 + 0.5;                      // a^2/2!
+  double pc = 1.0 / 6402373705728000.0;   // a^18/18!
+  pc = pc * a2 - 1.0 / 20922789888000.0;  // -a^16/16!
+  pc = pc * a2 + 1.0 / 87178291200.0;     // a^14/14!
+  pc = pc * a2 - 1.0 / 479001600.0;       // -a^12/12!
+  pc = pc * a2 + 1.0 / 3628800.0;         // a^10/10!
+  pc = pc * a2 - 1.0 / 40320.0;           // -a^8/8!
+  pc = pc * a2 + 1.0 / 720.0;             // a^6/6!
+  pc = pc * a2 - 1.0 / 24.0;              // -a^4/4!
+  pc = pc * a2 + 0.5;                     // a^2/2!
   const double cos_a = 1.0 - a2 * pc;
   // Rotate by q quarter turns (q in 0..4).
   const std::int64_t quadrant = (Bits(t) - Bits(kRoundMagic)) & 3;
-  const double sin_q = quadrant == 0 ? sin_a : (quadrant == 1 ? cos_a : (quadrant == 2 ? -sin_a : -cos_a));
-  const double cos_q = quadrant == 0 ? cos_a : (quadrant == 1 ? -sin_a : (quadrant == 2 ? -cos_a : sin_a));
+  const double sin_q =
+      quadrant == 0 ? sin_a : (quadrant == 1 ? cos_a : (quadrant == 2 ? -sin_a : -cos_a));
+  const double cos_q =
+      quadrant == 0 ? cos_a : (quadrant == 1 ? -sin_a : (quadrant == 2 ? -cos_a : sin_a));
   *sin_out = sin_q;
   *cos_out = cos_q;
 }

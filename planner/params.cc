@@ -61,7 +61,7 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
   RequireParam(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
   RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",
-          m.initial_control.norm());
+               m.initial_control.norm());
   RequireParam(m.threads >= 1, "mppi.threads", ">= 1", m.threads);
   const CostParams& c = p.cost;
   RequireParam(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
@@ -74,15 +74,23 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
   RequireParam(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
   RequireParam(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
-          "finite and > 0", p.robot.u_max.minCoeff());
+               "finite and > 0", p.robot.u_max.minCoeff());
   const PredictionConfig& pr = p.prediction;
   RequireParam(pr.mc_particles > 0 && pr.mc_particles < (1 << 20), "prediction.mc_particles",
-          "in [1, 2^20)", pr.mc_particles);
+               "in [1, 2^20)", pr.mc_particles);
   RequireParam(NonNegative(pr.cv_variance_per_step), "prediction.cv_variance_per_step", ">= 0",
-          pr.cv_variance_per_step);
+               pr.cv_variance_per_step);
   RequireParam(Positive(pr.ut.alpha), "prediction.ut.alpha", "> 0", pr.ut.alpha);
   RequireParam(std::isfinite(pr.ut.beta), "prediction.ut.beta", "finite", pr.ut.beta);
   RequireParam(std::isfinite(pr.ut.kappa), "prediction.ut.kappa", "finite", pr.ut.kappa);
+  if (m.precision == RolloutPrecision::kFloat && pr.variant == PredictionVariant::kEcutMean) {
+    // Measured on the rollout tests' problem: moving every belief 1e-6 m
+    // changes the reference's ecut-mean costs by up to 2.5 %, so float
+    // rounding cannot stay within 1e-4 (ecut-aware: 1.1e-5).
+    throw std::invalid_argument(
+        "mppi.precision float is not supported with prediction ecut-mean: its costs are too "
+        "sensitive to rounding (use precision double)");
+  }
 }
 
 }  // namespace sigmaplan

@@ -55,6 +55,11 @@ struct CostParams {
 
 enum class RobotKind { kSingleIntegrator, kUnicycle };
 
+/// Arithmetic of the batched rollouts. kFloat: twice the samples per
+/// instruction, costs within 1e-4 relative of the reference (README,
+/// "Rollout precision"); not with ecut-mean. kDouble: within 1e-9.
+enum class RolloutPrecision { kDouble, kFloat };
+
 struct RobotParams {
   RobotKind kind{RobotKind::kSingleIntegrator};
   Eigen::Vector2d u_max{4.0, 4.0};  ///< per-control bound: [m/s, m/s] or [m/s, rad/s]
@@ -74,6 +79,7 @@ struct MppiParams {
   int threads{1};                 ///< rollout threads, >= 1
   /// Evaluate with the plain reference path instead of the batched one.
   bool reference_evaluator{false};
+  RolloutPrecision precision{RolloutPrecision::kDouble};  ///< of the batched path
 };
 
 /// Everything the planner needs. Throws std::invalid_argument naming the

@@ -11,7 +11,6 @@
 namespace sigmaplan {
 namespace {
 
-
 Eigen::Vector2d ParticleMean(const std::vector<Eigen::Vector2d>& cloud) {
   return std::accumulate(cloud.begin(), cloud.end(), Eigen::Vector2d(Eigen::Vector2d::Zero())) /
          static_cast<double>(cloud.size());
@@ -47,15 +46,24 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
                     ControlSamples* out) {
   const MppiParams& mppi = params.mppi;
   const double sd = std::sqrt(mppi.noise_variance);
+  const double clip = mppi.clip_noise ? mppi.noise_clip : std::numeric_limits<double>::infinity();
+  const double max_x = params.robot.u_max.x(), max_y = params.robot.u_max.y();
+  // Lanes of consecutive samples (the words of Normals4, draws 0 and 1).
+  constexpr int kN = 8;
   for (int k = 0; k < mppi.horizon; ++k) {
-    for (int m = begin; m < end; ++m) {
-      const auto n = Normals4({seed, iteration, static_cast<std::uint32_t>(m),
-                               static_cast<std::uint32_t>(k), RngPurpose::kControl, 0});
-      Eigen::Vector2d eps(sd * n[0], sd * n[1]);
-      if (mppi.clip_noise) eps = eps.cwiseMax(-mppi.noise_clip).cwiseMin(mppi.noise_clip);
-      const Eigen::Vector2d u = ClipControl(params.robot, nominal.col(k) + eps);
-      out->ux(m, k) = u(0);
-      out->uy(m, k) = u(1);
+    const double nx = nominal(0, k), ny = nominal(1, k);
+    for (int m0 = begin; m0 < end; m0 += kN) {
+      double n0[kN], n1[kN];
+      NormalPairLanes<kN>({seed, iteration, static_cast<std::uint32_t>(m0),
+                           static_cast<std::uint32_t>(k), RngPurpose::kControl, 0},
+                          n0, n1);
+      const int count = std::min(kN, end - m0);
+      for (int l = 0; l < count; ++l) {
+        const double ex = fast::Clamp(sd * n0[l], -clip, clip);
+        const double ey = fast::Clamp(sd * n1[l], -clip, clip);
+        out->ux(m0 + l, k) = fast::Clamp(nx + ex, -max_x, max_x);
+        out->uy(m0 + l, k) = fast::Clamp(ny + ey, -max_y, max_y);
+      }
     }
   }
 }
@@ -116,8 +124,7 @@ RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModel
 }
 
 PredictionContext RolloutEvaluator::Context() const {
-  return {&model_, &obstacles_, weights_, params_.mppi.dt,
-          params_.prediction.diagonal_covariance};
+  return {&model_, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
 }
 
 void RolloutEvaluator::SetInput(const RolloutInput& input) {
@@ -130,8 +137,8 @@ void RolloutEvaluator::SetInput(const RolloutInput& input) {
   }
 }
 
-double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
-                                        RolloutTrace* trace, RepairStats* stats) const {
+double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, RolloutTrace* trace,
+                                        RepairStats* stats) const {
   const PredictionConfig& pred = params_.prediction;
   const CostParams& cost = params_.cost;
   const int horizon = params_.mppi.horizon;
@@ -157,8 +164,8 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m,
                   2 * particles, normals.data());
       cloud[a].resize(particles);
       for (int j = 0; j < particles; ++j) {
-        cloud[a][j] = input_.agents[a].mean +
-                      l * Eigen::Vector2d(normals[2 * j], normals[2 * j + 1]);
+        cloud[a][j] =
+            input_.agents[a].mean + l * Eigen::Vector2d(normals[2 * j], normals[2 * j + 1]);
       }
     }
   }

@@ -13,69 +13,55 @@
 namespace sigmaplan {
 namespace {
 
-constexpr int L = BatchRolloutEvaluator::kLanes;
-
 /// [m] A robot position no agent's attention reaches (shared trajectories).
 constexpr double kFarAway = 1e6;
 
+/// One value per sample of a block: 8 doubles or 16 floats (64 bytes).
+template <typename T>
 struct alignas(64) Lane {
-  double v[L];
-  double& operator[](int l) { return v[l]; }
-  double operator[](int l) const { return v[l]; }
+  static constexpr int N = 64 / static_cast<int>(sizeof(T));
+  T v[N];
+  T& operator[](int l) { return v[l]; }
+  T operator[](int l) const { return v[l]; }
 };
 
-Lane Broadcast(double x) {
-  Lane out;
-  for (int l = 0; l < L; ++l) out[l] = x;
+template <typename T>
+Lane<T> Broadcast(T x) {
+  Lane<T> out;
+  for (int l = 0; l < Lane<T>::N; ++l) out[l] = x;
   return out;
 }
 
 /// Normals4 for the lanes' samples sample0 + l: out[d][l] is draw d.
-void NormalsLanes(const RngKey& key, Lane out[4]) {
-  std::uint32_t c0[L], c1[L], c2[L], c3[L];
-  for (int l = 0; l < L; ++l) {
-    c0[l] = key.iteration;
-    c1[l] = key.sample + static_cast<std::uint32_t>(l);
-    c2[l] = key.step;
-    c3[l] = CounterWord3(key.purpose, key.index);
-  }
-  std::array<std::uint32_t, 2> k = KeyWords(key.seed);
-  for (int round = 0; round < 10; ++round) {
-    for (int l = 0; l < L; ++l) {
-      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * c0[l];
-      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * c2[l];
-      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1[l] ^ k[0];
-      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3[l] ^ k[1];
-      c1[l] = static_cast<std::uint32_t>(p1);
-      c3[l] = static_cast<std::uint32_t>(p0);
-      c0[l] = n0;
-      c2[l] = n2;
-    }
-    k[0] += kPhiloxW0;
-    k[1] += kPhiloxW1;
-  }
-  for (int l = 0; l < L; ++l) {
+template <typename T>
+void NormalsLanes(const RngKey& key, Lane<T> out[4]) {
+  constexpr int N = Lane<T>::N;
+  std::uint32_t words[4][N];
+  PhiloxLanes<N>(key, words);
+  for (int l = 0; l < N; ++l) {
     double n[4];
-    BoxMuller4(c0[l], c1[l], c2[l], c3[l], n);
-    for (int d = 0; d < 4; ++d) out[d][l] = n[d];
+    BoxMuller4(words[0][l], words[1][l], words[2][l], words[3][l], n);
+    for (int d = 0; d < 4; ++d) out[d][l] = static_cast<T>(n[d]);
   }
 }
 
 /// v = clip(h + [attentive and d < radius] g tanh(1/d) (p - r)/d), per lane.
-/// A function of its own with restrict pointers: inlined into the caller, GCC
-/// failed to if-convert this loop.
-inline void RobotFieldAndClip(const double* __restrict px, const double* __restrict py,
-                              const double* __restrict rx, const double* __restrict ry,
-                              const double* __restrict d, const double* __restrict attentive,
-                              double gain, double radius, double u_max, const double* __restrict hx,
-                              const double* __restrict hy, double* __restrict vx,
-                              double* __restrict vy) {
-  for (int l = 0; l < L; ++l) {
-    const double floor_d = std::max(d[l], kDistanceFloor);
-    const double t = gain * fast::TanhNonNegative(1.0 / floor_d);
-    const double on = d[l] < radius ? attentive[l] : 0.0;  // 0 or 1
-    const double x = hx[l] + on * (t * (px[l] - rx[l]) / floor_d);
-    const double y = hy[l] + on * (t * (py[l] - ry[l]) / floor_d);
+/// A function of its own (not inlined) with restrict pointers: inlined into
+/// the caller, GCC fails to if-convert this loop.
+template <typename T>
+__attribute__((noinline)) void RobotFieldAndClip(
+    const T* __restrict px, const T* __restrict py, const T* __restrict rx, const T* __restrict ry,
+    const T* __restrict d, const T* __restrict attentive, T gain, T radius, T u_max,
+    const T* __restrict hx, const T* __restrict hy, T* __restrict vx, T* __restrict vy) {
+  const T floor = static_cast<T>(kDistanceFloor);
+  for (int l = 0; l < Lane<T>::N; ++l) {
+    const T inv = T(1) / std::max(d[l], floor);
+    const T t = gain * fast::TanhNonNegative(inv) * inv;
+    // A product, not a select of attentive[l]: a conditional load would
+    // keep this loop from vectorising.
+    const T on = attentive[l] * (d[l] < radius ? T(1) : T(0));  // 0 or 1
+    const T x = hx[l] + on * (t * (px[l] - rx[l]));
+    const T y = hy[l] + on * (t * (py[l] - ry[l]));
     vx[l] = fast::Clamp(x, -u_max, u_max);
     vy[l] = fast::Clamp(y, -u_max, u_max);
   }
@@ -83,20 +69,32 @@ inline void RobotFieldAndClip(const double* __restrict px, const double* __restr
 
 }  // namespace
 
-struct BatchRolloutEvaluator::Block {
-  std::vector<Lane> sx, sy;  ///< sigma points, [agent * kSigma2 + i]
-  std::vector<Lane> px, py;  ///< Monte Carlo particles, [agent * K + j]
-  std::vector<Lane> lcb;     ///< per agent
+template <typename T>
+struct BatchBlock {
+  std::vector<Lane<T>> sx, sy;  ///< sigma points, [agent * kSigma2 + i]
+  std::vector<Lane<T>> px, py;  ///< Monte Carlo particles, [agent * K + j]
+  std::vector<Lane<T>> lcb;     ///< per agent
   /// ECUT, per agent: 0 while every lane follows shared_sigma_, 1 once a
   /// lane's robot came within attention range (then sx, sy hold the lanes').
   std::vector<char> diverged;
 };
 
-BatchRolloutEvaluator::Workspace::Workspace() : block_(std::make_unique<Block>()) {}
+BatchRolloutEvaluator::Workspace::Workspace()
+    : double_(std::make_unique<BatchBlock<double>>()),
+      float_(std::make_unique<BatchBlock<float>>()) {}
 BatchRolloutEvaluator::Workspace::~Workspace() = default;
 BatchRolloutEvaluator::Workspace::Workspace(Workspace&&) noexcept = default;
 BatchRolloutEvaluator::Workspace& BatchRolloutEvaluator::Workspace::operator=(
     Workspace&&) noexcept = default;
+
+template <>
+BatchBlock<double>& BatchRolloutEvaluator::Workspace::block<double>() {
+  return *double_;
+}
+template <>
+BatchBlock<float>& BatchRolloutEvaluator::Workspace::block<float>() {
+  return *float_;
+}
 
 bool BatchRolloutEvaluator::Supports(const PlannerParams&, const AgentModelParams& model,
                                      std::string* why) {
@@ -124,8 +122,16 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
     for (const Activation& act : mode.activations) needs = std::min(needs, act.range);
     range = std::max(range, needs);
   }
-  // A margin far above rounding: the test is conservative, never wrong.
-  attention_range2_ = range < 0.0 ? -1.0 : std::pow(range * (1.0 + 1e-9) + 1e-9, 2);
+  // A margin far above rounding (float: ~1e-7 relative in the lanes'
+  // distances): the test is conservative, never wrong.
+  const double margin = single() ? 1e-5 : 1e-9;
+  attention_range2_ = range < 0.0 ? -1.0 : std::pow(range * (1.0 + margin) + margin, 2);
+  const std::vector<Mode>& modes = model_.modes;
+  if (modes.size() == 2 && modes[0].attentive && !modes[1].attentive &&
+      modes[0].activations.size() == 1 &&
+      modes[0].activations[0].kind == Activation::Kind::kSensingRadius) {
+    simple_range_ = modes[0].activations[0].range;
+  }
 }
 
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
@@ -138,7 +144,11 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
   }
-  ComputeSharedTrajectory();
+  if (single()) {
+    ComputeSharedTrajectory<float>();
+  } else {
+    ComputeSharedTrajectory<double>();
+  }
   if (pred.variant == PredictionVariant::kConstVelocity) {
     // The const-velocity forecast does not depend on the robot: once per input.
     cv_sigma_.resize(params_.mppi.horizon);
@@ -152,6 +162,7 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   }
 }
 
+template <typename T>
 void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   const PredictionVariant variant = params_.prediction.variant;
   if (variant == PredictionVariant::kMonteCarlo || variant == PredictionVariant::kConstVelocity) {
@@ -171,15 +182,15 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   }
   // The robot far from every agent: no point is attentive, and the robot's
   // position enters the step only multiplied by that zero.
-  const Lane far = Broadcast(kFarAway);
-  Block& block = *shared_workspace_.block_;
+  const Lane<T> far = Broadcast(static_cast<T>(kFarAway));
+  BatchBlock<T>& block = shared_workspace_.block<T>();
   block.sx.resize(static_cast<size_t>(agents) * kSigma2);
   block.sy.resize(static_cast<size_t>(agents) * kSigma2);
   for (int a = 0; a < agents; ++a) {
-    shared_sigma_[0][a] = initial_sigma_[a];
     for (int i = 0; i < kSigma2; ++i) {
-      block.sx[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].x());
-      block.sy[a * kSigma2 + i] = Broadcast(initial_sigma_[a][i].y());
+      block.sx[a * kSigma2 + i] = Broadcast(static_cast<T>(initial_sigma_[a][i].x()));
+      block.sy[a * kSigma2 + i] = Broadcast(static_cast<T>(initial_sigma_[a][i].y()));
+      shared_sigma_[0][a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
     }
   }
   for (int k = 0; k < horizon; ++k) {
@@ -194,34 +205,42 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   }
   if (switching == Switching::kMean) {  // mean-based switching tests the mean
     for (int k = 0; k <= horizon; ++k) {
-      for (int a = 0; a < agents; ++a) shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
+      for (int a = 0; a < agents; ++a)
+        shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
     }
   }
 }
 
-void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, const double* rx,
-                                          const double* ry, bool robot_allowed,
-                                          double* __restrict vx, double* __restrict vy,
-                                          double* __restrict var) const {
+template <typename T>
+void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx, const T* ry,
+                                          bool robot_allowed, T* __restrict vx, T* __restrict vy,
+                                          T* __restrict var) const {
+  constexpr int N = Lane<T>::N;
   // Parameters as locals: the compiler need not assume the outputs alias them.
-  const double gain = model_.gain, radius = model_.influence_radius, u_max = model_.u_max;
-  const double nominal_x = model_.u_nominal.x(), nominal_y = model_.u_nominal.y();
+  const T gain = static_cast<T>(model_.gain), radius = static_cast<T>(model_.influence_radius);
+  const T u_max = static_cast<T>(model_.u_max);
+  const T nominal_x = static_cast<T>(model_.u_nominal.x());
+  const T nominal_y = static_cast<T>(model_.u_nominal.y());
+  const T distance_floor = static_cast<T>(kDistanceFloor);
+  const T speed_floor = static_cast<T>(kSpeedFloor);
   // Passive velocity: nominal plus the nearest obstacle's field (the heading).
-  double hx[L], hy[L];
-  for (int l = 0; l < L; ++l) {
+  T hx[N], hy[N];
+  for (int l = 0; l < N; ++l) {
     hx[l] = nominal_x;
     hy[l] = nominal_y;
   }
   if (!obstacles_.empty()) {
-    double best[L], ox[L] = {}, oy[L] = {}, orad[L] = {};
-    for (int l = 0; l < L; ++l) best[l] = std::numeric_limits<double>::infinity();
+    // Nearest by squared distance (sqrt is monotonic): one sqrt per lane.
+    T best2[N], ox[N] = {}, oy[N] = {}, orad[N] = {};
+    for (int l = 0; l < N; ++l) best2[l] = std::numeric_limits<T>::infinity();
     for (const Circle& c : obstacles_) {
-      const double cx = c.center.x(), cy = c.center.y(), cr = c.radius;
-      for (int l = 0; l < L; ++l) {
-        const double dx = px[l] - cx, dy = py[l] - cy;
-        const double dc = std::sqrt(dx * dx + dy * dy);
-        const bool nearer = dc < best[l];
-        best[l] = nearer ? dc : best[l];
+      const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
+      const T cr = static_cast<T>(c.radius);
+      for (int l = 0; l < N; ++l) {
+        const T dx = px[l] - cx, dy = py[l] - cy;
+        const T dc2 = dx * dx + dy * dy;
+        const bool nearer = dc2 < best2[l];
+        best2[l] = nearer ? dc2 : best2[l];
         ox[l] = nearer ? cx : ox[l];
         oy[l] = nearer ? cy : oy[l];
         orad[l] = nearer ? cr : orad[l];
@@ -229,50 +248,57 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
     }
     // No lane within the nearest obstacle's influence: the field is zero
     // there (inv = 0), so its tanh and divisions are skipped.
+    // (Squared, with a margin above rounding; the lanes test exactly.)
+    const T radius2 = radius * radius * T(1.0001);
     bool any_near = false;
-    for (int l = 0; l < L; ++l) any_near |= best[l] < radius;
+    for (int l = 0; l < N; ++l) any_near |= best2[l] < radius2;
     if (any_near) {
-      for (int l = 0; l < L; ++l) {
-        const double clearance = std::max(best[l] - orad[l], kDistanceFloor);
-        const double t = gain * fast::TanhNonNegative(1.0 / clearance);
-        const double inv = best[l] < radius ? 1.0 / std::max(best[l], kDistanceFloor) : 0.0;
+      for (int l = 0; l < N; ++l) {
+        const T best = std::sqrt(best2[l]);
+        const T clearance = std::max(best - orad[l], distance_floor);
+        const T t = gain * fast::TanhNonNegative(T(1) / clearance);
+        const T inv = best < radius ? T(1) / std::max(best, distance_floor) : T(0);
         hx[l] += t * (px[l] - ox[l]) * inv;
         hy[l] += t * (py[l] - oy[l]) * inv;
       }
     }
   }
-  // Mode: the first whose activations all hold. Masks are 0.0 / 1.0 doubles
-  // (not bools) so that the loops stay branch-free.
-  double attentive[L] = {};
-  double d[L];
-  for (int l = 0; l < L; ++l) {
-    const double tx = rx[l] - px[l], ty = ry[l] - py[l];
+  // Mode: the first whose activations all hold. Masks are 0 / 1 values (not
+  // bools) so that the loops stay branch-free.
+  T attentive[N] = {};
+  T d[N];
+  for (int l = 0; l < N; ++l) {
+    const T tx = rx[l] - px[l], ty = ry[l] - py[l];
     d[l] = std::sqrt(tx * tx + ty * ty);
   }
-  if (robot_allowed) {
-    double undecided[L];
-    for (int l = 0; l < L; ++l) undecided[l] = 1.0;
+  if (robot_allowed && simple_range_ > 0.0) {
+    const T range = static_cast<T>(simple_range_);
+    for (int l = 0; l < N; ++l) attentive[l] = d[l] <= range ? T(1) : T(0);
+  } else if (robot_allowed) {
+    T undecided[N];
+    for (int l = 0; l < N; ++l) undecided[l] = 1;
     for (const Mode& mode : model_.modes) {
-      double holds[L];
-      for (int l = 0; l < L; ++l) holds[l] = 1.0;
+      T holds[N];
+      for (int l = 0; l < N; ++l) holds[l] = 1;
       for (const Activation& a : mode.activations) {
-        const double range = a.range, cos_half = std::cos(a.half_angle);
+        const T range = static_cast<T>(a.range);
+        const T cos_half = static_cast<T>(std::cos(a.half_angle));
         if (a.kind == Activation::Kind::kSensingRadius) {
-          for (int l = 0; l < L; ++l) holds[l] *= d[l] - range <= 0.0 ? 1.0 : 0.0;
+          for (int l = 0; l < N; ++l) holds[l] *= d[l] - range <= T(0) ? T(1) : T(0);
         } else {
-          for (int l = 0; l < L; ++l) {
-            const double h = std::sqrt(hx[l] * hx[l] + hy[l] * hy[l]);
-            const double dot = hx[l] * (rx[l] - px[l]) + hy[l] * (ry[l] - py[l]);
-            const double sees = (h <= kSpeedFloor ? 1.0 : 0.0) +
-                                (d[l] <= kDistanceFloor ? 1.0 : 0.0) +
-                                (dot >= cos_half * h * d[l] ? 1.0 : 0.0);
-            holds[l] *= (d[l] - range <= 0.0 ? 1.0 : 0.0) * (sees > 0.0 ? 1.0 : 0.0);
+          for (int l = 0; l < N; ++l) {
+            const T h = std::sqrt(hx[l] * hx[l] + hy[l] * hy[l]);
+            const T dot = hx[l] * (rx[l] - px[l]) + hy[l] * (ry[l] - py[l]);
+            const T sees = (h <= speed_floor ? T(1) : T(0)) +
+                           (d[l] <= distance_floor ? T(1) : T(0)) +
+                           (dot >= cos_half * h * d[l] ? T(1) : T(0));
+            holds[l] *= (d[l] - range <= T(0) ? T(1) : T(0)) * (sees > T(0) ? T(1) : T(0));
           }
         }
       }
-      const double value = mode.attentive ? 1.0 : 0.0;
-      for (int l = 0; l < L; ++l) {
-        const double take = undecided[l] * holds[l];
+      const T value = mode.attentive ? T(1) : T(0);
+      for (int l = 0; l < N; ++l) {
+        const T take = undecided[l] * holds[l];
         attentive[l] += take * value;
         undecided[l] -= take;
       }
@@ -281,52 +307,58 @@ void BatchRolloutEvaluator::AgentVelocity(const double* px, const double* py, co
   // No lane attentive within the robot's influence: the robot's field is
   // zero (on = 0), so only the clip is left.
   bool any_on = false;
-  for (int l = 0; l < L; ++l) any_on |= d[l] < radius && attentive[l] != 0.0;
+  for (int l = 0; l < N; ++l) any_on |= d[l] < radius && attentive[l] != T(0);
   if (any_on) {
     RobotFieldAndClip(px, py, rx, ry, d, attentive, gain, radius, u_max, hx, hy, vx, vy);
   } else {
-    for (int l = 0; l < L; ++l) {
+    for (int l = 0; l < N; ++l) {
       vx[l] = fast::Clamp(hx[l], -u_max, u_max);
       vy[l] = fast::Clamp(hy[l], -u_max, u_max);
     }
   }
   if (model_.noise == NoiseModel::kConstant) {
-    const double constant = model_.noise_constant_variance;
-    for (int l = 0; l < L; ++l) var[l] = constant;
+    const T constant = static_cast<T>(model_.noise_constant_variance);
+    for (int l = 0; l < N; ++l) var[l] = constant;
   } else {
     // At |v| <= kSpeedFloor the argument saturates and tanh is exactly 1.
-    const double alpha = model_.noise_alpha, beta = model_.noise_beta;
-    for (int l = 0; l < L; ++l) {
-      const double speed = std::sqrt(vx[l] * vx[l] + vy[l] * vy[l]);
-      var[l] = alpha * fast::TanhNonNegative(beta / std::max(speed, kSpeedFloor));
+    const T alpha = static_cast<T>(model_.noise_alpha), beta = static_cast<T>(model_.noise_beta);
+    for (int l = 0; l < N; ++l) {
+      const T speed = std::sqrt(vx[l] * vx[l] + vy[l] * vy[l]);
+      var[l] = alpha * fast::TanhNonNegative(beta / std::max(speed, speed_floor));
     }
   }
 }
 
-void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, const double* ry,
+template <typename T>
+void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
                                           Switching switching, int count, long* jittered) const {
-  const UtWeights& w = weights_;
-  const double sigma_wc[kSigma2] = {w.cov0, w.other, w.other, w.other, w.other};
-  const double dt = params_.mppi.dt;
+  constexpr int N = Lane<T>::N;
+  const T mean0 = static_cast<T>(weights_.mean0), other = static_cast<T>(weights_.other);
+  const T spread = static_cast<T>(weights_.spread);
+  const T sigma_wc[kSigma2] = {static_cast<T>(weights_.cov0), other, other, other, other};
+  const T dt = static_cast<T>(params_.mppi.dt);
+  const T jitter = static_cast<T>(kRelativeJitter);
   const bool diagonal = params_.prediction.diagonal_covariance;
-  Lane* sx = &b->sx[a * kSigma2];
-  Lane* sy = &b->sy[a * kSigma2];
-  Lane fx[kSigma2], fy[kSigma2], q[kSigma2];
+  Lane<T>* sx = &b->sx[a * kSigma2];
+  Lane<T>* sy = &b->sy[a * kSigma2];
+  // Plain arrays (not Lanes): GCC does not vectorise the compression loop's
+  // reads of Lane members.
+  alignas(64) T fx[kSigma2][N], fy[kSigma2][N], q[kSigma2][N];
   if (switching == Switching::kMean) {
-    Lane mx, my, vx, vy, var;
-    for (int l = 0; l < L; ++l) {
-      mx[l] = w.mean0 * sx[0][l];
-      my[l] = w.mean0 * sy[0][l];
+    Lane<T> mx, my, vx, vy, var;
+    for (int l = 0; l < N; ++l) {
+      mx[l] = mean0 * sx[0][l];
+      my[l] = mean0 * sy[0][l];
     }
     for (int i = 1; i < kSigma2; ++i) {
-      for (int l = 0; l < L; ++l) {
-        mx[l] += w.other * sx[i][l];
-        my[l] += w.other * sy[i][l];
+      for (int l = 0; l < N; ++l) {
+        mx[l] += other * sx[i][l];
+        my[l] += other * sy[i][l];
       }
     }
     AgentVelocity(mx.v, my.v, rx, ry, true, vx.v, vy.v, var.v);
     for (int i = 0; i < kSigma2; ++i) {
-      for (int l = 0; l < L; ++l) {
+      for (int l = 0; l < N; ++l) {
         fx[i][l] = sx[i][l] + dt * vx[l];
         fy[i][l] = sy[i][l] + dt * vy[l];
         q[i][l] = dt * dt * var[l];
@@ -334,9 +366,9 @@ void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, con
     }
   } else {
     for (int i = 0; i < kSigma2; ++i) {
-      Lane vx, vy, var;
+      Lane<T> vx, vy, var;
       AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, vx.v, vy.v, var.v);
-      for (int l = 0; l < L; ++l) {
+      for (int l = 0; l < N; ++l) {
         fx[i][l] = sx[i][l] + dt * vx[l];
         fy[i][l] = sy[i][l] + dt * vy[l];
         q[i][l] = dt * dt * var[l];
@@ -344,31 +376,35 @@ void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, con
     }
   }
   // Closed-form compression, then new sigma points (2x2 Cholesky with repair).
-  for (int l = 0; l < L; ++l) {
-    double mux = w.mean0 * fx[0][l], muy = w.mean0 * fy[0][l];
+  // Repairs are counted after the loop: a long reduction inside it would
+  // keep float lanes from vectorising.
+  const T keep_cxy = diagonal ? T(0) : T(1);  // a product: no branch in the loop
+  T repaired[N];
+  for (int l = 0; l < N; ++l) {
+    T mux = mean0 * fx[0][l], muy = mean0 * fy[0][l];
     for (int i = 1; i < kSigma2; ++i) {
-      mux += w.other * fx[i][l];
-      muy += w.other * fy[i][l];
+      mux += other * fx[i][l];
+      muy += other * fy[i][l];
     }
-    double cxx = 0.0, cxy = 0.0, cyy = 0.0;
+    T cxx = 0, cxy = 0, cyy = 0;
     for (int i = 0; i < kSigma2; ++i) {
-      const double dx = fx[i][l] - mux, dy = fy[i][l] - muy;
+      const T dx = fx[i][l] - mux, dy = fy[i][l] - muy;
       cxx += sigma_wc[i] * (q[i][l] + dx * dx);
       cxy += sigma_wc[i] * (dx * dy);
       cyy += sigma_wc[i] * (q[i][l] + dy * dy);
     }
-    if (diagonal) cxy = 0.0;
-    const double half_trace = 0.5 * (cxx + cyy);
-    const double radius = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-    const double margin = kRelativeJitter * std::max(std::max(std::abs(cxx), std::abs(cyy)), 1e-12);
-    const double min_eig = half_trace - radius;
+    cxy *= keep_cxy;
+    const T half_trace = T(0.5) * (cxx + cyy);
+    const T radius = std::sqrt(T(0.25) * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    const T margin = jitter * std::max(std::max(std::abs(cxx), std::abs(cyy)), T(1e-12));
+    const T min_eig = half_trace - radius;
     const bool repair = !(min_eig > margin);
-    const double shift = repair ? margin - min_eig : 0.0;
-    *jittered += static_cast<int>(repair) & static_cast<int>(l < count);
-    const double l00 = std::sqrt(cxx + shift);
-    const double l10 = cxy / l00;
-    const double l11 = std::sqrt(std::max(cyy + shift - l10 * l10, 0.0));
-    const double c0x = w.spread * l00, c0y = w.spread * l10, c1y = w.spread * l11;
+    const T shift = repair ? margin - min_eig : T(0);
+    repaired[l] = repair ? T(1) : T(0);
+    const T l00 = std::sqrt(cxx + shift);
+    const T l10 = cxy / l00;
+    const T l11 = std::sqrt(std::max(cyy + shift - l10 * l10, T(0)));
+    const T c0x = spread * l00, c0y = spread * l10, c1y = spread * l11;
     sx[0][l] = mux;
     sy[0][l] = muy;
     sx[1][l] = mux + c0x;
@@ -380,6 +416,7 @@ void BatchRolloutEvaluator::EcutAgentStep(Block* b, int a, const double* rx, con
     sx[4][l] = mux;
     sy[4][l] = muy - c1y;
   }
+  for (int l = 0; l < count; ++l) *jittered += repaired[l] != T(0) ? 1 : 0;
 }
 
 void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end,
@@ -387,72 +424,96 @@ void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, i
                                      Workspace* workspace) const {
   std::optional<Workspace> local;
   if (workspace == nullptr) workspace = &local.emplace();
-  Block& block = *workspace->block_;
-  const size_t agents = input_.agents.size();
-  block.sx.resize(agents * kSigma2);
-  block.sy.resize(agents * kSigma2);
-  block.lcb.resize(agents);
-  block.diverged.resize(agents);
-  if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
-    block.px.resize(agents * params_.prediction.mc_particles);
-    block.py.resize(agents * params_.prediction.mc_particles);
-  }
-  for (int m0 = begin; m0 < end; m0 += L) {
-    EvaluateBlock(samples, m0, std::min(L, end - m0), &block, costs, stats);
+  if (single()) {
+    EvaluateIn(samples, begin, end, costs, stats, &workspace->block<float>());
+  } else {
+    EvaluateIn(samples, begin, end, costs, stats, &workspace->block<double>());
   }
 }
 
+template <typename T>
+void BatchRolloutEvaluator::EvaluateIn(const ControlSamples& samples, int begin, int end,
+                                       double* costs, RepairStats* stats,
+                                       BatchBlock<T>* block) const {
+  const size_t agents = input_.agents.size();
+  block->sx.resize(agents * kSigma2);
+  block->sy.resize(agents * kSigma2);
+  block->lcb.resize(agents);
+  block->diverged.resize(agents);
+  if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
+    block->px.resize(agents * params_.prediction.mc_particles);
+    block->py.resize(agents * params_.prediction.mc_particles);
+  }
+  constexpr int N = Lane<T>::N;
+  for (int m0 = begin; m0 < end; m0 += N) {
+    EvaluateBlock(samples, m0, std::min(N, end - m0), block, costs, stats);
+  }
+}
+
+template <typename T>
 void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0, int count,
-                                          Block* b, double* costs, RepairStats* stats) const {
+                                          BatchBlock<T>* b, double* costs,
+                                          RepairStats* stats) const {
+  constexpr int N = Lane<T>::N;
+  using LaneT = Lane<T>;
   const PredictionConfig& pred = params_.prediction;
   const CostParams& cost = params_.cost;
-  const double dt = params_.mppi.dt;
+  const T dt = static_cast<T>(params_.mppi.dt);
   const int horizon = params_.mppi.horizon;
   const int agents = static_cast<int>(input_.agents.size());
-  const UtWeights& w = weights_;
-  const double sigma_w[kSigma2] = {w.mean0, w.other, w.other, w.other, w.other};
+  const T sigma_w[kSigma2] = {static_cast<T>(weights_.mean0), static_cast<T>(weights_.other),
+                              static_cast<T>(weights_.other), static_cast<T>(weights_.other),
+                              static_cast<T>(weights_.other)};
   const int particles = pred.mc_particles;
   const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
   const bool ecut = !monte_carlo && pred.variant != PredictionVariant::kConstVelocity;
   const Switching switching = SwitchingOf(pred.variant);
   const auto sample0 = static_cast<std::uint32_t>(m0);
   const int ipa = ParticleIndicesPerAgent(particles);
+  // Cost parameters in T.
+  const T radii = static_cast<T>(cost.robot_radius + cost.agent_radius);
+  const T risk_alpha = static_cast<T>(cost.risk_alpha);
+  const T barrier_floor = static_cast<T>(cost.barrier_floor);
+  const T goal_weight = static_cast<T>(cost.goal_weight);
+  const T goal_x = static_cast<T>(cost.goal.x()), goal_y = static_cast<T>(cost.goal.y());
   long jittered = 0;
 
   // Initial agent state: ECUT agents start on the shared trajectory.
   std::fill(b->diverged.begin(), b->diverged.end(), 0);
   if (monte_carlo) {
     for (int a = 0; a < agents; ++a) {
-      const Eigen::Vector2d& mu = input_.agents[a].mean;
-      const Eigen::Matrix2d& f = belief_factor_[a];
+      const T mu_x = static_cast<T>(input_.agents[a].mean.x());
+      const T mu_y = static_cast<T>(input_.agents[a].mean.y());
+      const Eigen::Matrix<T, 2, 2> f = belief_factor_[a].cast<T>();
       for (int j = 0; j < particles; j += 2) {
-        Lane n[4];
+        LaneT n[4];
         NormalsLanes({input_.seed, input_.iteration, sample0, 0, RngPurpose::kParticleInit,
                       static_cast<std::uint32_t>(a * ipa + j / 2)},
                      n);
         for (int q = 0; q < 2 && j + q < particles; ++q) {
-          Lane& x = b->px[a * particles + j + q];
-          Lane& y = b->py[a * particles + j + q];
-          for (int l = 0; l < L; ++l) {
-            x[l] = mu.x() + (f(0, 0) * n[2 * q][l] + f(0, 1) * n[2 * q + 1][l]);
-            y[l] = mu.y() + (f(1, 0) * n[2 * q][l] + f(1, 1) * n[2 * q + 1][l]);
+          LaneT& x = b->px[a * particles + j + q];
+          LaneT& y = b->py[a * particles + j + q];
+          for (int l = 0; l < N; ++l) {
+            x[l] = mu_x + (f(0, 0) * n[2 * q][l] + f(0, 1) * n[2 * q + 1][l]);
+            y[l] = mu_y + (f(1, 0) * n[2 * q][l] + f(1, 1) * n[2 * q + 1][l]);
           }
         }
       }
     }
   }
 
-  Lane rx = Broadcast(input_.robot.x()), ry = Broadcast(input_.robot.y());
-  Lane rt = Broadcast(input_.robot.z());
-  Lane total = Broadcast(0.0);
+  LaneT rx = Broadcast(static_cast<T>(input_.robot.x()));
+  LaneT ry = Broadcast(static_cast<T>(input_.robot.y()));
+  LaneT rt = Broadcast(static_cast<T>(input_.robot.z()));
+  LaneT total = Broadcast(T(0));
   const double inv_noise = 1.0 / params_.mppi.noise_variance;
   for (int k = 0; k < horizon; ++k) {
     // Controls of the lanes (padding lanes repeat the last sample).
-    Lane ux, uy;
-    for (int l = 0; l < L; ++l) {
+    LaneT ux, uy;
+    for (int l = 0; l < N; ++l) {
       const int m = m0 + std::min(l, count - 1);
-      ux[l] = samples.ux(m, k);
-      uy[l] = samples.uy(m, k);
+      ux[l] = static_cast<T>(samples.ux(m, k));
+      uy[l] = static_cast<T>(samples.uy(m, k));
     }
     // Agents step with the robot where it is now.
     if (ecut) {
@@ -468,7 +529,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
             for (int i = 0; i < points; ++i) {
               const Eigen::Vector2d p =
                   switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
-              for (int l = 0; l < L; ++l) {
+              for (int l = 0; l < N; ++l) {
                 const double tx = rx[l] - p.x(), ty = ry[l] - p.y();
                 near |= tx * tx + ty * ty <= attention_range2_;
               }
@@ -480,8 +541,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           }
           b->diverged[a] = 1;
           for (int i = 0; i < kSigma2; ++i) {
-            b->sx[a * kSigma2 + i] = Broadcast(shared_sigma_[k][a][i].x());
-            b->sy[a * kSigma2 + i] = Broadcast(shared_sigma_[k][a][i].y());
+            b->sx[a * kSigma2 + i] = Broadcast(static_cast<T>(shared_sigma_[k][a][i].x()));
+            b->sy[a * kSigma2 + i] = Broadcast(static_cast<T>(shared_sigma_[k][a][i].y()));
           }
         }
         EcutAgentStep(b, a, rx.v, ry.v, switching, count, &jittered);
@@ -489,17 +550,17 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     } else if (monte_carlo) {
       for (int a = 0; a < agents; ++a) {
         for (int j = 0; j < particles; j += 2) {
-          Lane n[4];
+          LaneT n[4];
           NormalsLanes({input_.seed, input_.iteration, sample0, static_cast<std::uint32_t>(k + 1),
                         RngPurpose::kParticleStep, static_cast<std::uint32_t>(a * ipa + j / 2)},
                        n);
           for (int q = 0; q < 2 && j + q < particles; ++q) {
-            Lane& x = b->px[a * particles + j + q];
-            Lane& y = b->py[a * particles + j + q];
-            Lane vx, vy, var;
+            LaneT& x = b->px[a * particles + j + q];
+            LaneT& y = b->py[a * particles + j + q];
+            LaneT vx, vy, var;
             AgentVelocity(x.v, y.v, rx.v, ry.v, true, vx.v, vy.v, var.v);
-            for (int l = 0; l < L; ++l) {
-              const double sd = std::sqrt(var[l]);
+            for (int l = 0; l < N; ++l) {
+              const T sd = std::sqrt(var[l]);
               x[l] += dt * (vx[l] + sd * n[2 * q][l]);
               y[l] += dt * (vy[l] + sd * n[2 * q + 1][l]);
             }
@@ -509,52 +570,51 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     }
     // Robot step.
     if (params_.robot.kind == RobotKind::kSingleIntegrator) {
-      for (int l = 0; l < L; ++l) {
+      for (int l = 0; l < N; ++l) {
         rx[l] += dt * ux[l];
         ry[l] += dt * uy[l];
       }
     } else {
-      for (int l = 0; l < L; ++l) {
+      for (int l = 0; l < N; ++l) {
         const Eigen::Vector3d x =
-            RobotStep(RobotKind::kUnicycle, {rx[l], ry[l], rt[l]}, {ux[l], uy[l]}, dt);
-        rx[l] = x.x();
-        ry[l] = x.y();
-        rt[l] = x.z();
+            RobotStep(RobotKind::kUnicycle, {rx[l], ry[l], rt[l]}, {ux[l], uy[l]}, params_.mppi.dt);
+        rx[l] = static_cast<T>(x.x());
+        ry[l] = static_cast<T>(x.y());
+        rt[l] = static_cast<T>(x.z());
       }
     }
     // Stage cost at the new state.
-    const double radii = cost.robot_radius + cost.agent_radius;
     for (int a = 0; a < agents; ++a) {
-      Lane& lcb = b->lcb[a];
+      LaneT& lcb = b->lcb[a];
       if (monte_carlo) {
-        const double wk = 1.0 / particles;
-        Lane mu = Broadcast(0.0), var = Broadcast(0.0);
+        const T wk = T(1) / static_cast<T>(particles);
+        LaneT mu = Broadcast(T(0)), var = Broadcast(T(0));
         for (int j = 0; j < particles; ++j) {
-          const Lane& x = b->px[a * particles + j];
-          const Lane& y = b->py[a * particles + j];
-          for (int l = 0; l < L; ++l) {
-            const double dx = rx[l] - x[l], dy = ry[l] - y[l];
+          const LaneT& x = b->px[a * particles + j];
+          const LaneT& y = b->py[a * particles + j];
+          for (int l = 0; l < N; ++l) {
+            const T dx = rx[l] - x[l], dy = ry[l] - y[l];
             mu[l] += wk * (std::sqrt(dx * dx + dy * dy) - radii);
           }
         }
         for (int j = 0; j < particles; ++j) {
-          const Lane& x = b->px[a * particles + j];
-          const Lane& y = b->py[a * particles + j];
-          for (int l = 0; l < L; ++l) {
-            const double dx = rx[l] - x[l], dy = ry[l] - y[l];
-            const double e = (std::sqrt(dx * dx + dy * dy) - radii) - mu[l];
+          const LaneT& x = b->px[a * particles + j];
+          const LaneT& y = b->py[a * particles + j];
+          for (int l = 0; l < N; ++l) {
+            const T dx = rx[l] - x[l], dy = ry[l] - y[l];
+            const T e = (std::sqrt(dx * dx + dy * dy) - radii) - mu[l];
             var[l] += wk * e * e;
           }
         }
-        for (int l = 0; l < L; ++l) {
-          lcb[l] = mu[l] - cost.risk_alpha * std::sqrt(std::max(var[l], 0.0));
+        for (int l = 0; l < N; ++l) {
+          lcb[l] = mu[l] - risk_alpha * std::sqrt(std::max(var[l], T(0)));
         }
       } else {
         // The lanes' own points, or the points all lanes share (broadcast).
-        double px[kSigma2][L], py[kSigma2][L];
+        T px[kSigma2][N], py[kSigma2][N];
         if (ecut && b->diverged[a]) {
           for (int i = 0; i < kSigma2; ++i) {
-            for (int l = 0; l < L; ++l) {
+            for (int l = 0; l < N; ++l) {
               px[i][l] = b->sx[a * kSigma2 + i][l];
               py[i][l] = b->sy[a * kSigma2 + i][l];
             }
@@ -562,64 +622,69 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         } else {
           const Sigma2& p = ecut ? shared_sigma_[k + 1][a] : cv_sigma_[k][a];
           for (int i = 0; i < kSigma2; ++i) {
-            for (int l = 0; l < L; ++l) {
-              px[i][l] = p[i].x();
-              py[i][l] = p[i].y();
+            const T x = static_cast<T>(p[i].x()), y = static_cast<T>(p[i].y());
+            for (int l = 0; l < N; ++l) {
+              px[i][l] = x;
+              py[i][l] = y;
             }
           }
         }
-        for (int l = 0; l < L; ++l) {
-          double d[kSigma2];
-          double mu = 0.0;
+        for (int l = 0; l < N; ++l) {
+          T d[kSigma2];
+          T mu = 0;
           for (int i = 0; i < kSigma2; ++i) {
-            const double dx = rx[l] - px[i][l], dy = ry[l] - py[i][l];
+            const T dx = rx[l] - px[i][l], dy = ry[l] - py[i][l];
             d[i] = std::sqrt(dx * dx + dy * dy) - radii;
             mu += sigma_w[i] * d[i];
           }
-          double var = 0.0;
+          T var = 0;
           for (int i = 0; i < kSigma2; ++i) var += sigma_w[i] * (d[i] - mu) * (d[i] - mu);
-          lcb[l] = mu - cost.risk_alpha * std::sqrt(std::max(var, 0.0));
+          lcb[l] = mu - risk_alpha * std::sqrt(std::max(var, T(0)));
         }
       }
     }
-    Lane qh = Broadcast(0.0);
+    LaneT qh = Broadcast(T(0));
     if (agents > 0) {
       if (cost.risk_form == RiskForm::kMin) {
-        for (int l = 0; l < L; ++l) {
-          double lo = b->lcb[0][l];
+        const T weight = static_cast<T>(cost.agent_weight);
+        for (int l = 0; l < N; ++l) {
+          T lo = b->lcb[0][l];
           for (int a = 1; a < agents; ++a) lo = std::min(lo, b->lcb[a][l]);
-          qh[l] = cost.agent_weight / std::max(lo, cost.barrier_floor);
+          qh[l] = weight / std::max(lo, barrier_floor);
         }
       } else {
-        const double wa = cost.agent_weight / agents;
+        const T wa = static_cast<T>(cost.agent_weight / agents);
         for (int a = 0; a < agents; ++a) {
-          for (int l = 0; l < L; ++l) qh[l] += wa / std::max(b->lcb[a][l], cost.barrier_floor);
+          for (int l = 0; l < N; ++l) qh[l] += wa / std::max(b->lcb[a][l], barrier_floor);
         }
       }
     }
     if (!obstacles_.empty()) {
-      Lane clear = Broadcast(std::numeric_limits<double>::infinity());
+      LaneT clear = Broadcast(std::numeric_limits<T>::infinity());
+      const T robot_radius = static_cast<T>(cost.robot_radius);
       for (const Circle& c : obstacles_) {
-        const double sub = cost.obstacle_center_distance ? 0.0 : c.radius;
-        for (int l = 0; l < L; ++l) {
-          const double dx = rx[l] - c.center.x(), dy = ry[l] - c.center.y();
-          clear[l] = std::min(clear[l], (std::sqrt(dx * dx + dy * dy) - sub) - cost.robot_radius);
+        const T sub = cost.obstacle_center_distance ? T(0) : static_cast<T>(c.radius);
+        const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
+        for (int l = 0; l < N; ++l) {
+          const T dx = rx[l] - cx, dy = ry[l] - cy;
+          clear[l] = std::min(clear[l], (std::sqrt(dx * dx + dy * dy) - sub) - robot_radius);
         }
       }
-      for (int l = 0; l < L; ++l)
-        qh[l] += cost.obstacle_weight / std::max(clear[l], cost.barrier_floor);
+      const T weight = static_cast<T>(cost.obstacle_weight);
+      for (int l = 0; l < N; ++l) qh[l] += weight / std::max(clear[l], barrier_floor);
     }
-    const double vkx = input_.nominal(0, k) * inv_noise, vky = input_.nominal(1, k) * inv_noise;
-    for (int l = 0; l < L; ++l) {
-      const double gx = rx[l] - cost.goal.x(), gy = ry[l] - cost.goal.y();
-      const double qc = cost.goal_weight * (gx * gx + gy * gy);
-      const double qu = cost.control_weight * (vkx * ux[l] + vky * uy[l]);
+    const T vkx = static_cast<T>(input_.nominal(0, k) * inv_noise * cost.control_weight);
+    const T vky = static_cast<T>(input_.nominal(1, k) * inv_noise * cost.control_weight);
+    for (int l = 0; l < N; ++l) {
+      const T gx = rx[l] - goal_x, gy = ry[l] - goal_y;
+      const T qc = goal_weight * (gx * gx + gy * gy);
+      const T qu = vkx * ux[l] + vky * uy[l];
       total[l] += qc + qh[l] + qu;
     }
   }
   for (int l = 0; l < count; ++l) {
-    const double gx = rx[l] - cost.goal.x(), gy = ry[l] - cost.goal.y();
-    costs[m0 + l] = total[l] + cost.goal_weight * (gx * gx + gy * gy);
+    const T gx = rx[l] - goal_x, gy = ry[l] - goal_y;
+    costs[m0 + l] = static_cast<double>(total[l] + goal_weight * (gx * gx + gy * gy));
   }
   if (stats != nullptr) stats->jittered += jittered;
 }

@@ -1,7 +1,8 @@
-// Batched rollout evaluation: lanes of kLanes samples advance together, all
-// state as structure of arrays over samples, so that the compiler vectorises
-// the sigma-point, particle and cost loops. Tested against RolloutEvaluator
-// (the reference) in planner/test/rollout_batch_test.cc.
+// Batched rollout evaluation: blocks of samples advance together, all state
+// as structure of arrays over samples, so that the compiler vectorises the
+// sigma-point, particle and cost loops. In double (8 samples per block) or in
+// float (16 per block; mppi.precision). Tested against RolloutEvaluator (the
+// reference) in planner/test/rollout_test.cc.
 #pragma once
 
 #include <memory>
@@ -12,9 +13,14 @@
 
 namespace sigmaplan {
 
+template <typename T>
+struct BatchBlock;  ///< a block's state (rollout_batch.cc)
+
 class BatchRolloutEvaluator {
  public:
-  static constexpr int kLanes = 8;
+  /// Samples per block in float; a multiple of those in double (8). Shards
+  /// of a multiple of it fill every block.
+  static constexpr int kLanes = 16;
 
   /// Whether the batched path covers this configuration (it does not model
   /// the reference code's agent-agent repulsion); *why says what is missing.
@@ -27,7 +33,6 @@ class BatchRolloutEvaluator {
 
   void SetInput(const RolloutInput& input);
 
-  struct Block;
   /// Scratch memory of one evaluation at a time (one per thread or shard):
   /// sized by its first use, reused without allocating by later ones.
   class Workspace {
@@ -39,7 +44,10 @@ class BatchRolloutEvaluator {
 
    private:
     friend class BatchRolloutEvaluator;
-    std::unique_ptr<Block> block_;
+    template <typename T>
+    BatchBlock<T>& block();
+    std::unique_ptr<BatchBlock<double>> double_;
+    std::unique_ptr<BatchBlock<float>> float_;
   };
 
   /// Costs of samples [begin, end) into costs[begin..end). Thread-safe
@@ -48,17 +56,24 @@ class BatchRolloutEvaluator {
                 RepairStats* stats, Workspace* workspace = nullptr) const;
 
  private:
-  void EvaluateBlock(const ControlSamples& samples, int m0, int count, Block* block, double* costs,
-                     RepairStats* stats) const;
-  void AgentVelocity(const double* px, const double* py, const double* rx, const double* ry,
-                     bool robot_allowed, double* __restrict vx, double* __restrict vy,
-                     double* __restrict var) const;
-  /// One ECUT step of agent a's sigma points in b (kLanes lanes), with the
-  /// lanes' robot at (rx, ry); counts covariance repairs of lanes < count.
-  void EcutAgentStep(Block* b, int a, const double* rx, const double* ry, Switching switching,
+  template <typename T>
+  void EvaluateIn(const ControlSamples& samples, int begin, int end, double* costs,
+                  RepairStats* stats, BatchBlock<T>* block) const;
+  template <typename T>
+  void EvaluateBlock(const ControlSamples& samples, int m0, int count, BatchBlock<T>* block,
+                     double* costs, RepairStats* stats) const;
+  template <typename T>
+  void AgentVelocity(const T* px, const T* py, const T* rx, const T* ry, bool robot_allowed,
+                     T* __restrict vx, T* __restrict vy, T* __restrict var) const;
+  /// One ECUT step of agent a's sigma points in b (a block's lanes), with
+  /// the lanes' robot at (rx, ry); counts covariance repairs of lanes < count.
+  template <typename T>
+  void EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry, Switching switching,
                      int count, long* jittered) const;
-  /// shared_sigma_ and co. for the current input.
+  /// shared_sigma_ and co. for the current input, in T.
+  template <typename T>
   void ComputeSharedTrajectory();
+  bool single() const { return params_.mppi.precision == RolloutPrecision::kFloat; }
 
   PlannerParams params_;
   AgentModelParams model_;
@@ -70,13 +85,17 @@ class BatchRolloutEvaluator {
   std::vector<Eigen::Matrix2d> belief_factor_;  ///< Cholesky factors, Monte Carlo
   // ECUT agents whose points no lane's robot has come near follow the
   // trajectory they have with the robot far away: computed once per input,
-  // bit for bit what each lane would compute (no point attentive).
+  // bit for bit what each lane would compute (no point attentive; float
+  // values are held exactly in these doubles).
   std::vector<std::vector<Sigma2>> shared_sigma_;          ///< [step 0..H][agent]
   std::vector<std::vector<Eigen::Vector2d>> shared_mean_;  ///< [step 0..H][agent], ecut-mean
   std::vector<std::vector<char>> shared_repaired_;         ///< [step 0..H-1][agent]
-  /// Squared distance beyond which no point is attentive, with a margin;
-  /// negative: no attentive mode.
+  /// Squared distance beyond which no point is attentive, with a margin
+  /// above the precision's rounding; negative: no attentive mode.
   double attention_range2_{0.0};
+  /// Case 1's modes (attentive within a sensing radius, else not): the mode
+  /// test is d <= simple_range_; zero: the general test.
+  double simple_range_{0.0};
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
 };
 

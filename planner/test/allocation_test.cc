@@ -45,6 +45,7 @@ long AllocationsOf(F f) {
 struct AllocationCase {
   const char* variant;
   int threads;
+  RolloutPrecision precision{RolloutPrecision::kDouble};
 };
 
 class NoAllocation : public ::testing::TestWithParam<AllocationCase> {};
@@ -54,6 +55,7 @@ TEST_P(NoAllocation, InAnIterationAfterWarmUp) {
   problem.params.mppi.samples = 203;  // not a multiple of the lane width
   problem.params.mppi.threads = GetParam().threads;
   problem.params.prediction = ParsePredictionVariant(GetParam().variant);
+  problem.params.mppi.precision = GetParam().precision;
   MppiPlanner planner(problem.params, problem.model, problem.obstacles);
   PlanResult result;
   planner.Plan(problem.robot, problem.agents, &result);  // warm-up
@@ -72,11 +74,14 @@ INSTANTIATE_TEST_SUITE_P(
     Variants, NoAllocation,
     ::testing::Values(AllocationCase{"ecut-aware", 1}, AllocationCase{"ecut-aware", 2},
                       AllocationCase{"ecut-mean", 2}, AllocationCase{"ecut-unaware", 2},
-                      AllocationCase{"mc-20", 2}, AllocationCase{"const-velocity", 2}),
+                      AllocationCase{"mc-20", 2}, AllocationCase{"const-velocity", 2},
+                      AllocationCase{"ecut-aware", 2, RolloutPrecision::kFloat},
+                      AllocationCase{"mc-20", 2, RolloutPrecision::kFloat}),
     [](const ::testing::TestParamInfo<AllocationCase>& p) {
       std::string name = p.param.variant;
       for (char& c : name) c = c == '-' ? '_' : c;
-      return name + "_" + std::to_string(p.param.threads) + "_threads";
+      const bool single = p.param.precision == RolloutPrecision::kFloat;
+      return name + "_" + std::to_string(p.param.threads) + "_threads" + (single ? "_float" : "");
     });
 
 // The guard itself counts: a vector's first growth is one allocation.

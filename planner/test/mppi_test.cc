@@ -1,9 +1,9 @@
 #include "planner/mppi.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
-
-#include <gtest/gtest.h>
 
 #include "planner/robot_model.h"
 #include "planner/test/test_problems.h"
@@ -73,7 +73,8 @@ TEST(Mppi, AvoidsASingleObstacleAndSettlesAtTheCostMinimum) {
   double lo = 0.0, hi = 2.0;
   for (int i = 0; i < 60; ++i) {
     const double d = 0.5 * (lo + hi);
-    const double gradient = 2.0 * p.cost.goal_weight * d - p.cost.obstacle_weight / std::pow(base + d, 2);
+    const double gradient =
+        2.0 * p.cost.goal_weight * d - p.cost.obstacle_weight / std::pow(base + d, 2);
     (gradient > 0.0 ? hi : lo) = d;
   }
   const Eigen::Vector2d minimum = p.cost.goal + lo * away;
@@ -110,6 +111,33 @@ TEST(Mppi, ReferenceAndBatchedEvaluatorsGiveTheSamePlan) {
   EXPECT_LT((a.plan - b.plan).cwiseAbs().maxCoeff(), kTolerance);
 }
 
+// The issue-5 bound: with float rollouts the chosen control (the command) of
+// case 1 stays within 1e-4 of the reference's (costs within 1e-4 relative:
+// rollout_test). The rest of the plan, which only warm-starts the next
+// iteration, differs by up to 1.5e-4 (measured), bounded here at 1e-3.
+TEST(Mppi, FloatRolloutsChooseTheReferenceControl) {
+  constexpr double kControlTolerance = 1e-4;  // [m/s]
+  constexpr double kPlanTolerance = 1e-3;     // [m/s]
+  testing::Case1Problem problem;
+  problem.params.mppi.samples = 1000;
+  problem.params.mppi.precision = RolloutPrecision::kFloat;
+  MppiPlanner single(problem.params, problem.model, problem.obstacles);
+  problem.params.mppi.reference_evaluator = true;
+  MppiPlanner reference(problem.params, problem.model, problem.obstacles);
+  Eigen::Vector3d robot = problem.robot;
+  for (int i = 0; i < 3; ++i) {  // three iterations: warm starts included
+    const PlanResult a = single.Plan(robot, problem.agents);
+    const PlanResult b = reference.Plan(robot, problem.agents);
+    const double command = (a.command - b.command).cwiseAbs().maxCoeff();
+    const double plan = (a.plan - b.plan).cwiseAbs().maxCoeff();
+    std::cout << "iteration " << i << ": command differs by " << command << " m/s, plan by " << plan
+              << " m/s\n";
+    EXPECT_LE(command, kControlTolerance);
+    EXPECT_LE(plan, kPlanTolerance);
+    robot.head<2>() += problem.params.mppi.dt * b.command;
+  }
+}
+
 // Samples are sharded over threads; each cost is independent of the split, so
 // the plan is bit-identical for any thread count.
 TEST(Mppi, PlanIsTheSameForAnyThreadCount) {
@@ -117,16 +145,19 @@ TEST(Mppi, PlanIsTheSameForAnyThreadCount) {
   agents[0].mean = {1.0, 0.6};
   agents[1].mean = {0.5, -0.8};
   for (auto& a : agents) a.cov = 0.05 * Eigen::Matrix2d::Identity();
-  Eigen::Matrix2Xd plans[3];
-  for (int threads = 1; threads <= 3; ++threads) {
-    PlannerParams p = EmptyMapParams(203, 4);
-    p.mppi.threads = threads;
-    MppiPlanner planner(p, AgentModelParams{}, {Circle{{1.0, -0.5}, 0.3}});
-    planner.Plan(Eigen::Vector3d::Zero(), agents);
-    plans[threads - 1] = planner.Plan(Eigen::Vector3d(0.1, 0.0, 0.0), agents).plan;
+  for (const RolloutPrecision precision : {RolloutPrecision::kDouble, RolloutPrecision::kFloat}) {
+    Eigen::Matrix2Xd plans[3];
+    for (int threads = 1; threads <= 3; ++threads) {
+      PlannerParams p = EmptyMapParams(203, 4);
+      p.mppi.threads = threads;
+      p.mppi.precision = precision;
+      MppiPlanner planner(p, AgentModelParams{}, {Circle{{1.0, -0.5}, 0.3}});
+      planner.Plan(Eigen::Vector3d::Zero(), agents);
+      plans[threads - 1] = planner.Plan(Eigen::Vector3d(0.1, 0.0, 0.0), agents).plan;
+    }
+    EXPECT_TRUE(plans[0] == plans[1]);
+    EXPECT_TRUE(plans[0] == plans[2]);
   }
-  EXPECT_TRUE(plans[0] == plans[1]);
-  EXPECT_TRUE(plans[0] == plans[2]);
 }
 
 // The stages of Plan with costs from separate RolloutWorkers (as remote

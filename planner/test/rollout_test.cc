@@ -1,9 +1,12 @@
 #include "planner/rollout.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
-
-#include <gtest/gtest.h>
+#include <stdexcept>
+#include <string>
+#include <tuple>
 
 #include "planner/rollout_batch.h"
 #include "planner/test/test_problems.h"
@@ -136,40 +139,65 @@ BothEvaluators EvaluateBoth(const Case1Problem& problem, const RolloutInput& in)
   return e;
 }
 
-class BatchMatchesReference : public ::testing::TestWithParam<BatchCase> {};
+// Tolerances of the batched path against the reference, per precision:
+// fast_math differs from libm by < 1e-14 relative, which through 40 steps of
+// ECUT and the barrier costs stays far below 1e-9; float rounds at 6e-8 and
+// its elementary functions are within 3e-7 (fast_math_test), which the
+// issue bounds at 1e-4 on every sample (measured: README, "Rollout precision").
+constexpr double kDoubleTolerance = 1e-9;
+constexpr double kFloatTolerance = 1e-4;
+
+double ToleranceOf(RolloutPrecision precision) {
+  return precision == RolloutPrecision::kFloat ? kFloatTolerance : kDoubleTolerance;
+}
+
+/// Whether the batched path supports the combination (ecut-mean: double only).
+bool Supported(const BatchCase& c, RolloutPrecision precision) {
+  return precision == RolloutPrecision::kDouble || std::string(c.variant) != "ecut-mean";
+}
+
+class BatchMatchesReference
+    : public ::testing::TestWithParam<std::tuple<BatchCase, RolloutPrecision>> {};
 
 TEST_P(BatchMatchesReference, OnEverySample) {
-  // fast_math differs from libm by < 1e-14 relative; through 40 steps of
-  // ECUT and the barrier costs this stays far below 1e-9.
-  constexpr double kRelativeTolerance = 1e-9;
+  const auto& [batch_case, precision] = GetParam();
   Case1Problem problem;
   problem.params.mppi.samples = 203;  // not a multiple of the lane width
-  problem.params.prediction = ParsePredictionVariant(GetParam().variant);
-  GetParam().configure(&problem.params, &problem.model);
+  problem.params.mppi.precision = precision;
+  problem.params.prediction = ParsePredictionVariant(batch_case.variant);
+  batch_case.configure(&problem.params, &problem.model);
+  if (!Supported(batch_case, precision)) {
+    EXPECT_THROW(ValidatePlannerParams(problem.params), std::invalid_argument);
+    return;
+  }
   const BothEvaluators e = EvaluateBoth(problem, problem.Input(99, 2));
   double worst = 0.0;
   for (size_t i = 0; i < e.got.size(); ++i) {
     ASSERT_TRUE(std::isfinite(e.got[i])) << "sample " << i;
     worst = std::max(worst, std::abs(e.got[i] - e.want[i]) / std::abs(e.want[i]));
   }
-  std::cout << GetParam().name << ": worst relative difference " << worst << "\n";
-  EXPECT_LE(worst, kRelativeTolerance);
+  std::cout << batch_case.name << ": worst relative difference " << worst << "\n";
+  EXPECT_LE(worst, ToleranceOf(precision));
   EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, BatchMatchesReference,
-    ::testing::Values(BatchCase{"aware", "ecut-aware", Paper},
-                      BatchCase{"mean", "ecut-mean", Paper},
-                      BatchCase{"unaware", "ecut-unaware", Paper},
-                      BatchCase{"mc", "mc-7", Paper},
-                      BatchCase{"cv", "const-velocity", Paper},
-                      BatchCase{"aware_reference_profile", "ecut-aware", ReferenceProfile},
-                      BatchCase{"mc_reference_profile", "mc-4", ReferenceProfile},
-                      BatchCase{"aware_field_of_view", "ecut-aware", FieldOfView},
-                      BatchCase{"mean_field_of_view", "ecut-mean", FieldOfView},
-                      BatchCase{"aware_unicycle", "ecut-aware", Unicycle}),
-    [](const ::testing::TestParamInfo<BatchCase>& p) { return p.param.name; });
+    ::testing::Combine(
+        ::testing::Values(BatchCase{"aware", "ecut-aware", Paper},
+                          BatchCase{"mean", "ecut-mean", Paper},
+                          BatchCase{"unaware", "ecut-unaware", Paper},
+                          BatchCase{"mc", "mc-7", Paper}, BatchCase{"cv", "const-velocity", Paper},
+                          BatchCase{"aware_reference_profile", "ecut-aware", ReferenceProfile},
+                          BatchCase{"mc_reference_profile", "mc-4", ReferenceProfile},
+                          BatchCase{"aware_field_of_view", "ecut-aware", FieldOfView},
+                          BatchCase{"mean_field_of_view", "ecut-mean", FieldOfView},
+                          BatchCase{"aware_unicycle", "ecut-aware", Unicycle}),
+        ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
+    [](const auto& p) {
+      const bool single = std::get<1>(p.param) == RolloutPrecision::kFloat;
+      return std::string(std::get<0>(p.param).name) + (single ? "_float" : "_double");
+    });
 
 // The batched path lets agents that no sample's robot comes near follow one
 // trajectory shared by all samples, and switches a block of samples to its
@@ -178,21 +206,37 @@ INSTANTIATE_TEST_SUITE_P(
 // case 1 (they attend later, or never) and far away (never), it must still
 // equal the reference on every sample.
 TEST(BatchRolloutEvaluator, SharedAgentTrajectoriesMatchReference) {
-  constexpr double kRelativeTolerance = 1e-9;
   const Eigen::Vector3d robots[] = {{-1.0, -0.2, 0.0}, {2.7, 1.3, 0.0}, {30.0, 30.0, 0.0}};
-  for (const char* variant : {"ecut-aware", "ecut-mean", "ecut-unaware"}) {
-    for (const Eigen::Vector3d& robot : robots) {
-      Case1Problem problem;
-      problem.robot = robot;
-      problem.params.mppi.samples = 96;
-      problem.params.prediction = ParsePredictionVariant(variant);
-      const BothEvaluators e = EvaluateBoth(problem, problem.Input(5, 1));
-      for (size_t i = 0; i < e.got.size(); ++i) {
-        ASSERT_LE(std::abs(e.got[i] - e.want[i]), kRelativeTolerance * std::abs(e.want[i]))
-            << variant << " robot " << robot.transpose() << " sample " << i;
+  for (const RolloutPrecision precision : {RolloutPrecision::kDouble, RolloutPrecision::kFloat}) {
+    for (const char* variant : {"ecut-aware", "ecut-mean", "ecut-unaware"}) {
+      if (!Supported(BatchCase{"", variant, Paper}, precision)) continue;
+      for (const Eigen::Vector3d& robot : robots) {
+        Case1Problem problem;
+        problem.robot = robot;
+        problem.params.mppi.samples = 96;
+        problem.params.mppi.precision = precision;
+        problem.params.prediction = ParsePredictionVariant(variant);
+        const BothEvaluators e = EvaluateBoth(problem, problem.Input(5, 1));
+        const double tolerance = ToleranceOf(precision);
+        for (size_t i = 0; i < e.got.size(); ++i) {
+          ASSERT_LE(std::abs(e.got[i] - e.want[i]), tolerance * std::abs(e.want[i]))
+              << variant << " robot " << robot.transpose() << " sample " << i;
+        }
+        EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered) << variant;
       }
-      EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered) << variant;
     }
+  }
+}
+
+TEST(BatchRolloutEvaluator, FloatRejectsEcutMean) {
+  Case1Problem problem;
+  problem.params.mppi.precision = RolloutPrecision::kFloat;
+  problem.params.prediction = ParsePredictionVariant("ecut-mean");
+  try {
+    ValidatePlannerParams(problem.params);
+    FAIL() << "float with ecut-mean accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mppi.precision float"), std::string::npos) << e.what();
   }
 }
 

@@ -432,6 +432,21 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
     out->seed = m.seed();
   }
   SP_INT(node, m, threads, 1, out->threads);
+  if (m.has_precision()) {
+    switch (m.precision()) {
+      case cfg::Mppi::DOUBLE:
+        out->precision = RolloutPrecision::kDouble;
+        break;
+      case cfg::Mppi::FLOAT:
+        out->precision = RolloutPrecision::kFloat;
+        break;
+      default:
+        node.Fail("precision",
+                  "must be DOUBLE or FLOAT, got " + (cfg::Mppi::Precision_IsValid(m.precision())
+                                                         ? cfg::Mppi::Precision_Name(m.precision())
+                                                         : Show(static_cast<int>(m.precision()))));
+    }
+  }
 }
 
 void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {

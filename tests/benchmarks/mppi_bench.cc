@@ -48,19 +48,24 @@ void Run(benchmark::State& state, const PlannerParams& p, const Scenario& s,
                                                   benchmark::Counter::kInvert);
 }
 
-void Iteration(benchmark::State& state, bool reference) {
+void Iteration(benchmark::State& state, bool reference,
+               RolloutPrecision precision = RolloutPrecision::kDouble) {
   const Scenario s = Case1PaperScenario();
   PlannerParams p = s.planner;
   p.prediction = ParsePredictionVariant(kVariants[state.range(0)]);
   p.mppi.samples = static_cast<int>(state.range(1));
   p.mppi.threads = static_cast<int>(state.range(2));
   p.mppi.reference_evaluator = reference;
-  state.SetLabel(std::string(kVariants[state.range(0)]) + (reference ? " reference" : " batched"));
+  p.mppi.precision = precision;
+  const bool single = precision == RolloutPrecision::kFloat;
+  state.SetLabel(std::string(kVariants[state.range(0)]) +
+                 (reference ? " reference" : (single ? " batched float" : " batched")));
   Run(state, p, s, Case1Beliefs(s));
 }
 
 void Batched(benchmark::State& state) { Iteration(state, false); }
 void Reference(benchmark::State& state) { Iteration(state, true); }
+void BatchedFloat(benchmark::State& state) { Iteration(state, false, RolloutPrecision::kFloat); }
 
 /// ecut-aware (0) and the Monte Carlo baselines mc-20 (3), mc-100 (4) over M
 /// and 1 or 2 threads; the other variants at M = 500 and 2000.
@@ -102,6 +107,7 @@ void ScalingArgs(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(Batched)->Name("Iteration/batched")->Apply(IterationArgs);
+BENCHMARK(BatchedFloat)->Name("Iteration/float")->Apply(IterationArgs);
 BENCHMARK(Reference)->Name("Iteration/reference")->Apply(IterationArgs);
 BENCHMARK(Scaling)->Name("Scaling")->Apply(ScalingArgs);
 

@@ -234,6 +234,14 @@ TEST(ScenarioConfigErrors, SyntaxError) {
             "t.pbtxt:1:23: Unknown enumeration value of \"MAX\" for field \"risk_form\".");
 }
 
+TEST(ScenarioConfig, RolloutPrecision) {
+  EXPECT_EQ(ParseScenarioText("", "t.pbtxt").planner.mppi.precision, RolloutPrecision::kDouble);
+  EXPECT_EQ(ParseScenarioText("mppi { precision: FLOAT }", "t.pbtxt").planner.mppi.precision,
+            RolloutPrecision::kFloat);
+  EXPECT_EQ(ErrorOf("mppi { precision: PRECISION_UNSPECIFIED }"),
+            "t.pbtxt:1:8: mppi.precision: must be DOUBLE or FLOAT, got PRECISION_UNSPECIFIED");
+}
+
 TEST(ScenarioConfigErrors, BadVariant) {
   const std::string expected_tail =
       "\"; expected ecut-aware, ecut-mean, ecut-unaware, const-velocity or mc-K (K an "
