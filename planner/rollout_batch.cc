@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "planner/counter_rng.h"
 #include "planner/fast_math.h"
@@ -24,6 +25,11 @@ struct alignas(64) Lane {
   T& operator[](int l) { return v[l]; }
   T operator[](int l) const { return v[l]; }
 };
+
+/// An integer as wide as T: "any lane" reductions over lanes vectorise as
+/// bitwise ors of these (not of bools, nor as min or max of T).
+template <typename T>
+using MaskInt = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
 
 template <typename T>
 Lane<T> Broadcast(T x) {
@@ -65,6 +71,29 @@ __attribute__((noinline)) void RobotFieldAndClip(
     vx[l] = fast::Clamp(x, -u_max, u_max);
     vy[l] = fast::Clamp(y, -u_max, u_max);
   }
+}
+
+/// Variance of each velocity axis at velocity (vx, vy), in T: the lanes'
+/// loop and the nominal step's constant (same bits).
+template <typename T>
+inline T NoiseVariance(const AgentModelParams& model, T vx, T vy) {
+  if (model.noise == NoiseModel::kConstant) return static_cast<T>(model.noise_constant_variance);
+  // At |v| <= kSpeedFloor the argument saturates and tanh is exactly 1.
+  const T speed = std::sqrt(vx * vx + vy * vy);
+  return static_cast<T>(model.noise_alpha) *
+         fast::TanhNonNegative(static_cast<T>(model.noise_beta) /
+                               std::max(speed, static_cast<T>(kSpeedFloor)));
+}
+
+/// The clipped nominal velocity and its noise variance in T.
+template <typename T>
+void NominalStep(const AgentModelParams& model, double* vx, double* vy, double* var) {
+  const T u_max = static_cast<T>(model.u_max);
+  const T x = fast::Clamp(static_cast<T>(model.u_nominal.x()), -u_max, u_max);
+  const T y = fast::Clamp(static_cast<T>(model.u_nominal.y()), -u_max, u_max);
+  *vx = x;
+  *vy = y;
+  *var = NoiseVariance(model, x, y);
 }
 
 }  // namespace
@@ -126,6 +155,11 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
   // distances): the test is conservative, never wrong.
   const double margin = single() ? 1e-5 : 1e-9;
   attention_range2_ = range < 0.0 ? -1.0 : std::pow(range * (1.0 + margin) + margin, 2);
+  if (single()) {
+    NominalStep<float>(model_, &nominal_vx_, &nominal_vy_, &nominal_var_);
+  } else {
+    NominalStep<double>(model_, &nominal_vx_, &nominal_vy_, &nominal_var_);
+  }
   const std::vector<Mode>& modes = model_.modes;
   if (modes.size() == 2 && modes[0].attentive && !modes[1].attentive &&
       modes[0].activations.size() == 1 &&
@@ -229,6 +263,7 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
     hx[l] = nominal_x;
     hy[l] = nominal_y;
   }
+  bool any_field = false;  // whether a lane is within an obstacle's field
   if (!obstacles_.empty()) {
     // Nearest by squared distance (sqrt is monotonic): one sqrt per lane.
     T best2[N], ox[N] = {}, oy[N] = {}, orad[N] = {};
@@ -239,19 +274,24 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
       for (int l = 0; l < N; ++l) {
         const T dx = px[l] - cx, dy = py[l] - cy;
         const T dc2 = dx * dx + dy * dy;
-        const bool nearer = dc2 < best2[l];
-        best2[l] = nearer ? dc2 : best2[l];
-        ox[l] = nearer ? cx : ox[l];
-        oy[l] = nearer ? cy : oy[l];
-        orad[l] = nearer ? cr : orad[l];
+        // Selects of loaded values (not conditional stores: GCC would use
+        // masked stores to memory).
+        const T b = best2[l], x = ox[l], y = oy[l], r = orad[l];
+        const bool nearer = dc2 < b;
+        best2[l] = nearer ? dc2 : b;
+        ox[l] = nearer ? cx : x;
+        oy[l] = nearer ? cy : y;
+        orad[l] = nearer ? cr : r;
       }
     }
     // No lane within the nearest obstacle's influence: the field is zero
     // there (inv = 0), so its tanh and divisions are skipped.
     // (Squared, with a margin above rounding; the lanes test exactly.)
     const T radius2 = radius * radius * T(1.0001);
-    bool any_near = false;
-    for (int l = 0; l < N; ++l) any_near |= best2[l] < radius2;
+    MaskInt<T> near = 0;
+    for (int l = 0; l < N; ++l) near |= best2[l] < radius2 ? 1 : 0;
+    const bool any_near = near != 0;
+    any_field = any_near;
     if (any_near) {
       for (int l = 0; l < N; ++l) {
         const T best = std::sqrt(best2[l]);
@@ -306,8 +346,21 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
   }
   // No lane attentive within the robot's influence: the robot's field is
   // zero (on = 0), so only the clip is left.
-  bool any_on = false;
-  for (int l = 0; l < N; ++l) any_on |= d[l] < radius && attentive[l] != T(0);
+  MaskInt<T> on = 0;
+  for (int l = 0; l < N; ++l) on |= d[l] < radius && attentive[l] != T(0) ? 1 : 0;
+  const bool any_on = on != 0;
+  if (!any_on && !any_field) {
+    // Every lane at the nominal velocity: its clip and noise variance, the
+    // same bits as computing them lane by lane.
+    const T nvx = static_cast<T>(nominal_vx_), nvy = static_cast<T>(nominal_vy_);
+    const T nvar = static_cast<T>(nominal_var_);
+    for (int l = 0; l < N; ++l) {
+      vx[l] = nvx;
+      vy[l] = nvy;
+      var[l] = nvar;
+    }
+    return;
+  }
   if (any_on) {
     RobotFieldAndClip(px, py, rx, ry, d, attentive, gain, radius, u_max, hx, hy, vx, vy);
   } else {
@@ -316,17 +369,7 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
       vy[l] = fast::Clamp(hy[l], -u_max, u_max);
     }
   }
-  if (model_.noise == NoiseModel::kConstant) {
-    const T constant = static_cast<T>(model_.noise_constant_variance);
-    for (int l = 0; l < N; ++l) var[l] = constant;
-  } else {
-    // At |v| <= kSpeedFloor the argument saturates and tanh is exactly 1.
-    const T alpha = static_cast<T>(model_.noise_alpha), beta = static_cast<T>(model_.noise_beta);
-    for (int l = 0; l < N; ++l) {
-      const T speed = std::sqrt(vx[l] * vx[l] + vy[l] * vy[l]);
-      var[l] = alpha * fast::TanhNonNegative(beta / std::max(speed, speed_floor));
-    }
-  }
+  for (int l = 0; l < N; ++l) var[l] = NoiseVariance(model_, vx[l], vy[l]);
 }
 
 template <typename T>
@@ -526,14 +569,17 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           if (switching != Switching::kNever) {
             const Sigma2& shared = shared_sigma_[k][a];
             const int points = switching == Switching::kMean ? 1 : kSigma2;
+            std::int64_t any = 0;
             for (int i = 0; i < points; ++i) {
               const Eigen::Vector2d p =
                   switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
+              const double x = p.x(), y = p.y();
               for (int l = 0; l < N; ++l) {
-                const double tx = rx[l] - p.x(), ty = ry[l] - p.y();
-                near |= tx * tx + ty * ty <= attention_range2_;
+                const double tx = rx[l] - x, ty = ry[l] - y;
+                any |= tx * tx + ty * ty <= attention_range2_ ? 1 : 0;
               }
             }
+            near = any != 0;
           }
           if (!near) {
             jittered += shared_repaired_[k][a] ? count : 0;

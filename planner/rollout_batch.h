@@ -96,6 +96,9 @@ class BatchRolloutEvaluator {
   /// Case 1's modes (attentive within a sensing radius, else not): the mode
   /// test is d <= simple_range_; zero: the general test.
   double simple_range_{0.0};
+  /// An agent's step away from obstacles and an attentive robot: the clipped
+  /// nominal velocity and its noise variance, computed in the precision's T.
+  double nominal_vx_{0.0}, nominal_vy_{0.0}, nominal_var_{0.0};
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
 };
 

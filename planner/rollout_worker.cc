@@ -18,7 +18,18 @@ RolloutWorker::RolloutWorker(const PlannerParams& params, const AgentModelParams
 }
 
 void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
-  SampleControls(params_, input.nominal, input.seed, input.iteration, begin, end, &samples_);
+  if (pool_) {
+    // One chunk per thread, in whole lanes of the sampler (8 samples).
+    const int threads = pool_->threads();
+    const int per = ((end - begin + threads - 1) / threads + 7) / 8 * 8;
+    pool_->ParallelFor(threads, [&](int i) {
+      const int b = std::min(begin + i * per, end);
+      SampleControls(params_, input.nominal, input.seed, input.iteration, b,
+                     std::min(b + per, end), &samples_);
+    });
+  } else {
+    SampleControls(params_, input.nominal, input.seed, input.iteration, begin, end, &samples_);
+  }
   if (batch_) {
     batch_->SetInput(input);
   } else {
@@ -42,7 +53,8 @@ void RolloutWorker::Evaluate(int begin, int end, double* costs, RepairStats* sta
   }
   // Shards of whole lanes, a few per thread.
   const int lanes = BatchRolloutEvaluator::kLanes;
-  const int shards = pool_->threads() * kShardsPerThread;
+  const int shards = std::clamp((end - begin) / kMinShardSamples, pool_->threads(),
+                                pool_->threads() * kShardsPerThread);
   const int count = end - begin;
   const int per = ((count + shards - 1) / shards + lanes - 1) / lanes * lanes;
   shard_stats_.assign(shards, RepairStats{});

@@ -42,7 +42,10 @@ class RolloutWorker {
   void EvaluateSerial(int begin, int end, double* costs, RepairStats* stats,
                       BatchRolloutEvaluator::Workspace* workspace) const;
 
-  static constexpr int kShardsPerThread = 4;
+  /// Shards per thread at most (many: the last ones to finish are short),
+  /// each of kMinShardSamples samples at least (few: less per-shard work).
+  static constexpr int kShardsPerThread = 16;
+  static constexpr int kMinShardSamples = 64;
 
   PlannerParams params_;
   RolloutEvaluator evaluator_;                  ///< reference: traces, fallback
