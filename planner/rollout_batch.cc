@@ -17,10 +17,13 @@ namespace {
 /// [m] A robot position no agent's attention reaches (shared trajectories).
 constexpr double kFarAway = 1e6;
 
-/// One value per sample of a block: 8 doubles or 16 floats (64 bytes).
+/// One value per sample of a block: 16 doubles or 32 floats. (Measured on
+/// case 1: 128 bytes is faster than 64, which leaves the units idle on
+/// dependency chains, and than 256, which spills more.)
+constexpr int kLaneBytes = 128;
 template <typename T>
 struct alignas(64) Lane {
-  static constexpr int N = 64 / static_cast<int>(sizeof(T));
+  static constexpr int N = kLaneBytes / static_cast<int>(sizeof(T));
   T v[N];
   T& operator[](int l) { return v[l]; }
   T operator[](int l) const { return v[l]; }

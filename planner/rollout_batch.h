@@ -1,7 +1,7 @@
 // Batched rollout evaluation: blocks of samples advance together, all state
 // as structure of arrays over samples, so that the compiler vectorises the
-// sigma-point, particle and cost loops. In double (8 samples per block) or in
-// float (16 per block; mppi.precision). Tested against RolloutEvaluator (the
+// sigma-point, particle and cost loops. In double (16 samples per block) or in
+// float (32 per block; mppi.precision). Tested against RolloutEvaluator (the
 // reference) in planner/test/rollout_test.cc.
 #pragma once
 
@@ -18,9 +18,9 @@ struct BatchBlock;  ///< a block's state (rollout_batch.cc)
 
 class BatchRolloutEvaluator {
  public:
-  /// Samples per block in float; a multiple of those in double (8). Shards
+  /// Samples per block in float; a multiple of those in double (16). Shards
   /// of a multiple of it fill every block.
-  static constexpr int kLanes = 16;
+  static constexpr int kLanes = 32;
 
   /// Whether the batched path covers this configuration (it does not model
   /// the reference code's agent-agent repulsion); *why says what is missing.
