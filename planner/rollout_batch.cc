@@ -268,23 +268,21 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
   }
   bool any_field = false;  // whether a lane is within an obstacle's field
   if (!obstacles_.empty()) {
-    // Nearest by squared distance (sqrt is monotonic): one sqrt per lane.
-    T best2[N], ox[N] = {}, oy[N] = {}, orad[N] = {};
-    for (int l = 0; l < N; ++l) best2[l] = std::numeric_limits<T>::infinity();
-    for (const Circle& c : obstacles_) {
-      const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
-      const T cr = static_cast<T>(c.radius);
+    // Squared distance to the nearest obstacle (sqrt is monotonic): the
+    // minimum over obstacles, with no per-lane bookkeeping of which one.
+    const Circle& first = obstacles_.front();
+    const T fx = static_cast<T>(first.center.x()), fy = static_cast<T>(first.center.y());
+    T best2[N];
+    for (int l = 0; l < N; ++l) {
+      const T dx = px[l] - fx, dy = py[l] - fy;
+      best2[l] = dx * dx + dy * dy;
+    }
+    for (size_t c = 1; c < obstacles_.size(); ++c) {
+      const T cx = static_cast<T>(obstacles_[c].center.x());
+      const T cy = static_cast<T>(obstacles_[c].center.y());
       for (int l = 0; l < N; ++l) {
         const T dx = px[l] - cx, dy = py[l] - cy;
-        const T dc2 = dx * dx + dy * dy;
-        // Selects of loaded values (not conditional stores: GCC would use
-        // masked stores to memory).
-        const T b = best2[l], x = ox[l], y = oy[l], r = orad[l];
-        const bool nearer = dc2 < b;
-        best2[l] = nearer ? dc2 : b;
-        ox[l] = nearer ? cx : x;
-        oy[l] = nearer ? cy : y;
-        orad[l] = nearer ? cr : r;
+        best2[l] = std::min(best2[l], dx * dx + dy * dy);
       }
     }
     // No lane within the nearest obstacle's influence: the field is zero
@@ -296,6 +294,28 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
     const bool any_near = near != 0;
     any_field = any_near;
     if (any_near) {
+      // Which obstacle: the first at that squared distance (bit for bit the
+      // same), found from the last back. Blends as 0/1 products: GCC makes
+      // a select of a running value a masked store, slow here.
+      const Circle& last = obstacles_.back();
+      T ox[N], oy[N], orad[N];
+      for (int l = 0; l < N; ++l) {
+        ox[l] = static_cast<T>(last.center.x());
+        oy[l] = static_cast<T>(last.center.y());
+        orad[l] = static_cast<T>(last.radius);
+      }
+      for (int c = static_cast<int>(obstacles_.size()) - 2; c >= 0; --c) {
+        const T cx = static_cast<T>(obstacles_[c].center.x());
+        const T cy = static_cast<T>(obstacles_[c].center.y());
+        const T cr = static_cast<T>(obstacles_[c].radius);
+        for (int l = 0; l < N; ++l) {
+          const T dx = px[l] - cx, dy = py[l] - cy;
+          const T is = dx * dx + dy * dy == best2[l] ? T(1) : T(0);
+          ox[l] = is * cx + (T(1) - is) * ox[l];
+          oy[l] = is * cy + (T(1) - is) * oy[l];
+          orad[l] = is * cr + (T(1) - is) * orad[l];
+        }
+      }
       for (int l = 0; l < N; ++l) {
         const T best = std::sqrt(best2[l]);
         const T clearance = std::max(best - orad[l], distance_floor);
