@@ -218,25 +218,34 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
     if (k < horizon) shared_repaired_[k].resize(agents);
   }
   // The robot far from every agent: no point is attentive, and the robot's
-  // position enters the step only multiplied by that zero.
+  // position enters the step only multiplied by that zero. Agents are
+  // independent then: one per lane, a block's worth at a time, in the same
+  // per-lane arithmetic as EvaluateBlock's.
+  constexpr int N = Lane<T>::N;
   const Lane<T> far = Broadcast(static_cast<T>(kFarAway));
   BatchBlock<T>& block = shared_workspace_.block<T>();
-  block.sx.resize(static_cast<size_t>(agents) * kSigma2);
-  block.sy.resize(static_cast<size_t>(agents) * kSigma2);
-  for (int a = 0; a < agents; ++a) {
+  block.sx.resize(kSigma2);
+  block.sy.resize(kSigma2);
+  for (int a0 = 0; a0 < agents; a0 += N) {
+    const int n = std::min(N, agents - a0);
     for (int i = 0; i < kSigma2; ++i) {
-      block.sx[a * kSigma2 + i] = Broadcast(static_cast<T>(initial_sigma_[a][i].x()));
-      block.sy[a * kSigma2 + i] = Broadcast(static_cast<T>(initial_sigma_[a][i].y()));
-      shared_sigma_[0][a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
+      for (int l = 0; l < N; ++l) {
+        const Eigen::Vector2d& p = initial_sigma_[a0 + std::min(l, n - 1)][i];
+        block.sx[i][l] = static_cast<T>(p.x());
+        block.sy[i][l] = static_cast<T>(p.y());
+      }
     }
-  }
-  for (int k = 0; k < horizon; ++k) {
-    for (int a = 0; a < agents; ++a) {
-      long jittered = 0;
-      EcutAgentStep(&block, a, far.v, far.v, switching, 1, &jittered);
-      shared_repaired_[k][a] = jittered > 0 ? 1 : 0;
-      for (int i = 0; i < kSigma2; ++i) {
-        shared_sigma_[k + 1][a][i] = {block.sx[a * kSigma2 + i][0], block.sy[a * kSigma2 + i][0]};
+    for (int k = 0; k <= horizon; ++k) {
+      if (k > 0) {
+        char repaired[N];
+        long jittered = 0;
+        EcutAgentStep(&block, 0, far.v, far.v, switching, n, &jittered, repaired);
+        for (int l = 0; l < n; ++l) shared_repaired_[k - 1][a0 + l] = repaired[l];
+      }
+      for (int l = 0; l < n; ++l) {
+        for (int i = 0; i < kSigma2; ++i) {
+          shared_sigma_[k][a0 + l][i] = {block.sx[i][l], block.sy[i][l]};
+        }
       }
     }
   }
@@ -397,7 +406,8 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
 
 template <typename T>
 void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
-                                          Switching switching, int count, long* jittered) const {
+                                          Switching switching, int count, long* jittered,
+                                          char* repaired_lanes) const {
   constexpr int N = Lane<T>::N;
   const T mean0 = static_cast<T>(weights_.mean0), other = static_cast<T>(weights_.other);
   const T spread = static_cast<T>(weights_.spread);
@@ -483,6 +493,9 @@ void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, 
     sy[4][l] = muy - c1y;
   }
   for (int l = 0; l < count; ++l) *jittered += repaired[l] != T(0) ? 1 : 0;
+  if (repaired_lanes != nullptr) {
+    for (int l = 0; l < N; ++l) repaired_lanes[l] = repaired[l] != T(0) ? 1 : 0;
+  }
 }
 
 void BatchRolloutEvaluator::Evaluate(const ControlSamples& samples, int begin, int end,

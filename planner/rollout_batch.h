@@ -66,10 +66,11 @@ class BatchRolloutEvaluator {
   void AgentVelocity(const T* px, const T* py, const T* rx, const T* ry, bool robot_allowed,
                      T* __restrict vx, T* __restrict vy, T* __restrict var) const;
   /// One ECUT step of agent a's sigma points in b (a block's lanes), with
-  /// the lanes' robot at (rx, ry); counts covariance repairs of lanes < count.
+  /// the lanes' robot at (rx, ry); counts covariance repairs of lanes < count
+  /// and, if repaired_lanes is not null, flags each lane's (0 or 1).
   template <typename T>
   void EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry, Switching switching,
-                     int count, long* jittered) const;
+                     int count, long* jittered, char* repaired_lanes = nullptr) const;
   /// shared_sigma_ and co. for the current input, in T.
   template <typename T>
   void ComputeSharedTrajectory();
