@@ -101,13 +101,16 @@ inline void PhiloxLanes(const RngKey& key, std::uint32_t words[4][N]) {
   }
   std::array<std::uint32_t, 2> k = KeyWords(key.seed);
   for (int round = 0; round < 10; ++round) {
+    // Not unrolled, so that the loop vectoriser (not SLP) takes the lanes.
+#pragma GCC unroll 1
     for (int l = 0; l < N; ++l) {
-      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * c0[l];
-      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * c2[l];
-      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1[l] ^ k[0];
-      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3[l] ^ k[1];
-      c1[l] = static_cast<std::uint32_t>(p1);
-      c3[l] = static_cast<std::uint32_t>(p0);
+      const std::uint32_t a = c0[l], b = c2[l];
+      const std::uint32_t hi0 = static_cast<std::uint32_t>((std::uint64_t{kPhiloxM0} * a) >> 32);
+      const std::uint32_t hi1 = static_cast<std::uint32_t>((std::uint64_t{kPhiloxM1} * b) >> 32);
+      const std::uint32_t n0 = hi1 ^ c1[l] ^ k[0];
+      const std::uint32_t n2 = hi0 ^ c3[l] ^ k[1];
+      c1[l] = kPhiloxM1 * b;
+      c3[l] = kPhiloxM0 * a;
       c0[l] = n0;
       c2[l] = n2;
     }

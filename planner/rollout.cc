@@ -49,7 +49,7 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
   const double clip = mppi.clip_noise ? mppi.noise_clip : std::numeric_limits<double>::infinity();
   const double max_x = params.robot.u_max.x(), max_y = params.robot.u_max.y();
   // Lanes of consecutive samples (the words of Normals4, draws 0 and 1).
-  constexpr int kN = 8;
+  constexpr int kN = kSampleLanes;
   for (int k = 0; k < mppi.horizon; ++k) {
     const double nx = nominal(0, k), ny = nominal(1, k);
     for (int m0 = begin; m0 < end; m0 += kN) {

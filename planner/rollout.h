@@ -40,6 +40,10 @@ struct ControlSamples {
   Eigen::Vector2d At(int m, int k) const { return {ux(m, k), uy(m, k)}; }
 };
 
+/// Samples SampleControls draws together (a range split at multiples of it
+/// costs no partial lanes).
+inline constexpr int kSampleLanes = 32;
+
 /// Draws u^m_k = clip(v_k + eps^m_k) for samples [begin, end) into `out`
 /// (which must be M x H). Key of each draw: (seed, iteration, m, k).
 void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,

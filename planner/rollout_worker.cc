@@ -19,9 +19,10 @@ RolloutWorker::RolloutWorker(const PlannerParams& params, const AgentModelParams
 
 void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
   if (pool_) {
-    // One chunk per thread, in whole lanes of the sampler (8 samples).
+    // One chunk per thread, in whole lanes of the sampler.
     const int threads = pool_->threads();
-    const int per = ((end - begin + threads - 1) / threads + 7) / 8 * 8;
+    const int lanes = kSampleLanes;
+    const int per = ((end - begin + threads - 1) / threads + lanes - 1) / lanes * lanes;
     pool_->ParallelFor(threads, [&](int i) {
       const int b = std::min(begin + i * per, end);
       SampleControls(params_, input.nominal, input.seed, input.iteration, b,
