@@ -62,10 +62,17 @@ set(SIGMAPLAN_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-d
 # (reference and batched rollouts, any -march) round the same way.
 add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
 # The batched rollouts vectorise with AVX2 (x86-64-v3) and not with the SSE2
-# baseline; results are the same bits either way. (AVX-512 is not worth it
-# here and GCC 12 warns falsely inside its AVX-512 headers, GCC bug 105593.)
+# baseline, and run about 1.6x faster again with AVX-512 (x86-64-v4); results
+# are the same bits on all three.
 if(SIGMAPLAN_MARCH)
   add_compile_options(-march=${SIGMAPLAN_MARCH})
+endif()
+if(SIGMAPLAN_MARCH MATCHES "v4|native|avx512" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+  # GCC before 12.3 reports false '(maybe-)uninitialized' errors inside its
+  # AVX-512 headers where Eigen uses them (GCC bug 105593): AVX-512 builds go
+  # without these two warnings; AVX2 and portable builds keep them.
+  list(APPEND SIGMAPLAN_WARNINGS -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 if(SIGMAPLAN_SANITIZE)
   # Sanitizer instrumentation makes GCC 12 report false 'maybe-uninitialized'

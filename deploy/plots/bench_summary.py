@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Markdown summary of sigmaplan_bench's JSON output (deploy/bench_rollouts.sh).
 
-Iteration/<batched|reference>/<variant>/<M>/<threads>: one row per variant,
-M and thread count, with batched and reference ms per iteration from the same
-run and their ratio. Scaling/<agents>/<H>: the batched ecut-aware ns per
-(sample, step, agent). With repetitions, the medians.
+Iteration/<batched|float|reference>/<variant>/<M>/<threads>: one row per
+variant, M and thread count, with the batched path's ms per iteration in float
+and in double and the reference's, all from the same run, and the ratios.
+Scaling/<agents>/<H>: the batched ecut-aware (float) ns per (sample, step,
+agent). With repetitions, the medians. Skipped runs (float with ecut-mean)
+show as "-".
 Usage: bench_summary.py bench.json > summary.md
 """
 import json
@@ -28,6 +30,8 @@ def main():
     if any(b.get("aggregate_name") == "median" for b in runs):
         runs = [b for b in runs if b.get("aggregate_name") == "median"]  # repetitions: medians
     for b in runs:
+        if b.get("error_occurred"):
+            continue
         parts = parse(b.get("run_name", b["name"]))
         scale = {"ms": 1.0, "us": 1e-3, "ns": 1e-6, "s": 1e3}[b["time_unit"]]
         t = b["real_time"] * scale
@@ -41,19 +45,23 @@ def main():
     print(f"sigmaplan_bench on {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs, "
           f"{ctx.get('date', '')}; wall time per MPPI iteration (real time).\n")
     if ms:
-        print("| variant | M | threads | batched [ms] | reference [ms] | speed-up | "
-              "batched ns per sample·step·agent |")
-        print("|---|---:|---:|---:|---:|---:|---:|")
-        for (kind, v, m, threads) in sorted(k for k in ms if k[0] == "batched"):
-            b = ms[(kind, v, m, threads)]
+        print("| variant | M | threads | float [ms] | double [ms] | reference [ms] | "
+              "reference / float | reference / double | float ns per sample·step·agent |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+        rows = sorted({(v, m, threads) for (_, v, m, threads) in ms})
+        for (v, m, threads) in rows:
+            f = ms.get(("float", v, m, threads))
+            d = ms.get(("batched", v, m, threads))
             r = ms.get(("reference", v, m, threads))
-            ratio = f"{r / b:.1f}x" if r else "-"
-            ref = f"{r:.1f}" if r else "not run"
-            print(f"| {VARIANTS[v]} | {m} | {threads} | {b:.2f} | {ref} | {ratio} | "
-                  f"{per_unit[(kind, v, m, threads)]:.1f} |")
+            cell = lambda x: f"{x:.2f}" if x else "-"
+            ratio = lambda a, b: f"{a / b:.1f}x" if a and b else "-"
+            unit = per_unit.get(("float", v, m, threads))
+            print(f"| {VARIANTS[v]} | {m} | {threads} | {cell(f)} | {cell(d)} | {cell(r)} | "
+                  f"{ratio(r, f)} | {ratio(r, d)} | {f'{unit:.1f}' if unit else '-'} |")
         print()
     if scaling:
-        print("| agents | H | batched ecut-aware, M = 2000, 1 thread [ms] | ns per sample·step·agent |")
+        print("| agents | H | batched ecut-aware in float, M = 2000, 1 thread [ms] | "
+              "ns per sample·step·agent |")
         print("|---:|---:|---:|---:|")
         for agents, horizon, t, unit in scaling:
             print(f"| {agents} | {horizon} | {t:.2f} | {unit:.1f} |")

@@ -4,8 +4,9 @@
 // and agent scales. deploy/bench_rollouts.sh runs them and writes the
 // summary table.
 //   build/tests/benchmarks/sigmaplan_bench --benchmark_filter=Iteration
-//   Iteration/<batched|reference>/<variant>/<M>/<threads>
-//   Scaling/<agents>/<H>: ecut-aware, M = 2000, one thread
+//   Iteration/<batched|float|reference>/<variant>/<M>/<threads>
+//     (batched: in double; float: mppi.precision FLOAT)
+//   Scaling/<agents>/<H>: ecut-aware in float, M = 2000, one thread
 #include <benchmark/benchmark.h>
 
 #include "planner/mppi.h"
@@ -58,6 +59,10 @@ void Iteration(benchmark::State& state, bool reference,
   p.mppi.reference_evaluator = reference;
   p.mppi.precision = precision;
   const bool single = precision == RolloutPrecision::kFloat;
+  if (single && p.prediction.variant == PredictionVariant::kEcutMean) {
+    state.SkipWithError("float rollouts do not support ecut-mean (ValidatePlannerParams)");
+    return;
+  }
   state.SetLabel(std::string(kVariants[state.range(0)]) +
                  (reference ? " reference" : (single ? " batched float" : " batched")));
   Run(state, p, s, Case1Beliefs(s));
@@ -80,12 +85,13 @@ void IterationArgs(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
 }
 
-/// Scaling of the batched ecut-aware cost with the number of agents (the
+/// Scaling of the batched ecut-aware cost (float) with the number of agents (the
 /// case-1 crowd repeated, shifted 4 m per copy along y) and the horizon.
 void Scaling(benchmark::State& state) {
   const Scenario s = Case1PaperScenario();
   PlannerParams p = s.planner;
   p.prediction = ParsePredictionVariant("ecut-aware");
+  p.mppi.precision = RolloutPrecision::kFloat;
   p.mppi.samples = 2000;
   p.mppi.horizon = static_cast<int>(state.range(1));
   const std::vector<AgentBelief> crowd = Case1Beliefs(s);
@@ -95,7 +101,7 @@ void Scaling(benchmark::State& state) {
     b.mean.y() += 4.0 * static_cast<double>(i / crowd.size());
     agents.push_back(b);
   }
-  state.SetLabel("ecut-aware batched, " + std::to_string(agents.size()) + " agents, H " +
+  state.SetLabel("ecut-aware batched float, " + std::to_string(agents.size()) + " agents, H " +
                  std::to_string(p.mppi.horizon));
   Run(state, p, s, agents);
 }
