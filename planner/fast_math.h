@@ -2,7 +2,7 @@
 // compiler can vectorise loops over lanes of samples (std::exp/log/sin/cos
 // and friends are opaque calls and block vectorisation).
 //
-// Accuracy (measured in planner/test/fast_math_test.cc against the C
+// Accuracy (measured in planner/test/counter_rng_test.cc against the C
 // library over the ranges used here): relative error below 1e-14 for Exp,
 // Tanh (for x >= 0.05), Log, and absolute error below 1e-14 for SinCos2Pi.
 // Results are deterministic: the same bits in scalar and vector code
@@ -59,9 +59,12 @@ inline double TanhNonNegative(double x) {
   return 1.0 - 2.0 / (Exp(2.0 * x) + 1.0);
 }
 
-// Single precision, for the float rollouts (relative error below 3e-7 for
-// Exp(float) on [-87, 88] and TanhNonNegative(float) for x >= 0.05; measured in
-// fast_math_test.cc against the double versions).
+// Single precision, for the float rollouts. Relative error (measured in
+// counter_rng_test.cc, FastMath.FloatAccuracyAgainstLibm): below 2e-7 for
+// Exp(float) on [-87, 88], below 1e-6 for TanhNonNegative(float) at
+// x >= 0.15 (the cancellation in 1 - 2/(e^2x + 1) grows as x falls). The
+// rollouts' arguments are 1/d >= 0.5 inside the potential fields and
+// beta/|v| >= beta/(sqrt(2) u_max), 0.18 in case 1.
 inline std::int32_t BitsF(float x) { return __builtin_bit_cast(std::int32_t, x); }
 inline float FromBitsF(std::int32_t i) { return __builtin_bit_cast(float, i); }
 
@@ -90,7 +93,7 @@ inline float Exp(float x) {
 
 /// tanh(x) for x >= 0, single precision.
 inline float TanhNonNegative(float x) {
-  x = std::min(x, 9.0f);  // 1 - tanh(9) = 3e-8 < half an ulp of 1
+  x = std::min(x, 10.0f);  // 1 - tanh(10) = 4e-9: rounds to 1 (half an ulp below 1: 3e-8)
   return 1.0f - 2.0f / (Exp(2.0f * x) + 1.0f);
 }
 

@@ -1,5 +1,6 @@
 #include "planner/counter_rng.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -120,6 +121,29 @@ TEST(FastMath, AccuracyAgainstLibm) {
   EXPECT_EQ(fast::TanhNonNegative(0.0), 0.0);
   EXPECT_EQ(fast::TanhNonNegative(1e9), 1.0);
   EXPECT_EQ(fast::LogUnit(1.0), 0.0);
+}
+
+// The single-precision versions (float rollouts) against libm in double.
+TEST(FastMath, FloatAccuracyAgainstLibm) {
+  constexpr double kExpRelative = 2e-7;   // stated in fast_math.h (measured 9.8e-8)
+  constexpr double kTanhRelative = 1e-6;  // x >= 0.15 (measured 5.9e-7)
+  std::mt19937_64 rng(7);
+  std::cout << "seed 7\n";
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst_exp = 0.0, worst_tanh = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto x = static_cast<float>(-87.0 + 175.0 * unit(rng));
+    worst_exp = std::max(worst_exp, std::abs(fast::Exp(x) / std::exp(double{x}) - 1.0));
+    const auto t = static_cast<float>(0.15 + 30.0 * unit(rng));
+    worst_tanh =
+        std::max(worst_tanh, std::abs(fast::TanhNonNegative(t) / std::tanh(double{t}) - 1.0));
+  }
+  std::cout << "worst relative error: Exp " << worst_exp << ", TanhNonNegative " << worst_tanh
+            << "\n";
+  EXPECT_LE(worst_exp, kExpRelative);
+  EXPECT_LE(worst_tanh, kTanhRelative);
+  EXPECT_EQ(fast::TanhNonNegative(0.0f), 0.0f);
+  EXPECT_EQ(fast::TanhNonNegative(1e9f), 1.0f);
 }
 
 }  // namespace

@@ -142,8 +142,9 @@ BothEvaluators EvaluateBoth(const Case1Problem& problem, const RolloutInput& in)
 // Tolerances of the batched path against the reference, per precision:
 // fast_math differs from libm by < 1e-14 relative, which through 40 steps of
 // ECUT and the barrier costs stays far below 1e-9; float rounds at 6e-8 and
-// its elementary functions are within 3e-7 (fast_math_test), which the
-// issue bounds at 1e-4 on every sample (measured: README, "Rollout precision").
+// its elementary functions within 1e-6 (FastMath.FloatAccuracyAgainstLibm),
+// bounded by the issue at 1e-4 on every sample (measured: README, "Rollout
+// precision").
 constexpr double kDoubleTolerance = 1e-9;
 constexpr double kFloatTolerance = 1e-4;
 
