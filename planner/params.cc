@@ -1,7 +1,9 @@
 #include "planner/params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "predictor/param_check.h"
 
@@ -62,7 +64,7 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
   RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",
                m.initial_control.norm());
-  RequireParam(m.threads >= 1, "mppi.threads", ">= 1", m.threads);
+  RequireParam(m.threads >= 0, "mppi.threads", ">= 0 (0: one per core)", m.threads);
   const CostParams& c = p.cost;
   RequireParam(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
   RequireParam(NonNegative(c.goal_weight), "cost.goal_weight", ">= 0", c.goal_weight);
@@ -91,6 +93,11 @@ void ValidatePlannerParams(const PlannerParams& p) {
         "mppi.precision float is not supported with prediction ecut-mean: its costs are too "
         "sensitive to rounding (use precision double)");
   }
+}
+
+int RolloutThreads(const MppiParams& mppi) {
+  if (mppi.threads > 0) return mppi.threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 }  // namespace sigmaplan

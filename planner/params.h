@@ -76,7 +76,7 @@ struct MppiParams {
   bool normalize_costs{true};     ///< (S - min) / (max - min) before the softmax
   Eigen::Vector2d initial_control{-1.0, -1.0};
   std::uint64_t seed{1};
-  int threads{1};                 ///< rollout threads, >= 1
+  int threads{0};                 ///< rollout threads; 0: one per core (RolloutThreads)
   /// Evaluate with the plain reference path instead of the batched one.
   bool reference_evaluator{false};
   RolloutPrecision precision{RolloutPrecision::kDouble};  ///< of the batched path
@@ -91,5 +91,9 @@ struct PlannerParams {
   PredictionConfig prediction{};
 };
 void ValidatePlannerParams(const PlannerParams& params);
+
+/// The rollout threads mppi.threads asks for: itself, or with 0 one per
+/// hardware thread (at least 1).
+int RolloutThreads(const MppiParams& mppi);
 
 }  // namespace sigmaplan

@@ -11,7 +11,8 @@ RolloutWorker::RolloutWorker(const PlannerParams& params, const AgentModelParams
       BatchRolloutEvaluator::Supports(params_, evaluator_.model(), nullptr)) {
     batch_.emplace(params_, evaluator_.model(), evaluator_.obstacles());
   }
-  if (params_.mppi.threads > 1) pool_ = std::make_unique<ThreadPool>(params_.mppi.threads);
+  const int threads = RolloutThreads(params_.mppi);
+  if (threads > 1) pool_ = std::make_unique<ThreadPool>(threads);
   workspaces_.resize(pool_ ? static_cast<size_t>(pool_->threads() * kShardsPerThread) : 1);
   samples_.ux.resize(params_.mppi.samples, params_.mppi.horizon);
   samples_.uy.resize(params_.mppi.samples, params_.mppi.horizon);

@@ -431,7 +431,7 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   if (m.has_seed()) {
     out->seed = m.seed();
   }
-  SP_INT(node, m, threads, 1, out->threads);
+  SP_INT(node, m, threads, 0, out->threads);
   if (m.has_precision()) {
     switch (m.precision()) {
       case cfg::Mppi::DOUBLE:

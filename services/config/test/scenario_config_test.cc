@@ -308,7 +308,7 @@ TEST(ScenarioConfigErrors, ModeOrdering) {
 }
 
 TEST(ScenarioConfigErrors, OtherRanges) {
-  EXPECT_EQ(ErrorOf("mppi { threads: 0 }"), "t.pbtxt:1:8: mppi.threads: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("mppi { threads: -1 }"), "t.pbtxt:1:8: mppi.threads: must be >= 0, got -1");
   EXPECT_EQ(ErrorOf("mppi { lambda: 0 }"), "t.pbtxt:1:8: mppi.lambda: must be > 0, got 0");
   EXPECT_EQ(ErrorOf("episode_steps: 0"), "t.pbtxt:1:1: episode_steps: must be > 0, got 0");
   EXPECT_EQ(ErrorOf("agents { belief_variance: -0.05 }"),
