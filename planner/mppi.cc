@@ -86,6 +86,15 @@ void MppiPlanner::Reset() {
   nominal_ = params_.mppi.initial_control.replicate(1, params_.mppi.horizon);
 }
 
+void MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents) {
+  const std::uint32_t iteration = iteration_;
+  const Eigen::Matrix2Xd nominal = nominal_;
+  PlanResult scratch;
+  Plan(robot, agents, &scratch);
+  iteration_ = iteration;
+  nominal_ = nominal;
+}
+
 PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,
                              const std::vector<AgentBelief>& agents) {
   PlanResult result;

@@ -74,6 +74,12 @@ class MppiPlanner {
   RolloutTrace Predict(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
                        const Eigen::Matrix2Xd& controls) const;
 
+  /// One iteration on (robot, agents) that changes nothing a later one
+  /// sees (iteration counter, warm start): it only takes the first-use
+  /// costs (page faults, workspaces, the pool's first run) out of the first
+  /// real period of a real-time process.
+  void WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents);
+
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();
   void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }

@@ -64,4 +64,23 @@ void ValidateScenario(const Scenario& s) {
   ValidatePlannerParams(s.planner);
 }
 
+std::vector<AgentBelief> StartBeliefs(const Scenario& scenario) {
+  std::vector<AgentBelief> agents;
+  for (const AgentStart& a : scenario.agents) {
+    AgentBelief b;
+    b.mean = a.position;
+    b.cov = scenario.tracker.belief_variance * Eigen::Matrix2d::Identity();
+    b.velocity = scenario.predictor_model.u_nominal;
+    agents.push_back(b);
+  }
+  return agents;
+}
+
+RolloutInput StartInput(const Scenario& scenario) {
+  const MppiParams& mppi = scenario.planner.mppi;
+  return {scenario.robot_start, StartBeliefs(scenario),
+          mppi.initial_control.replicate(1, mppi.horizon), scenario.planner.cost.goal, mppi.seed,
+          0};
+}
+
 }  // namespace sigmaplan

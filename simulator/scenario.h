@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "planner/params.h"
+#include "planner/rollout.h"
 #include "predictor/agent_model.h"
 #include "predictor/agent_tracker.h"
 
@@ -64,6 +65,15 @@ struct Scenario {
 
 /// The built-in case-1 scenario with the paper's values.
 Scenario Case1PaperScenario();
+
+/// Beliefs as the tracker gives them at the start: each agent at its start,
+/// with the tracker's belief variance and the nominal velocity.
+std::vector<AgentBelief> StartBeliefs(const Scenario& scenario);
+
+/// An MPPI iteration's input at the scenario's start (iteration 0): what a
+/// real-time process evaluates once before its first period, so that the
+/// first one does not pay first-use costs.
+RolloutInput StartInput(const Scenario& scenario);
 
 /// Throws std::invalid_argument naming the field if a value is out of range.
 void ValidateScenario(const Scenario& scenario);

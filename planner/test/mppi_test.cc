@@ -138,6 +138,26 @@ TEST(Mppi, FloatRolloutsChooseTheReferenceControl) {
   }
 }
 
+// A warm-up leaves no trace: the plans that follow are bit for bit those of
+// a planner that was not warmed up.
+TEST(Mppi, WarmUpChangesNoLaterPlan) {
+  testing::Case1Problem problem;
+  problem.params.mppi.samples = 203;
+  MppiPlanner warmed(problem.params, problem.model, problem.obstacles);
+  MppiPlanner cold(problem.params, problem.model, problem.obstacles);
+  std::vector<AgentBelief> elsewhere = problem.agents;
+  for (AgentBelief& b : elsewhere) b.mean.x() += 1.0;
+  warmed.WarmUp(Eigen::Vector3d(0.0, -1.0, 0.0), elsewhere);
+  Eigen::Vector3d robot = problem.robot;
+  for (int i = 0; i < 2; ++i) {
+    const PlanResult a = warmed.Plan(robot, problem.agents);
+    const PlanResult b = cold.Plan(robot, problem.agents);
+    EXPECT_EQ(a.iteration, b.iteration);
+    EXPECT_TRUE(a.plan == b.plan) << "iteration " << i;
+    robot.head<2>() += problem.params.mppi.dt * a.command;
+  }
+}
+
 // Samples are sharded over threads; each cost is independent of the split, so
 // the plan is bit-identical for any thread count.
 TEST(Mppi, PlanIsTheSameForAnyThreadCount) {

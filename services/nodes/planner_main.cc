@@ -13,6 +13,7 @@
 #include "planner/robot_model.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
+#include "simulator/scenario.h"
 
 namespace sigmaplan::nodes {
 namespace {
@@ -88,6 +89,14 @@ class PlannerNode {
             " variant=" + VariantName(config_.scenario.planner.prediction) +
             " domain=" + std::to_string(config_.transport.domain_id));
     std::unique_lock<std::mutex> lock(mutex_);
+    {
+      // Before the first period, and under the lock (goal and cost
+      // callbacks touch the planner): first-use costs out of the way.
+      const std::int64_t t0 = SteadyNs();
+      const RolloutInput warm = StartInput(config_.scenario);
+      planner_.WarmUp(warm.robot, warm.agents);
+      Log(kRole, "warmed_up", std::to_string((SteadyNs() - t0) / 1'000'000) + " ms");
+    }
     while (!g_stop.load()) {
       // Wake for new beliefs, when the inputs would turn stale, and once a
       // period while stopped or waiting (the stop command is repeated).
@@ -390,14 +399,18 @@ class PlannerNode {
       // Past the deadline, a missing shard is waited for if its live worker
       // usually answers (round trip average + 25 %) before this process
       // could evaluate it; otherwise it is evaluated here. One that arrives
-      // meanwhile is used as it is (the same bits).
+      // meanwhile is used as it is (the same bits). A worker with no round
+      // trip yet (the first iterations) is expected to take what this
+      // process takes for as many samples.
       for (auto& [b, shard] : pending_->shards) {
         const auto worker = workers_.find(shard.worker_id);
-        if (!shard.done && worker != workers_.end() && worker->second.alive &&
-            worker->second.round_trip_ns > 0.0) {
+        if (!shard.done && worker != workers_.end() && worker->second.alive) {
           const std::int64_t now = SteadyNs();
+          const double round_trip = worker->second.round_trip_ns > 0.0
+                                        ? worker->second.round_trip_ns
+                                        : local_ns_per_sample_ * (shard.end - b);
           const auto expected =
-              pending_->sent_ns + static_cast<std::int64_t>(1.25 * worker->second.round_trip_ns);
+              pending_->sent_ns + static_cast<std::int64_t>(1.25 * round_trip);
           const auto local_done =
               now + static_cast<std::int64_t>(local_ns_per_sample_ * (shard.end - b));
           if (expected < local_done) {

@@ -8,6 +8,7 @@
 #include "planner/rollout_worker.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
+#include "simulator/scenario.h"
 
 namespace sigmaplan::nodes {
 namespace {
@@ -56,6 +57,17 @@ class WorkerNode {
   ~WorkerNode() { readers_.clear(); }
 
   void Run() {
+    {
+      // Before the first shard: first-use costs out of the way (all samples,
+      // so every buffer a shard may use is touched once).
+      const std::int64_t t0 = SteadyNs();
+      const int samples = worker_.params().mppi.samples;
+      worker_.SetInput(StartInput(config_.scenario), 0, samples);
+      costs_buffer_.resize(samples);
+      RepairStats stats;
+      worker_.Evaluate(0, samples, costs_buffer_.data(), &stats);
+      Log(Role(), "warmed_up", std::to_string((SteadyNs() - t0) / 1'000'000) + " ms");
+    }
     Log(Role(), "started",
         "threads=" + std::to_string(config_.worker.threads) +
             " domain=" + std::to_string(config_.transport.domain_id));

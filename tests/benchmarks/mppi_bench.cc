@@ -18,19 +18,6 @@ namespace {
 const char* const kVariants[] = {"ecut-aware", "ecut-mean", "ecut-unaware",
                                  "mc-20",      "mc-100",    "const-velocity"};
 
-/// The case-1 beliefs as the paper's tracker gives them at the start.
-std::vector<AgentBelief> Case1Beliefs(const Scenario& s) {
-  std::vector<AgentBelief> agents;
-  for (const AgentStart& a : s.agents) {
-    AgentBelief b;
-    b.mean = a.position;
-    b.cov = s.tracker.belief_variance * Eigen::Matrix2d::Identity();
-    b.velocity = s.predictor_model.u_nominal;
-    agents.push_back(b);
-  }
-  return agents;
-}
-
 void Run(benchmark::State& state, const PlannerParams& p, const Scenario& s,
          const std::vector<AgentBelief>& agents) {
   MppiPlanner planner(p, s.predictor_model, s.obstacles);
@@ -65,7 +52,7 @@ void Iteration(benchmark::State& state, bool reference,
   }
   state.SetLabel(std::string(kVariants[state.range(0)]) +
                  (reference ? " reference" : (single ? " batched float" : " batched")));
-  Run(state, p, s, Case1Beliefs(s));
+  Run(state, p, s, StartBeliefs(s));
 }
 
 void Batched(benchmark::State& state) { Iteration(state, false); }
@@ -94,7 +81,7 @@ void Scaling(benchmark::State& state) {
   p.mppi.precision = RolloutPrecision::kFloat;
   p.mppi.samples = 2000;
   p.mppi.horizon = static_cast<int>(state.range(1));
-  const std::vector<AgentBelief> crowd = Case1Beliefs(s);
+  const std::vector<AgentBelief> crowd = StartBeliefs(s);
   std::vector<AgentBelief> agents;
   for (int i = 0; static_cast<int>(agents.size()) < state.range(0); ++i) {
     AgentBelief b = crowd[i % crowd.size()];
