@@ -22,8 +22,7 @@ void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
   if (pool_) {
     // One chunk per thread, in whole lanes of the sampler.
     const int threads = pool_->threads();
-    const int lanes = kSampleLanes;
-    const int per = ((end - begin + threads - 1) / threads + lanes - 1) / lanes * lanes;
+    const int per = ChunkSize(end - begin, threads, kSampleLanes);
     pool_->ParallelFor(threads, [&](int i) {
       const int b = std::min(begin + i * per, end);
       SampleControls(params_, input.nominal, input.seed, input.iteration, b,
@@ -53,12 +52,11 @@ void RolloutWorker::Evaluate(int begin, int end, double* costs, RepairStats* sta
     EvaluateSerial(begin, end, costs, stats, &workspaces_[0]);
     return;
   }
-  // Shards of whole lanes, a few per thread.
-  const int lanes = BatchRolloutEvaluator::kLanes;
-  const int shards = std::clamp((end - begin) / kMinShardSamples, pool_->threads(),
-                                pool_->threads() * kShardsPerThread);
+  // Shards of whole blocks, several per thread.
   const int count = end - begin;
-  const int per = ((count + shards - 1) / shards + lanes - 1) / lanes * lanes;
+  const int shards = std::clamp(count / kMinShardSamples, pool_->threads(),
+                                pool_->threads() * kShardsPerThread);
+  const int per = ChunkSize(count, shards, BatchRolloutEvaluator::kLanes);
   shard_stats_.assign(shards, RepairStats{});
   pool_->ParallelFor(shards, [&](int i) {
     const int b = std::min(begin + i * per, end);

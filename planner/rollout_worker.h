@@ -14,6 +14,12 @@
 
 namespace sigmaplan {
 
+/// Size of each of `parts` consecutive chunks of `count` items, rounded up
+/// to a multiple of `multiple` (the last chunk takes what is left).
+inline int ChunkSize(int count, int parts, int multiple) {
+  return ((count + parts - 1) / parts + multiple - 1) / multiple * multiple;
+}
+
 /// Regenerates samples [begin, end) of iteration (input.seed,
 /// input.iteration) with the counter RNG and evaluates their costs. A
 /// sample's cost depends only on the input and its index, never on how the

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iomanip>
 #include <regex>
 #include <set>
@@ -131,6 +132,26 @@ int CheckInt(const Node& node, const char* name, int value, int minimum) {
   return value;
 }
 
+/// The value an enum field maps to in `table` (proto value, ours); any other
+/// value (the UNSPECIFIED zero, or a number with no name) fails with the
+/// accepted names: "must be A or B, got X".
+template <typename ProtoEnum, typename Ours>
+Ours MapEnum(const Node& node, const char* name, ProtoEnum value,
+             std::initializer_list<std::pair<ProtoEnum, Ours>> table) {
+  const pb::EnumDescriptor* enums = pb::GetEnumDescriptor<ProtoEnum>();
+  std::string accepted;
+  size_t i = 0;
+  for (const auto& [proto, ours] : table) {
+    if (proto == value) return ours;
+    accepted += (i == 0 ? "" : (i + 1 == table.size() ? " or " : ", ")) +
+                enums->FindValueByNumber(proto)->name();
+    ++i;
+  }
+  const pb::EnumValueDescriptor* got = enums->FindValueByNumber(value);
+  node.Fail(name, "must be " + accepted + ", got " +
+                      (got != nullptr ? got->name() : Show(static_cast<int>(value))));
+}
+
 // Copy a set scalar after checking it: `dest` keeps its default otherwise.
 #define SP_DOUBLE(node, msg, field, rule, dest)                    \
   do {                                                             \
@@ -216,19 +237,10 @@ void ReadWorld(const Node& node, const cfg::World& w, std::vector<Circle>* obsta
 
 void ReadRobot(const Node& node, const cfg::Robot& r, Scenario* s) {
   if (r.has_kind()) {
-    switch (r.kind()) {
-      case cfg::Robot::SINGLE_INTEGRATOR:
-        s->planner.robot.kind = RobotKind::kSingleIntegrator;
-        break;
-      case cfg::Robot::UNICYCLE:
-        s->planner.robot.kind = RobotKind::kUnicycle;
-        break;
-      default:
-        node.Fail("kind",
-                  "must be SINGLE_INTEGRATOR or UNICYCLE, got " +
-                      (cfg::Robot::Kind_IsValid(r.kind()) ? cfg::Robot::Kind_Name(r.kind())
-                                                          : Show(static_cast<int>(r.kind()))));
-    }
+    s->planner.robot.kind =
+        MapEnum(node, "kind", r.kind(),
+                {std::pair{cfg::Robot::SINGLE_INTEGRATOR, RobotKind::kSingleIntegrator},
+                 std::pair{cfg::Robot::UNICYCLE, RobotKind::kUnicycle}});
   }
   if (r.has_start()) {
     const Node sn = node.Child(r.start(), "start");
@@ -274,19 +286,9 @@ void ReadSensor(const Node& node, const cfg::Sensor& m, SensorParams* out) {
 void ReadTracker(const Node& node, const cfg::Tracker& m, bool agents_set_belief_variance,
                  TrackerParams* out) {
   if (m.has_kind()) {
-    switch (m.kind()) {
-      case cfg::Tracker::DIRECT:
-        out->kind = TrackerKind::kDirect;
-        break;
-      case cfg::Tracker::KALMAN:
-        out->kind = TrackerKind::kKalman;
-        break;
-      default:
-        node.Fail("kind",
-                  "must be DIRECT or KALMAN, got " + (cfg::Tracker::Kind_IsValid(m.kind())
-                                                          ? cfg::Tracker::Kind_Name(m.kind())
-                                                          : Show(static_cast<int>(m.kind()))));
-    }
+    out->kind = MapEnum(node, "kind", m.kind(),
+                        {std::pair{cfg::Tracker::DIRECT, TrackerKind::kDirect},
+                         std::pair{cfg::Tracker::KALMAN, TrackerKind::kKalman}});
   }
   if (m.has_belief_variance() && agents_set_belief_variance) {
     node.Fail("belief_variance",
@@ -433,19 +435,9 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   }
   SP_INT(node, m, threads, 0, out->threads);
   if (m.has_precision()) {
-    switch (m.precision()) {
-      case cfg::Mppi::DOUBLE:
-        out->precision = RolloutPrecision::kDouble;
-        break;
-      case cfg::Mppi::FLOAT:
-        out->precision = RolloutPrecision::kFloat;
-        break;
-      default:
-        node.Fail("precision",
-                  "must be DOUBLE or FLOAT, got " + (cfg::Mppi::Precision_IsValid(m.precision())
-                                                         ? cfg::Mppi::Precision_Name(m.precision())
-                                                         : Show(static_cast<int>(m.precision()))));
-    }
+    out->precision = MapEnum(node, "precision", m.precision(),
+                             {std::pair{cfg::Mppi::DOUBLE, RolloutPrecision::kDouble},
+                              std::pair{cfg::Mppi::FLOAT, RolloutPrecision::kFloat}});
   }
 }
 
@@ -455,19 +447,9 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
   SP_DOUBLE(node, c, obstacle_weight, Rule::kNonNegative, out->obstacle_weight);
   SP_DOUBLE(node, c, risk_alpha, Rule::kNonNegative, out->risk_alpha);
   if (c.has_risk_form()) {
-    switch (c.risk_form()) {
-      case cfg::Cost::MIN:
-        out->risk_form = RiskForm::kMin;
-        break;
-      case cfg::Cost::SUM:
-        out->risk_form = RiskForm::kSum;
-        break;
-      default:
-        node.Fail("risk_form",
-                  "must be MIN or SUM, got " + (cfg::Cost::RiskForm_IsValid(c.risk_form())
-                                                    ? cfg::Cost::RiskForm_Name(c.risk_form())
-                                                    : Show(static_cast<int>(c.risk_form()))));
-    }
+    out->risk_form = MapEnum(node, "risk_form", c.risk_form(),
+                             {std::pair{cfg::Cost::MIN, RiskForm::kMin},
+                              std::pair{cfg::Cost::SUM, RiskForm::kSum}});
   }
   SP_DOUBLE(node, c, robot_radius, Rule::kNonNegative, out->robot_radius);
   SP_DOUBLE(node, c, agent_radius, Rule::kNonNegative, out->agent_radius);

@@ -345,8 +345,7 @@ class PlannerNode {
     }
     const int shares =
         static_cast<int>(live.size()) + (config_.planner.evaluate_locally || live.empty());
-    const int lanes = BatchRolloutEvaluator::kLanes;
-    const int per = ((mppi.samples + shares - 1) / shares + lanes - 1) / lanes * lanes;
+    const int per = ChunkSize(mppi.samples, shares, BatchRolloutEvaluator::kLanes);
     msgs::RolloutRequest request;
     Pending pending;
     pending.iteration = result.iteration;
