@@ -161,6 +161,14 @@ class WorkerNode {
   void Forecast(const msgs::PlanMsg& plan) {
     // The plan's beliefs are those of its request (the same iteration).
     if (!forecaster_ || !last_input_ || last_input_->iteration != plan.iteration) return;
+    const Eigen::Index horizon = last_input_->nominal.cols();
+    if (plan.controls.cols() != horizon) {
+      Reject("rejected_plan_shape", "plan " + std::to_string(plan.iteration) + " has " +
+                                        std::to_string(plan.controls.cols()) +
+                                        " controls; its request has horizon " +
+                                        std::to_string(horizon));
+      return;
+    }
     RolloutEvaluator evaluator = worker_.reference();
     RolloutInput input = *last_input_;
     input.nominal = plan.controls;

@@ -39,6 +39,9 @@ class SimNode {
         participant_->CreateWriter<msgs::AgentDetections>(RosTopic(topics::kDetections), q);
     truth_ = participant_->CreateWriter<msgs::AgentStates>(RosTopic(topics::kGroundTruth), q);
     clock_ = participant_->CreateWriter<msgs::Clock>(RosTopic(topics::kClock), q);
+    auto error = [this](const std::string& what) {
+      CountRejection(kRole, &counters_, "rejected_malformed", what);
+    };
     readers_.push_back(participant_->CreateReader<msgs::Twist>(
         RosTopic(topics::kCmdVel), q, [this](const msgs::Twist& m) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -53,14 +56,16 @@ class SimNode {
           if (cmd_log_.size() > 256) cmd_log_.pop_front();
           ++cmd_count_;
           cv_.notify_all();
-        }));
+        },
+        error));
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
         RosTopic(topics::kPlan), q, [this](const msgs::PlanMsg& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           plans_.push_back(m);
           if (plans_.size() > 64) plans_.pop_front();
           cv_.notify_all();
-        }));
+        },
+        error));
     readers_.push_back(participant_->CreateReader<msgs::PlannerStatus>(
         RosTopic(topics::kPlannerStatus), q, [this](const msgs::PlannerStatus& m) {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -72,7 +77,8 @@ class SimNode {
             missed_periods_ = m.missed_periods;
           }
           cv_.notify_all();
-        }));
+        },
+        error));
   }
 
   // Readers first: their callbacks use the members declared after them.

@@ -28,4 +28,16 @@ if(SIGMAPLAN_BUILD_TESTS)
   target_compile_definitions(transport_test PRIVATE SIGMAPLAN_TEST_DOMAIN=101
     SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml"
     SIGMAPLAN_CYCLONEDDS_LOOPBACK="${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds_loopback.xml")
+
+  # Raw bytes from a Fast DDS writer to the readers of both backends (with
+  # the backend: it uses the Fast DDS API itself).
+  add_executable(malformed_cdr_test fastdds/test/malformed_cdr_test.cc)
+  target_compile_options(malformed_cdr_test PRIVATE ${SIGMAPLAN_WARNINGS})
+  target_link_libraries(malformed_cdr_test PRIVATE sigmaplan_transport sigmaplan_transport_fastdds
+                        GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(malformed_cdr_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_domain_103)
+  target_compile_definitions(malformed_cdr_test PRIVATE SIGMAPLAN_TEST_DOMAIN=103
+    SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml"
+    SIGMAPLAN_CYCLONEDDS_LOOPBACK="${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds_loopback.xml")
 endif()

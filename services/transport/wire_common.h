@@ -50,4 +50,14 @@ inline bool CheckRows(std::size_t size, int rows, const char* field, std::string
   return false;
 }
 
+/// False with *error set unless a plan's matrices have the shape every
+/// reader relies on: at least one control (2 x H, H >= 1) and one state more
+/// than controls (3 x (H + 1)).
+inline bool CheckPlanShape(std::ptrdiff_t controls, std::ptrdiff_t states, std::string* error) {
+  if (controls >= 1 && states == controls + 1) return true;
+  *error = "plan has " + std::to_string(controls) + " controls and " + std::to_string(states) +
+           " states; expected H >= 1 controls and H + 1 states";
+  return false;
+}
+
 }  // namespace sigmaplan::transport::wire

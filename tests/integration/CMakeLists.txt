@@ -5,6 +5,9 @@
 add_executable(inject_detections inject_detections.cc)
 target_compile_options(inject_detections PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_detections PRIVATE sigmaplan_node)
+add_executable(inject_plans inject_plans.cc)
+target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(inject_plans PRIVATE sigmaplan_node)
 
 set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections)
 set(vendor_configs fastdds)

@@ -462,7 +462,8 @@ bool FromWire(const Wire<msgs::PlanMsg>::Type& in, msgs::PlanMsg* out, std::stri
   out->min_cost = in.min_cost;
   out->effective_samples = in.effective_samples;
   return MatrixFromWire<2>(in.controls, "controls", &out->controls, error) &&
-         MatrixFromWire<3>(in.states, "states", &out->states, error);
+         MatrixFromWire<3>(in.states, "states", &out->states, error) &&
+         wire::CheckPlanShape(out->controls.cols(), out->states.cols(), error);
 }
 
 void ToWire(const msgs::PlannerStatus& in, Wire<msgs::PlannerStatus>::Type* out, Arena* arena) {

@@ -434,7 +434,8 @@ bool FromWire(const Wire<msgs::PlanMsg>::Type& in, msgs::PlanMsg* out, std::stri
   out->min_cost = in.min_cost();
   out->effective_samples = in.effective_samples();
   return MatrixFromSequence<2>(in.controls(), "controls", &out->controls, error) &&
-         MatrixFromSequence<3>(in.states(), "states", &out->states, error);
+         MatrixFromSequence<3>(in.states(), "states", &out->states, error) &&
+         wire::CheckPlanShape(out->controls.cols(), out->states.cols(), error);
 }
 
 void ToWire(const msgs::PlannerStatus& in, Wire<msgs::PlannerStatus>::Type* out) {

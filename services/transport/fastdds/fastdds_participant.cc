@@ -44,6 +44,35 @@ void ApplyQos(const Qos& q, dds::ReliabilityQosPolicy* reliability,
 /// SIGKILLed): off, samples go over the configured transport (UDP).
 void NoDataSharing(dds::DataSharingQosPolicy* policy) { policy->off(); }
 
+/// Samples this thread failed to deserialise, and the last reason: set by
+/// GuardedPubSub inside DataReader::take_next_sample, read by the FastReader
+/// whose take it was (deserialisation runs in the taking thread).
+thread_local std::uint64_t t_malformed = 0;
+thread_local std::string t_malformed_what;
+
+/// The generated type support with every deserialisation failure caught.
+/// fastddsgen 2.3's deserialize catches only NotEnoughMemoryException, but
+/// fastcdr also throws BadParamException (a boolean byte other than 0 or 1,
+/// an unknown encapsulation) and std::bad_alloc; thrown through Fast DDS's
+/// receive thread, any of them ends the process (std::terminate). Here the
+/// sample is refused (the take skips it) and counted.
+template <class Base>
+class GuardedPubSub final : public Base {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      if (Base::deserialize(payload, data)) return true;
+      t_malformed_what = "truncated sample (" + std::to_string(payload->length) + " bytes)";
+    } catch (const std::exception& e) {
+      t_malformed_what = std::string("malformed sample: ") + e.what();
+    } catch (...) {
+      t_malformed_what = "malformed sample";
+    }
+    ++t_malformed;
+    return false;
+  }
+};
+
 /// Shared by the writers and readers of one participant.
 struct Context {
   dds::DomainParticipant* participant{nullptr};
@@ -66,7 +95,7 @@ struct Context {
       }
       return it->second;
     }
-    dds::TypeSupport type(new typename fastdds::Wire<T>::PubSub());
+    dds::TypeSupport type(new GuardedPubSub<typename fastdds::Wire<T>::PubSub>());
     if (participant->find_type(type_name).empty()) {
       if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("cannot register type " + type_name);
@@ -145,7 +174,19 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     typename fastdds::Wire<T>::Type wire;
     dds::SampleInfo info;
-    while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    // A sample that fails to deserialise is dropped by the take, which then
+    // reports no data even when good samples follow it: take again, at most
+    // kMaxMalformedPerCall times per call (a flood cannot hold the thread).
+    int malformed = 0;
+    for (;;) {
+      const std::uint64_t before = t_malformed;
+      const bool taken = reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK;
+      if (t_malformed != before) {
+        if (on_error_) on_error_(topic_ + ": " + t_malformed_what);
+        if (++malformed >= kMaxMalformedPerCall) break;
+        if (!taken) continue;
+      }
+      if (!taken) break;
       if (!info.valid_data) continue;
       T message;
       std::string error;
@@ -156,6 +197,8 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
       }
     }
   }
+
+  static constexpr int kMaxMalformedPerCall = 64;
 
   Context* context_;
   std::string topic_;

@@ -1,0 +1,93 @@
+// Publishes sigmaplan/plan messages of the wrong shape into a running
+// pipeline (the topic the planner writes): one with no controls (refused by
+// every reader's converter; before, the simulator dereferenced its first
+// column) and one shorter than the horizon for the current iteration
+// (refused by the workers' forecast; before, it read past the plan). Waits
+// until a worker's WorkerStatus counts each. Exit 0 when both were counted.
+//   inject_plans --config FILE --domain ID [--backend NAME]
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "services/nodes/node.h"
+
+using namespace sigmaplan;
+using namespace sigmaplan::nodes;
+
+int main(int argc, char** argv) {
+  NodeArgs args =
+      ParseNodeArgs(argc, argv, "inject-plans", "Test tool: plans of the wrong shape.");
+  auto participant = MakeParticipant(args.config, "inject_plans");
+  auto writer = participant->CreateWriter<msgs::PlanMsg>(transport::RosTopic(topics::kPlan),
+                                                         transport::kRos2Default);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::map<std::string, std::uint64_t> counters;  // summed over workers
+  std::map<std::string, std::map<std::string, std::uint64_t>> by_worker;
+  std::uint32_t iteration = 0;
+  auto status = participant->CreateReader<msgs::WorkerStatus>(
+      transport::RosTopic(topics::kWorkerStatus), transport::kRos2Default,
+      [&](const msgs::WorkerStatus& s) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const msgs::Counter& c : s.counters) by_worker[c.name][s.worker_id] = c.count;
+        counters.clear();
+        for (const auto& [name, workers] : by_worker) {
+          for (const auto& [id, n] : workers) counters[name] += n;
+        }
+        cv.notify_all();
+      });
+  auto requests = participant->CreateReader<msgs::RolloutRequest>(
+      transport::RosTopic(topics::kRolloutRequest), transport::kRollout,
+      [&](const msgs::RolloutRequest& r) {
+        std::lock_guard<std::mutex> lock(mutex);
+        iteration = r.iteration;
+      });
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while ((writer->matched() < 1 || status->matched() < 1 || requests->matched() < 1) &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto plan = [&](int controls) {
+    msgs::PlanMsg p;
+    p.header = {WallNs(), args.config.planner.frame_id};
+    p.iteration = iteration;
+    p.dt = 0.05;
+    p.controls = Eigen::Matrix2Xd::Zero(2, controls);
+    p.states = Eigen::Matrix3Xd::Zero(3, controls + 1);
+    return p;
+  };
+  struct Case {
+    std::string counter;
+    std::function<msgs::PlanMsg()> make;
+  };
+  const std::vector<Case> cases{
+      {"rejected_malformed", [&] { return plan(0); }},
+      {"rejected_plan_shape", [&] { return plan(1); }},
+  };
+  // A short plan is looked at only while its iteration is the worker's
+  // newest request (a new one comes every period): sent until counted.
+  constexpr int kAttempts = 40;
+  std::unique_lock<std::mutex> lock(mutex);
+  bool ok = true;
+  for (const Case& c : cases) {
+    bool counted = false;
+    for (int attempt = 0; attempt < kAttempts && !counted; ++attempt) {
+      const std::uint64_t before = counters[c.counter];
+      const msgs::PlanMsg m = c.make();
+      lock.unlock();
+      writer->Write(m);
+      lock.lock();
+      counted = cv.wait_for(lock, std::chrono::milliseconds(500),
+                            [&] { return counters[c.counter] > before; });
+    }
+    std::cout << c.counter << ": " << counters[c.counter] << (counted ? "" : "  NOT COUNTED")
+              << "\n";
+    ok = ok && counted;
+  }
+  std::cout << (ok ? "every malformed plan refused under its reason" : "MISSING counts")
+            << std::endl;
+  return ok ? 0 : 1;
+}
