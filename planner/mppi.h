@@ -83,6 +83,8 @@ class MppiPlanner {
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();
   void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }
+  /// Iterations begun so far (the next one's number).
+  std::uint32_t iteration() const { return iteration_; }
   const Eigen::Vector2d& goal() const { return goal_; }
 
   const Eigen::Matrix2Xd& nominal() const { return nominal_; }

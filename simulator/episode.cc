@@ -46,7 +46,7 @@ const StepMetrics& RecordStep(const World& world, const Eigen::Vector2d& u, doub
     summary.agent_steps_below[i] += m.min_agent_distance < kViolationThresholds[i];
     summary.obstacle_steps_below[i] += m.min_obstacle_distance < kViolationThresholds[i];
   }
-  if (!summary.goal_reached && (p_robot - cost.goal).norm() <= scenario.goal_tolerance) {
+  if (!summary.goal_reached && (p_robot - cost.goal).norm() <= scenario.goal_checker.xy_tolerance) {
     summary.goal_reached = true;
     summary.time_to_goal = m.time;
   }
@@ -65,6 +65,9 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
   params.prediction.mc_particles = options.prediction.mc_particles;
   params.mppi.seed = options.seed;
   MppiPlanner planner(params, scenario.predictor_model, scenario.obstacles);
+
+  GoalChecker goal_checker(scenario.goal_checker);
+  const Goal goal{scenario.planner.cost.goal, std::nullopt};
 
   EpisodeResult result = StartEpisode(scenario);
   World world(scenario, options.seed);
@@ -86,13 +89,26 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
       beliefs.push_back(b);
     }
     const Eigen::Vector3d robot = world.robot();
-    const auto t0 = std::chrono::steady_clock::now();
-    const PlanResult plan = planner.Plan(robot, beliefs);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const RolloutTrace forecast = planner.Predict(robot, beliefs, plan.plan);
+    // As the planner process: MPPI until the goal checker says arrived,
+    // then (after a unicycle's turn to the goal heading) a zero command.
+    Eigen::Vector2d command = Eigen::Vector2d::Zero();
+    Eigen::Matrix2Xd controls = Eigen::Matrix2Xd::Zero(2, params.mppi.horizon);
+    double ms = 0.0;
+    const GoalState goal_state = goal_checker.Update(params.robot.kind, robot, goal);
+    if (goal_state == GoalState::kApproaching) {
+      const auto t0 = std::chrono::steady_clock::now();
+      PlanResult plan = planner.Plan(robot, beliefs);
+      ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+               .count();
+      command = plan.command;
+      controls = std::move(plan.plan);
+    } else if (goal_state == GoalState::kTurning) {
+      command = goal_checker.TurnCommand(params.robot, robot, goal);
+      controls.colwise() = command;
+    }
+    const RolloutTrace forecast = planner.Predict(robot, beliefs, controls);
 
-    const Eigen::Vector2d u = world.Step(plan.command);
+    const Eigen::Vector2d u = world.Step(command);
     const StepMetrics& m = RecordStep(world, u, ms,
                                       *std::min_element(forecast.min_lcb.begin(), forecast.min_lcb.end()),
                                       &result);

@@ -28,8 +28,7 @@ void ValidateScenario(const Scenario& s) {
   RequireParam(std::isfinite(s.dt) && s.dt > 0, "dt", "> 0", s.dt);
   RequireParam(s.episode_steps > 0, "episode_steps", "> 0", s.episode_steps);
   RequireParam(s.robot_start.allFinite(), "robot.start", "finite", s.robot_start.norm());
-  RequireParam(std::isfinite(s.goal_tolerance) && s.goal_tolerance > 0, "goal_tolerance", "> 0",
-          s.goal_tolerance);
+  ValidateGoalCheckerParams(s.goal_checker);
   RequireParam(std::isfinite(s.sensor.position_std) && s.sensor.position_std >= 0,
                "sensor.position_std", ">= 0", s.sensor.position_std);
   ValidateTrackerParams(s.tracker);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "planner/goal_checker.h"
 #include "planner/params.h"
 #include "planner/rollout.h"
 #include "predictor/agent_model.h"
@@ -50,7 +51,7 @@ struct Scenario {
   double dt{0.05};                 ///< [s] simulation and planning step
   int episode_steps{70};           ///< steps per episode
   Eigen::Vector3d robot_start{2.7, 1.3, 0.0};  ///< [x m, y m, theta rad]
-  double goal_tolerance{0.2};      ///< [m] goal reached within this distance
+  GoalCheckerParams goal_checker{};  ///< when the robot has arrived (and stops)
   std::vector<Circle> obstacles;
   std::vector<AgentStart> agents;
   AgentModelParams predictor_model{};  ///< what the planner believes

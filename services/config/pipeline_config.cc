@@ -178,6 +178,7 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.planner.shard_deadline_ns = planner.PositiveMs("shard_deadline_ms", pl.shard_deadline_ms());
   }
   if (pl.has_evaluate_locally()) c.planner.evaluate_locally = pl.evaluate_locally();
+  if (pl.has_goal_from_scenario()) c.planner.goal_from_scenario = pl.goal_from_scenario();
   if (pl.has_frame_id()) c.planner.frame_id = pl.frame_id();
 
   const Checker worker(path, p.worker(), nested("worker"), "worker");

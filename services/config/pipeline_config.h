@@ -28,6 +28,9 @@ struct PlannerServiceConfig {
   /// worker usually answers before this process could evaluate it.
   std::int64_t shard_deadline_ns{30'000'000};
   bool evaluate_locally{true};  ///< the planner takes one share of the samples itself
+  /// false: idle (WAITING) until a goal arrives on goal_pose or plan; true:
+  /// the scenario's goal from the start (the simulator's pipelines).
+  bool goal_from_scenario{false};
   std::string frame_id{"map"};
 };
 

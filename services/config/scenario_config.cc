@@ -494,7 +494,11 @@ Scenario Convert(const Node& root, const cfg::Scenario& m) {
   if (m.has_goal()) {
     s.planner.cost.goal = ReadVec2(root.Child(m.goal(), "goal"), m.goal(), Rule::kFinite);
   }
-  SP_DOUBLE(root, m, goal_tolerance, Rule::kPositive, s.goal_tolerance);
+  SP_DOUBLE(root, m, goal_tolerance, Rule::kPositive, s.goal_checker.xy_tolerance);
+  SP_DOUBLE(root, m, goal_yaw_tolerance, Rule::kPositive, s.goal_checker.yaw_tolerance);
+  if (s.goal_checker.yaw_tolerance > M_PI) {
+    root.Fail("goal_yaw_tolerance", "must be <= pi, got " + Show(s.goal_checker.yaw_tolerance));
+  }
   if (m.has_world()) {
     ReadWorld(root.Child(m.world(), "world"), m.world(), &s.obstacles);
   }

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "planner/goal_checker.h"
 #include "planner/mppi.h"
 #include "planner/robot_model.h"
 #include "services/nodes/markers.h"
@@ -41,7 +42,9 @@ class PlannerNode {
         sample_flags_(sample_markers),
         planner_(config.scenario.planner, config.scenario.predictor_model,
                  config.scenario.obstacles),
+        goal_checker_(config.scenario.goal_checker),
         participant_(MakeParticipant(config, kRole)) {
+    if (config.planner.goal_from_scenario) goal_ = Goal{config.scenario.planner.cost.goal, {}};
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
     cmd_vel_ = participant_->CreateWriter<msgs::Twist>(RosTopic(topics::kCmdVel), q);
@@ -172,7 +175,12 @@ class PlannerNode {
                                         config_.planner.frame_id + "'");
       return;
     }
-    planner_.SetGoal({m.pose.x, m.pose.y});
+    // Starting from rest (no goal, or the last one reached), the warm start
+    // is stale: back to the initial guess. A goal changed on the way keeps it.
+    if (!goal_ || goal_state_ == GoalState::kReached) planner_.Reset();
+    goal_ = Goal{{m.pose.x, m.pose.y}, m.pose.yaw};
+    goal_checker_.Reset();
+    planner_.SetGoal(goal_->position);
     Log(kRole, "goal", std::to_string(m.pose.x) + " " + std::to_string(m.pose.y));
   }
 
@@ -264,7 +272,11 @@ class PlannerNode {
     status.state = state;
     status.reason = reason;
     if (!stopped_ || cause != stop_cause_) {
-      Log(kRole, state == msgs::PlannerStatus::kWaiting ? "waiting" : "stop", reason);
+      Log(kRole,
+          state == msgs::PlannerStatus::kWaiting       ? "waiting"
+          : state == msgs::PlannerStatus::kGoalReached ? "goal_reached"
+                                                       : "stop",
+          reason);
     }
     stopped_ = true;
     stop_cause_ = cause;
@@ -276,6 +288,7 @@ class PlannerNode {
     msgs::PlannerStatus s;
     s.header = {WallNs(), config_.planner.frame_id};
     s.detection_stamp_ns = -1;  // none: not an answer to any detections
+    s.iteration = planner_.iteration();
     s.samples = static_cast<std::uint32_t>(config_.scenario.planner.mppi.samples);
     s.missed_periods = missed_periods_;
     for (const auto& [id, w] : workers_) s.workers.push_back(w.health);
@@ -314,6 +327,33 @@ class PlannerNode {
       if (odom_->header.stamp_ns != beliefs_->header.stamp_ns) {
         counters_.Add("lockstep_odometry_missing");
       }
+    }
+    status.detection_stamp_ns = beliefs_->detection_stamp_ns;  // what this answers
+    if (!goal_) {
+      PublishStop(status, "no goal: waiting for goal_pose or plan", msgs::PlannerStatus::kWaiting,
+                  "no_goal");
+      return;
+    }
+    const Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
+    goal_state_ = goal_checker_.Update(config_.scenario.planner.robot.kind, robot, *goal_);
+    if (goal_state_ == GoalState::kReached) {
+      char reason[160];
+      std::snprintf(reason, sizeof reason, "goal (%.3f, %.3f) reached: robot at (%.3f, %.3f)",
+                    goal_->position.x(), goal_->position.y(), robot.x(), robot.y());
+      PublishStop(status, reason, msgs::PlannerStatus::kGoalReached, "goal_reached");
+      return;
+    }
+    if (goal_state_ == GoalState::kTurning) {
+      const RobotParams& robot_params = config_.scenario.planner.robot;
+      const Eigen::Vector2d u = goal_checker_.TurnCommand(robot_params, robot, *goal_);
+      PublishPlan(robot, u.replicate(1, config_.scenario.planner.mppi.horizon), planner_.iteration(),
+                  0.0, 0.0, beliefs_->detection_stamp_ns, odom_->header.stamp_ns);
+      status.state = msgs::PlannerStatus::kPlanning;
+      status.reason = "turning to the goal heading";
+      if (stopped_) Log(kRole, "planning", "turning to the goal heading");
+      stopped_ = false;
+      status_->Write(status);
+      return;
     }
     Plan(status, lock);
   }
@@ -440,39 +480,11 @@ class PlannerNode {
                   PlanStatusName(result.status));
       return;
     }
-    const Eigen::Vector2d u = ClipControl(config_.scenario.planner.robot, result.command);
-    cmd_vel_->Write(CommandTwist(config_.scenario.planner.robot.kind, u, robot.z()));
     if (stopped_) Log(kRole, "planning", "resumed");
     stopped_ = false;
-
-    const std::int64_t stamp = WallNs();
-    msgs::PlanMsg plan;
-    plan.header = {stamp, config_.planner.frame_id};
-    plan.iteration = result.iteration;
-    plan.detection_stamp_ns = beliefs.detection_stamp_ns;
-    plan.dt = mppi.dt;
-    plan.robot_state = robot;
-    plan.controls = result.plan;
-    plan.controls.col(0) = u;
-    plan.states.resize(3, mppi.horizon + 1);
-    plan.states.col(0) = robot;
-    msgs::Path path;
-    // On the clock of the odometry the plan starts from (the simulator's or
-    // the robot's: what RViz and tf2 look the frame up at).
-    path.header = {odom_stamp, config_.planner.frame_id};
-    for (int k = 0; k < mppi.horizon; ++k) {
-      plan.states.col(k + 1) =
-          RobotStep(config_.scenario.planner.robot.kind, plan.states.col(k),
-                    ClipControl(config_.scenario.planner.robot, plan.controls.col(k)), mppi.dt);
-    }
-    for (int k = 0; k <= mppi.horizon; ++k) {
-      path.poses.push_back(
-          {path.header, {plan.states(0, k), plan.states(1, k), plan.states(2, k)}});
-    }
-    plan.min_cost = result.min_cost;
-    plan.effective_samples = result.effective_samples;
-    plan_->Write(plan);
-    local_plan_->Write(path);
+    const msgs::PlanMsg& plan =
+        PublishPlan(robot, result.plan, result.iteration, result.min_cost,
+                    result.effective_samples, beliefs.detection_stamp_ns, odom_stamp);
 
     const std::int64_t elapsed = SteadyNs() - t0;
     iteration_ms_.push_back(elapsed * 1e-6);
@@ -495,6 +507,45 @@ class PlannerNode {
                                            planner_.costs(), plan.states, sample_options_));
       sample_marker_ms_.push_back((SteadyNs() - m0) * 1e-6);
     }
+  }
+
+  /// cmd_vel (the first control, bounded), sigmaplan/plan and local_plan
+  /// for the control sequence `controls` from `robot`; returns the plan.
+  const msgs::PlanMsg& PublishPlan(const Eigen::Vector3d& robot, const Eigen::Matrix2Xd& controls,
+                                   std::uint32_t iteration, double min_cost,
+                                   double effective_samples, std::int64_t detection_stamp_ns,
+                                   std::int64_t odom_stamp_ns) {
+    const RobotParams& robot_params = config_.scenario.planner.robot;
+    const MppiParams& mppi = config_.scenario.planner.mppi;
+    const Eigen::Vector2d u = ClipControl(robot_params, controls.col(0));
+    cmd_vel_->Write(CommandTwist(robot_params.kind, u, robot.z()));
+    msgs::PlanMsg& plan = last_plan_;
+    plan.header = {WallNs(), config_.planner.frame_id};
+    plan.iteration = iteration;
+    plan.detection_stamp_ns = detection_stamp_ns;
+    plan.dt = mppi.dt;
+    plan.robot_state = robot;
+    plan.controls = controls;
+    plan.controls.col(0) = u;
+    plan.states.resize(3, mppi.horizon + 1);
+    plan.states.col(0) = robot;
+    msgs::Path path;
+    // On the clock of the odometry the plan starts from (the simulator's or
+    // the robot's: what RViz and tf2 look the frame up at).
+    path.header = {odom_stamp_ns, config_.planner.frame_id};
+    for (int k = 0; k < mppi.horizon; ++k) {
+      plan.states.col(k + 1) = RobotStep(robot_params.kind, plan.states.col(k),
+                                         ClipControl(robot_params, plan.controls.col(k)), mppi.dt);
+    }
+    for (int k = 0; k <= mppi.horizon; ++k) {
+      path.poses.push_back(
+          {path.header, {plan.states(0, k), plan.states(1, k), plan.states(2, k)}});
+    }
+    plan.min_cost = min_cost;
+    plan.effective_samples = effective_samples;
+    plan_->Write(plan);
+    local_plan_->Write(path);
+    return plan;
   }
 
   /// cmd_vel in the robot's frame (REP 103, as Nav2's controllers send it):
@@ -544,6 +595,10 @@ class PlannerNode {
   SampleMarkerFlags sample_flags_;
   SampleMarkerOptions sample_options_;
   MppiPlanner planner_;
+  GoalChecker goal_checker_;
+  std::optional<Goal> goal_;  ///< none: idle (WAITING)
+  GoalState goal_state_{GoalState::kApproaching};
+  msgs::PlanMsg last_plan_;  ///< storage of the last plan published
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::Twist>> cmd_vel_;
   std::unique_ptr<transport::Writer<msgs::PlanMsg>> plan_;

@@ -252,7 +252,7 @@ void WriteWorldCsv(std::ostream& out, const Scenario& scenario, const EpisodeRes
         << CsvNumber(c.radius) << "\n";
   }
   out << "goal," << CsvNumber(result.goal.x()) << ',' << CsvNumber(result.goal.y()) << ','
-      << CsvNumber(scenario.goal_tolerance) << "\n";
+      << CsvNumber(scenario.goal_checker.xy_tolerance) << "\n";
   out << "start," << CsvNumber(scenario.robot_start.x()) << ','
       << CsvNumber(scenario.robot_start.y()) << ",0\n";
 }

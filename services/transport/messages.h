@@ -196,7 +196,7 @@ struct WorkerHealth {
 };
 
 struct PlannerStatus {
-  enum State : std::uint8_t { kPlanning = 0, kWaiting = 1, kStopped = 2 };
+  enum State : std::uint8_t { kPlanning = 0, kWaiting = 1, kStopped = 2, kGoalReached = 3 };
   Header header;
   std::uint32_t iteration{0};
   std::uint8_t state{kWaiting};

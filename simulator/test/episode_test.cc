@@ -44,6 +44,29 @@ TEST(Episode, SummaryAgreesWithTheSteps) {
   EXPECT_NEAR(r.steps.back().time, 15 * 0.05, 1e-12);
 }
 
+TEST(Episode, StopsAtTheGoal) {
+  // No people, no obstacles, the goal 1 m away: MPPI drives there, then the
+  // goal checker holds the robot (zero command, no planner call) to the end.
+  Scenario s = testing::SmallCase1(60);
+  s.agents.clear();
+  s.obstacles.clear();
+  s.robot_start = {0.0, 0.0, 0.0};
+  s.planner.cost.goal = {1.0, 0.0};
+  s.planner.cost.goal_weight = 2.0;
+  s.goal_checker.xy_tolerance = 0.2;
+  const EpisodeResult r = RunEpisode(s, EpisodeOptions{});
+  ASSERT_TRUE(r.summary.goal_reached);
+  size_t reached = 0;
+  while ((r.steps[reached].robot.head<2>() - s.planner.cost.goal).norm() > 0.2) ++reached;
+  ASSERT_LT(reached + 1, r.steps.size());
+  // The step after the robot first stood within the tolerance: zero from then on.
+  for (size_t i = reached + 1; i < r.steps.size(); ++i) {
+    EXPECT_EQ(r.steps[i].command, Eigen::Vector2d::Zero()) << "step " << i;
+    EXPECT_EQ(r.steps[i].planner_ms, 0.0) << "step " << i;
+    EXPECT_EQ(r.steps[i].robot, r.steps[reached].robot) << "step " << i;
+  }
+}
+
 Scenario NoiselessOpenWorld() {
   Scenario s = Case1PaperScenario();
   s.truth.model.noise_alpha = 0.0;

@@ -5,11 +5,14 @@
 add_executable(inject_detections inject_detections.cc)
 target_compile_options(inject_detections PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_detections PRIVATE sigmaplan_node)
+add_executable(goal_client goal_client.cc)
+target_compile_options(goal_client PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(goal_client PRIVATE sigmaplan_node)
 add_executable(inject_plans inject_plans.cc)
 target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_plans PRIVATE sigmaplan_node)
 
-set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections)
+set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal)
 set(vendor_configs fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND vendor_configs cyclonedds mixed)
@@ -38,6 +41,6 @@ else()
 endif()
 add_test(NAME pipeline_two_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 116 ${two_hosts_vendors})
+          ${PROJECT_SOURCE_DIR} 119 ${two_hosts_vendors})
 set_tests_properties(pipeline_two_hosts PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)

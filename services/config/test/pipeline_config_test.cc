@@ -109,6 +109,7 @@ TEST(PipelineConfig, ShippedRealTimeFileLoadsAsWritten) {
   EXPECT_EQ(c.planner.worker_timeout_ns, 500'000'000);
   EXPECT_EQ(c.planner.shard_deadline_ns, 30'000'000);
   EXPECT_TRUE(c.planner.evaluate_locally);
+  EXPECT_TRUE(c.planner.goal_from_scenario);
   EXPECT_EQ(c.planner.frame_id, "map");
   EXPECT_EQ(c.worker.threads, 1);
   EXPECT_EQ(c.worker.status_period_ns, 100'000'000);
@@ -145,6 +146,8 @@ TEST_F(PipelineConfigFiles, OnlyTheScenarioKeepsDefaults) {
   EXPECT_EQ(c.planner.max_input_age_ns, d.planner.max_input_age_ns);
   EXPECT_EQ(c.planner.worker_timeout_ns, d.planner.worker_timeout_ns);
   EXPECT_EQ(c.planner.shard_deadline_ns, d.planner.shard_deadline_ns);
+  EXPECT_EQ(c.planner.goal_from_scenario, d.planner.goal_from_scenario);
+  EXPECT_FALSE(d.planner.goal_from_scenario);  // idle until a goal arrives
   EXPECT_EQ(c.worker.threads, 1);
   EXPECT_EQ(c.simulator.lockstep_timeout_ns, d.simulator.lockstep_timeout_ns);
   EXPECT_EQ(c.simulator.seed, 1u);

@@ -39,7 +39,7 @@ TEST(ScenarioConfig, EmptyTextKeepsStructDefaults) {
   EXPECT_EQ(s.dt, d.dt);
   EXPECT_EQ(s.episode_steps, d.episode_steps);
   EXPECT_EQ(s.robot_start, d.robot_start);
-  EXPECT_EQ(s.goal_tolerance, d.goal_tolerance);
+  EXPECT_EQ(s.goal_checker.xy_tolerance, d.goal_checker.xy_tolerance);
   EXPECT_EQ(s.tracker.belief_variance, d.tracker.belief_variance);
   EXPECT_EQ(s.tracker.kind, TrackerKind::kDirect);
   EXPECT_EQ(s.sensor.position_std, 0.0);
@@ -337,6 +337,15 @@ TEST(ScenarioConfigErrors, OtherRanges) {
             "t.pbtxt:1:19: prediction.ut.kappa: alpha^2 * (n + kappa) must be > 0 with n = 2, "
             "got -1");
   EXPECT_EQ(ErrorOf("goal_tolerance: 0"), "t.pbtxt:1:1: goal_tolerance: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("goal_yaw_tolerance: 0"),
+            "t.pbtxt:1:1: goal_yaw_tolerance: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("\ngoal_yaw_tolerance: 4"),
+            "t.pbtxt:2:1: goal_yaw_tolerance: must be <= pi, got 4");
+}
+
+TEST(ScenarioConfig, GoalYawTolerance) {
+  EXPECT_LT(ParseScenarioText("", "t.pbtxt").goal_checker.yaw_tolerance, 0.0);  // heading not checked
+  EXPECT_EQ(ParseScenarioText("goal_yaw_tolerance: 0.25", "t.pbtxt").goal_checker.yaw_tolerance, 0.25);
 }
 
 TEST(ScenarioConfigErrors, MissingFile) {
@@ -372,7 +381,7 @@ TEST(ShippedConfigs, Case1Paper) {
   EXPECT_EQ(s.dt, 0.05);
   EXPECT_EQ(s.planner.mppi.dt, 0.05);
   EXPECT_EQ(s.episode_steps, 70);
-  EXPECT_EQ(s.goal_tolerance, 0.2);
+  EXPECT_EQ(s.goal_checker.xy_tolerance, 0.2);
   EXPECT_EQ(s.planner.cost.goal, Eigen::Vector2d(-3.0, -2.0));
   EXPECT_EQ(s.robot_start, Eigen::Vector3d(2.7, 1.3, 0.0));
   EXPECT_EQ(s.planner.robot.kind, RobotKind::kSingleIntegrator);

@@ -2,9 +2,10 @@
 uint8 STATE_PLANNING=0      # commands come from MPPI
 uint8 STATE_WAITING=1       # no goal, odometry or beliefs yet: zero command
 uint8 STATE_STOPPED=2       # input stale or invalid: zero command, see reason
+uint8 STATE_GOAL_REACHED=3  # within the goal tolerance: zero command until a new goal
 
 std_msgs/Header header
-uint32 iteration
+uint32 iteration            # MPPI iterations so far (also while stopped or waiting)
 uint8 state                 # STATE_*
 string reason               # why it stopped or waits; empty when planning
 int64 detection_stamp_ns    # of the beliefs planned on

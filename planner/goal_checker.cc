@@ -1,0 +1,53 @@
+#include "planner/goal_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "predictor/param_check.h"
+
+namespace sigmaplan {
+
+void ValidateGoalCheckerParams(const GoalCheckerParams& p) {
+  RequireParam(std::isfinite(p.xy_tolerance) && p.xy_tolerance > 0.0, "goal_tolerance", "> 0",
+          p.xy_tolerance);
+  RequireParam(std::isfinite(p.yaw_tolerance) && (p.yaw_tolerance < 0.0 ||
+                                             (p.yaw_tolerance > 0.0 && p.yaw_tolerance <= M_PI)),
+          "goal_yaw_tolerance", "in (0, pi] or negative (not checked)", p.yaw_tolerance);
+  RequireParam(std::isfinite(p.rotate_gain) && p.rotate_gain > 0.0, "goal_rotate_gain", "> 0",
+          p.rotate_gain);
+}
+
+GoalChecker::GoalChecker(const GoalCheckerParams& params) : params_(params) {
+  ValidateGoalCheckerParams(params_);
+}
+
+double AngleDifference(double a, double b) {
+  double d = std::fmod(a - b + M_PI, 2.0 * M_PI);
+  if (d < 0.0) d += 2.0 * M_PI;
+  return d - M_PI;
+}
+
+GoalState GoalChecker::Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal) {
+  if (reached_) return GoalState::kReached;
+  if (!xy_reached_) {
+    xy_reached_ = (robot.head<2>() - goal.position).norm() <= params_.xy_tolerance;
+    if (!xy_reached_) return GoalState::kApproaching;
+  }
+  const bool check_yaw =
+      goal.yaw.has_value() && params_.yaw_tolerance >= 0.0 && kind == RobotKind::kUnicycle;
+  if (check_yaw && std::abs(AngleDifference(*goal.yaw, robot.z())) > params_.yaw_tolerance) {
+    return GoalState::kTurning;
+  }
+  reached_ = true;
+  return GoalState::kReached;
+}
+
+Eigen::Vector2d GoalChecker::TurnCommand(const RobotParams& robot_params,
+                                         const Eigen::Vector3d& robot, const Goal& goal) const {
+  if (!goal.yaw) return Eigen::Vector2d::Zero();
+  const double omega = params_.rotate_gain * AngleDifference(*goal.yaw, robot.z());
+  const double bound = robot_params.u_max.y();
+  return {0.0, std::max(-bound, std::min(bound, omega))};
+}
+
+}  // namespace sigmaplan
