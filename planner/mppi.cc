@@ -33,20 +33,51 @@ std::pair<double, double> FiniteRange(const std::vector<double>& values) {
   return {lo, hi};
 }
 
+namespace {
+
+/// exp(-(S - lo) * scale / lambda) into *weights; returns their sum.
+double FillWeights(const std::vector<double>& costs, double lo, double scale, double lambda,
+                   std::vector<double>* weights) {
+  double sum = 0.0;
+  for (size_t m = 0; m < costs.size(); ++m) {
+    // A non-finite cost gets weight 0; the best finite sample has weight 1.
+    (*weights)[m] = std::isfinite(costs[m]) ? std::exp(-(costs[m] - lo) * scale / lambda) : 0.0;
+    sum += (*weights)[m];
+  }
+  return sum;
+}
+
+/// The inverse temperature whose weights have an effective sample size
+/// (sum w)² / sum w² of `target` (bisection on its logarithm: the size
+/// grows as the temperature does). Costs within `range` of the best.
+double InverseTemperatureForEss(const std::vector<double>& costs, double lo, double range,
+                                double target, std::vector<double>* weights) {
+  constexpr int kBisections = 20;  // over a factor of 1e9: within 2e-5 (relative) at the end
+  double a = std::log(1e-3 / range), b = std::log(1e6 / range);  // ESS large at a, ~1 at b
+  for (int i = 0; i < kBisections; ++i) {
+    const double mid = 0.5 * (a + b);
+    const double sum = FillWeights(costs, lo, std::exp(mid), 1.0, weights);
+    double squares = 0.0;
+    for (double w : *weights) squares += w * w;
+    (sum * sum / squares > target ? a : b) = mid;
+  }
+  return std::exp(0.5 * (a + b));
+}
+
+}  // namespace
+
 double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
                    std::vector<double>* weights) {
   const auto [lo, hi] = FiniteRange(costs);
   const double range = hi - lo;
-  const double scale = params.normalize_costs ? (range > 0.0 ? 1.0 / range : 0.0) : 1.0;
   weights->resize(costs.size());
-  double sum = 0.0;
-  for (size_t m = 0; m < costs.size(); ++m) {
-    // A non-finite cost gets weight 0; the best finite sample has weight 1.
-    (*weights)[m] = std::isfinite(costs[m]) ? std::exp(-(costs[m] - lo) * scale / params.lambda)
-                                            : 0.0;
-    sum += (*weights)[m];
+  if (params.target_ess > 0.0 && range > 0.0) {
+    const double inverse_temperature = InverseTemperatureForEss(
+        costs, lo, range, params.target_ess * static_cast<double>(costs.size()), weights);
+    return FillWeights(costs, lo, inverse_temperature, 1.0, weights);
   }
-  return sum;  // >= 1 unless no cost is finite (then 0)
+  const double scale = params.normalize_costs ? (range > 0.0 ? 1.0 / range : 0.0) : 1.0;
+  return FillWeights(costs, lo, scale, params.lambda, weights);  // >= 1 unless none is finite
 }
 
 namespace {

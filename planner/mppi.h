@@ -110,8 +110,9 @@ class MppiPlanner {
 std::pair<double, double> FiniteRange(const std::vector<double>& values);
 
 /// Softmax weights of MPPI: exp(-(S - min)/lambda), after optional
-/// normalisation of S to [0, 1]. Writes weights (not normalised) and returns
-/// their sum.
+/// normalisation of S to [0, 1]; with mppi.target_ess > 0, exp(-(S - min)/T)
+/// with the T that gives an effective sample size of target_ess * M. Writes
+/// weights (not normalised) and returns their sum.
 double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
                    std::vector<double>* weights);
 

@@ -62,6 +62,8 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
   RequireParam(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
   RequireParam(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
+  RequireParam(std::isfinite(m.target_ess) && m.target_ess >= 0.0 && m.target_ess < 1.0,
+               "mppi.target_ess", "in [0, 1) (0: off)", m.target_ess);
   RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",
                m.initial_control.norm());
   RequireParam(m.threads >= 0, "mppi.threads", ">= 0 (0: one per core)", m.threads);
@@ -74,6 +76,8 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(NonNegative(c.robot_radius), "cost.robot_radius", ">= 0", c.robot_radius);
   RequireParam(NonNegative(c.agent_radius), "cost.agent_radius", ">= 0", c.agent_radius);
   RequireParam(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
+  RequireParam(std::isfinite(c.risk_discount) && c.risk_discount > 0.0 && c.risk_discount <= 1.0,
+               "cost.risk_discount", "in (0, 1]", c.risk_discount);
   RequireParam(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
   RequireParam(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
                "finite and > 0", p.robot.u_max.minCoeff());

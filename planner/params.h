@@ -51,6 +51,10 @@ struct CostParams {
   double barrier_floor{0.01};    ///< [m] denominators floored here
   bool obstacle_center_distance{false};  ///< reference variant: centre distance
   double control_weight{0.0};    ///< gamma: weight of v' Sigma^-1 u
+  /// delta in (0, 1]: the agent (risk) term of horizon step k (k = 0 the
+  /// first predicted step) is weighted delta^k. 1: the paper (undiscounted);
+  /// < 1: far, wide forecasts weigh less (the plan is redone every period).
+  double risk_discount{1.0};
 };
 
 enum class RobotKind { kSingleIntegrator, kUnicycle };
@@ -72,7 +76,11 @@ struct MppiParams {
   double noise_variance{4.0};     ///< Sigma_eps = noise_variance * I
   bool clip_noise{false};         ///< reference code: clip each draw
   double noise_clip{1.0};         ///< bound of the clipped draw
-  double lambda{0.03};            ///< temperature
+  double lambda{0.03};            ///< temperature (with target_ess > 0: unused)
+  /// > 0: the temperature of every iteration is chosen so that the weights'
+  /// effective sample size is target_ess * M (raw costs, not normalised);
+  /// 0: lambda as given (with normalize_costs, relative to max - min).
+  double target_ess{0.0};
   bool normalize_costs{true};     ///< (S - min) / (max - min) before the softmax
   Eigen::Vector2d initial_control{-1.0, -1.0};
   std::uint64_t seed{1};

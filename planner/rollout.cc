@@ -99,14 +99,20 @@ double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obst
   return best;
 }
 
-double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance) {
+double AgentWeightAt(const CostParams& cost, int k) {
+  return cost.risk_discount == 1.0 ? cost.agent_weight
+                                   : cost.agent_weight * std::pow(cost.risk_discount, k);
+}
+
+double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
+                  double agent_weight) {
   double q = 0.0;
   if (!lcbs.empty()) {
     if (cost.risk_form == RiskForm::kMin) {
       const double lcb_min = *std::min_element(lcbs.begin(), lcbs.end());
-      q += cost.agent_weight / std::max(lcb_min, cost.barrier_floor);
+      q += agent_weight / std::max(lcb_min, cost.barrier_floor);
     } else {
-      const double w = cost.agent_weight / static_cast<double>(lcbs.size());
+      const double w = agent_weight / static_cast<double>(lcbs.size());
       for (double l : lcbs) q += w / std::max(l, cost.barrier_floor);
     }
   }
@@ -231,7 +237,8 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
                     : DistanceLcb(cost, p_next, sigma[a].data(), sigma_weights.data(), kSigma2);
     }
     const double qc = GoalCost(cost, p_next);
-    const double qh = SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next));
+    const double qh =
+        SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next), AgentWeightAt(cost, k));
     const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
     total += qc + qh + qu;
     if (trace != nullptr) {

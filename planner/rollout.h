@@ -68,8 +68,14 @@ double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
 double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obstacles,
                          const Eigen::Vector2d& p);
 
-/// Q_h from the per-agent LCBs and the obstacle clearance, in the configured form.
-double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance);
+/// gamma2 at horizon step k: agent_weight * risk_discount^k.
+double AgentWeightAt(const CostParams& cost, int k);
+
+/// Q_h from the per-agent LCBs and the obstacle clearance, in the configured
+/// form, with `agent_weight` in place of gamma2 (AgentWeightAt in rollouts,
+/// cost.agent_weight for the true cost of a step).
+double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
+                  double agent_weight);
 
 /// Q_c = gamma1 ||p - goal||².
 inline double GoalCost(const CostParams& cost, const Eigen::Vector2d& p) {

@@ -728,14 +728,14 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     LaneT qh = Broadcast(T(0));
     if (agents > 0) {
       if (cost.risk_form == RiskForm::kMin) {
-        const T weight = static_cast<T>(cost.agent_weight);
+        const T weight = static_cast<T>(AgentWeightAt(cost, k));
         for (int l = 0; l < N; ++l) {
           T lo = b->lcb[0][l];
           for (int a = 1; a < agents; ++a) lo = std::min(lo, b->lcb[a][l]);
           qh[l] = weight / std::max(lo, barrier_floor);
         }
       } else {
-        const T wa = static_cast<T>(cost.agent_weight / agents);
+        const T wa = static_cast<T>(AgentWeightAt(cost, k) / agents);
         for (int a = 0; a < agents; ++a) {
           for (int l = 0; l < N; ++l) qh[l] += wa / std::max(b->lcb[a][l], barrier_floor);
         }

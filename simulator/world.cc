@@ -83,7 +83,8 @@ void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
   const double one = 1.0;
   for (const auto& a : agents) lcbs.push_back(DistanceLcb(cost, p_robot, &a, &one, 1));
   *qc = GoalCost(cost, p_robot);
-  *total = *qc + SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles, p_robot));
+  *total = *qc + SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles, p_robot),
+                            cost.agent_weight);
 }
 
 double MinAgentDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& agents) {

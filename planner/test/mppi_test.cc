@@ -232,6 +232,32 @@ TEST(MppiWeights, BestSampleHasWeightOneAndNormalisationIsScaleFree) {
   EXPECT_DOUBLE_EQ(w1[0], std::exp(-2.0 / 0.5));
 }
 
+TEST(MppiWeights, TargetEssSetsTheEffectiveSampleSizeWhateverTheCostScale) {
+  MppiParams p;
+  p.target_ess = 0.1;
+  // Manufactured costs: 1000 samples, a quadratic spread with a few huge
+  // outliers (saturated barriers), which with max - min normalisation flatten
+  // every weight; here the temperature follows the good samples.
+  std::vector<double> costs(1000);
+  for (size_t m = 0; m < costs.size(); ++m) costs[m] = 100.0 + 0.01 * m * m;
+  costs[7] = costs[500] = 1e6;
+  costs[9] = std::numeric_limits<double>::infinity();  // weight 0, not counted
+  auto ess = [](const std::vector<double>& w) {
+    double s = 0.0, s2 = 0.0;
+    for (double x : w) s += x, s2 += x * x;
+    return s * s / s2;
+  };
+  std::vector<double> w1, w2;
+  MppiWeights(p, costs, &w1);
+  constexpr double kEssTolerance = 1e-3;  // relative: the bisection ends within 2e-5 in T
+  EXPECT_NEAR(ess(w1), 100.0, 100.0 * kEssTolerance);
+  EXPECT_EQ(w1[0], 1.0);
+  EXPECT_EQ(w1[9], 0.0);
+  for (double& c : costs) c = 1000.0 * c - 5.0;  // an affine change of the costs
+  MppiWeights(p, costs, &w2);
+  for (size_t m = 0; m < w1.size(); ++m) EXPECT_NEAR(w2[m], w1[m], 1e-3) << m;
+}
+
 // More samples do not raise the expected cost of the resulting plan. One MPPI
 // iteration from the same initial guess with M = 16 and M = 512 on 30 seeds;
 // the cost of each plan is evaluated exactly (no agents: deterministic).

@@ -37,12 +37,26 @@ TEST(SafetyCost, MinAndSumFormsWithFloors) {
   const std::vector<double> lcbs{0.5, 2.0, -1.0};
   // min form: 10 / max(-1, 0.01) + 4 / 2.
   cost.risk_form = RiskForm::kMin;
-  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, 2.0), 10.0 / 0.01 + 2.0);
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, 2.0, cost.agent_weight), 10.0 / 0.01 + 2.0);
   // sum form: (10/3) (1/0.5 + 1/2 + 1/0.01) + 4 / 0.01 (floored clearance).
   cost.risk_form = RiskForm::kSum;
-  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, -0.3), 10.0 / 3.0 * (2.0 + 0.5 + 100.0) + 400.0);
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, lcbs, -0.3, cost.agent_weight),
+                   10.0 / 3.0 * (2.0 + 0.5 + 100.0) + 400.0);
   // No agents, no obstacles: nothing.
-  EXPECT_EQ(SafetyCost(cost, {}, std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_EQ(SafetyCost(cost, {}, std::numeric_limits<double>::infinity(), cost.agent_weight), 0.0);
+}
+
+TEST(SafetyCost, RiskDiscountWeighsStepKByDeltaToTheK) {
+  CostParams cost;
+  cost.agent_weight = 10.0;
+  EXPECT_EQ(AgentWeightAt(cost, 0), 10.0);  // undiscounted: the paper
+  EXPECT_EQ(AgentWeightAt(cost, 39), 10.0);
+  cost.risk_discount = 0.5;
+  EXPECT_EQ(AgentWeightAt(cost, 0), 10.0);
+  EXPECT_EQ(AgentWeightAt(cost, 3), 1.25);  // 10 / 2^3, exact in binary
+  // The obstacle term is not discounted: only the forecasts are uncertain.
+  cost.obstacle_weight = 4.0;
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, {1.0}, 2.0, AgentWeightAt(cost, 3)), 1.25 + 2.0);
 }
 
 TEST(ObstacleClearance, BoundaryOrCentre) {
@@ -114,6 +128,11 @@ void FieldOfView(PlannerParams* p, AgentModelParams* m) {
               Mode{"inattentive", {}, false}};
   p->cost.robot_radius = 0.2;
   p->cost.control_weight = 0.5;
+}
+void Discounted(PlannerParams* p, AgentModelParams*) { p->cost.risk_discount = 0.9; }
+void DiscountedSum(PlannerParams* p, AgentModelParams* m) {
+  ReferenceProfile(p, m);
+  p->cost.risk_discount = 0.8;
 }
 void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.kind = RobotKind::kUnicycle;
@@ -193,7 +212,9 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"mc_reference_profile", "mc-4", ReferenceProfile},
                           BatchCase{"aware_field_of_view", "ecut-aware", FieldOfView},
                           BatchCase{"mean_field_of_view", "ecut-mean", FieldOfView},
-                          BatchCase{"aware_unicycle", "ecut-aware", Unicycle}),
+                          BatchCase{"aware_unicycle", "ecut-aware", Unicycle},
+                          BatchCase{"aware_discounted", "ecut-aware", Discounted},
+                          BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {
       const bool single = std::get<1>(p.param) == RolloutPrecision::kFloat;

@@ -426,6 +426,10 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   SP_DOUBLE(node, m, noise_clip, Rule::kPositive, out->noise_clip);
   SP_DOUBLE(node, m, lambda, Rule::kPositive, out->lambda);
   SP_BOOL(m, normalize_costs, out->normalize_costs);
+  SP_DOUBLE(node, m, target_ess, Rule::kNonNegative, out->target_ess);
+  if (out->target_ess >= 1.0) {
+    node.Fail("target_ess", "must be < 1 (a fraction of the samples), got " + Show(out->target_ess));
+  }
   if (m.has_initial_control()) {
     out->initial_control = ReadVec2(node.Child(m.initial_control(), "initial_control"),
                                     m.initial_control(), Rule::kFinite);
@@ -456,6 +460,10 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
   SP_DOUBLE(node, c, barrier_floor, Rule::kPositive, out->barrier_floor);
   SP_BOOL(c, obstacle_center_distance, out->obstacle_center_distance);
   SP_DOUBLE(node, c, control_weight, Rule::kNonNegative, out->control_weight);
+  SP_DOUBLE(node, c, risk_discount, Rule::kPositive, out->risk_discount);
+  if (out->risk_discount > 1.0) {
+    node.Fail("risk_discount", "must be <= 1, got " + Show(out->risk_discount));
+  }
 }
 
 void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig* out) {

@@ -281,7 +281,8 @@ void WriteEvalCsvRows(std::ostream& out, const std::string& variant, int episode
     out << variant << ',' << episode << ',' << seed << ',' << m.step << ',' << CsvNumber(m.time)
         << ',' << CsvNumber(m.cumulative_cost) << ',' << CsvNumber(m.cumulative_qc) << ','
         << CsvNumber(m.min_agent_distance) << ',' << CsvNumber(m.min_obstacle_distance) << ','
-        << CsvNumber(m.planner_ms) << "\n";
+        << CsvNumber(m.planner_ms) << ',' << CsvNumber(m.robot.x()) << ','
+        << CsvNumber(m.robot.y()) << "\n";
   }
 }
 

@@ -89,7 +89,8 @@ inline constexpr char kStepsCsvHeader[] =
 inline constexpr char kAgentsCsvHeader[] = "step,agent,x,y";
 inline constexpr char kWorldCsvHeader[] = "kind,x,y,r";
 inline constexpr char kEvalCsvHeader[] =
-    "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms";
+    "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,"
+    "robot_x,robot_y";
 
 /// Writes `content` to `path` (truncating). Throws std::runtime_error on failure.
 void WriteTextFile(const std::string& path, const std::string& content);

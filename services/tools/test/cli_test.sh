@@ -99,7 +99,7 @@ done
 cmp -s "$summary" "$tmp/out" || fail "stdout differs from summary.md"
 grep -qF "episodes" "$tmp/err" || fail "no progress bar on stderr"
 check_csv "$tmp/eval/steps.csv" \
-  "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms" 280
+  "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,robot_x,robot_y" 280
 # Sorted by the variant order given, then episode, then step; paired seeds.
 [[ $(sed -n 2p "$tmp/eval/steps.csv" | cut -d, -f1-4) == "const-velocity,0,1,0" ]] ||
   fail "first eval row: $(sed -n 2p "$tmp/eval/steps.csv")"

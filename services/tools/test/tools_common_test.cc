@@ -273,7 +273,7 @@ TEST(FormatTest, CsvRows) {
   WriteEvalCsvRows(eval, "ecut-aware", 2, 9, {m});
   EXPECT_EQ(steps.str().substr(0, steps.str().find('\n')), kStepsCsvHeader);
   EXPECT_EQ(agents.str(), std::string(kAgentsCsvHeader) + "\n4,0,3,4\n4,1,5,6\n");
-  EXPECT_EQ(eval.str(), "ecut-aware,2,9,4,0.25,1.5,0,0,0,0\n");
+  EXPECT_EQ(eval.str(), "ecut-aware,2,9,4,0.25,1.5,0,0,0,0,1,2\n");
 }
 
 TEST(OneLineTest, JoinsLines) {
