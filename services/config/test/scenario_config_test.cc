@@ -441,7 +441,7 @@ TEST(ShippedConfigs, Case1Reference) {
   const Scenario s = LoadScenarioFile(kDeployDir + "/case1_reference.pbtxt");
   EXPECT_EQ(s.name, "case1_reference");
   EXPECT_EQ(s.dt, 0.05);
-  EXPECT_EQ(s.episode_steps, 70);
+  EXPECT_EQ(s.episode_steps, 49);
   ASSERT_EQ(s.agents.size(), 10u);
   EXPECT_EQ(s.agents[1].position, Eigen::Vector2d(-2.7, -0.7));
   ASSERT_EQ(s.obstacles.size(), 2u);
@@ -452,11 +452,11 @@ TEST(ShippedConfigs, Case1Reference) {
     EXPECT_EQ(m->u_nominal, Eigen::Vector2d(2.5, 0.0));
     EXPECT_EQ(m->noise, NoiseModel::kConstant);
     EXPECT_EQ(m->noise_constant_variance, 4.0);
-    EXPECT_FALSE(m->agent_repulsion);
+    EXPECT_TRUE(m->agent_repulsion);
     ASSERT_EQ(m->modes.size(), 2u);
   }
   const MppiParams& mppi = s.planner.mppi;
-  EXPECT_EQ(mppi.samples, 500);
+  EXPECT_EQ(mppi.samples, 1000);
   EXPECT_EQ(mppi.horizon, 40);
   EXPECT_EQ(mppi.noise_variance, 3.0);
   EXPECT_TRUE(mppi.clip_noise);

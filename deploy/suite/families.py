@@ -1,0 +1,197 @@
+"""Scenario families of the benchmark suite: seeded random instances.
+
+A family is a way of drawing a scenario (people, their flow, obstacles) from
+a seed; a profile is the set of model and planner parameters it runs with.
+Every instance is written as an ordinary scenario file
+(idl/config/scenario.proto), so any one of them can be replayed with
+sigmaplan-episode. The same seed gives the same file.
+
+The robot always goes from START to GOAL (10 m along x); people walk in
+one shared direction per instance (the scenario schema has one nominal
+velocity for everybody), so a "flow" is head-on, crossing or overtaking.
+"""
+
+import math
+import random
+from dataclasses import dataclass, field
+
+START = (-5.0, 0.0)
+GOAL = (5.0, 0.0)
+
+
+@dataclass
+class Profile:
+    """Model and planner parameters shared by every family of a run."""
+    name: str
+    speed: tuple             # people's walking speed range [m/s] (drawn per instance)
+    noise: str               # the agent model's noise block (scenario.proto Noise)
+    gain: float              # potential-field gain g [m/s]
+    agent_u_max: float       # people's per-axis velocity clip [m/s]
+    robot_u_max: float       # robot's per-axis velocity bound [m/s]
+    radius: float            # robot and person body radius [m] (in the cost)
+    contact: float           # centre-to-centre distance counted as a collision [m]
+    mppi_noise: float        # Sigma_eps = mppi_noise * I
+    risk_discount: float     # cost.risk_discount
+    target_ess: float        # mppi.target_ess (0: lambda with normalised costs)
+    goal_weight: float
+    seconds: float           # episode length [s]
+
+
+PROFILES = {
+    # People walk 1.0-1.5 m/s with modest, speed-dependent noise, step aside
+    # gently (g = 1 m/s), bodies of 0.3 m; the robot is as fast as a person.
+    # Planner: the risk of horizon step k weighs 0.8^k, and the temperature
+    # keeps 5 % of the samples effective (docs/RESULTS.md, "Benchmark suite").
+    "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
+                         1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 2.0, 15.0),
+    # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
+    # goal weight 2 of the pipeline scenario; point bodies, and a person
+    # closer than 0.3 m counted as a collision.
+    "paper": Profile("paper", (3.0, 3.0), "state_dependent { alpha: 80.0 beta: 1.0 }",
+                     2.0, 4.0, 4.0, 0.0, 0.3, 4.0, 1.0, 0.0, 2.0, 6.0),
+}
+
+
+@dataclass
+class Instance:
+    """What a family draws: the world, independent of the profile."""
+    people: list                      # start positions [(x, y)]
+    direction: tuple                  # unit direction of the flow
+    obstacles: list = field(default_factory=list)  # [(x, y, r)]
+    speed_scale: float = 1.0          # multiplies the profile's speed
+    field_of_view: bool = False       # attention needs the robot in front
+    social_force: bool = False        # social-force truth, noisy sensor, Kalman tracker
+
+
+def _scatter(rng, count, box, spacing, avoid=()):
+    """`count` points uniform in box (x0, x1, y0, y1), at least `spacing`
+    apart and from every circle in `avoid` [(x, y, r)]."""
+    points = []
+    for _ in range(10000 * count):
+        if len(points) == count:
+            break
+        p = (rng.uniform(box[0], box[1]), rng.uniform(box[2], box[3]))
+        if all(math.dist(p, q) >= spacing for q in points) and \
+           all(math.dist(p, (x, y)) >= r + spacing for x, y, r in avoid):
+            points.append(p)
+    return points
+
+
+def _random(rng):
+    obstacles = []
+    for _ in range(rng.randint(0, 3)):
+        c = (rng.uniform(-3.0, 3.0), rng.uniform(-2.5, 2.5), rng.uniform(0.3, 0.8))
+        if math.dist(c[:2], START) > c[2] + 1.0 and math.dist(c[:2], GOAL) > c[2] + 1.0:
+            obstacles.append(c)
+    angle = rng.uniform(0.0, 2.0 * math.pi)
+    return Instance(_scatter(rng, rng.randint(5, 15), (-4, 4, -3, 3), 0.8, obstacles),
+                    (math.cos(angle), math.sin(angle)), obstacles)
+
+
+def _crowd(count, box):
+    return lambda rng: Instance(_scatter(rng, count, box, 0.7), (-1.0, 0.0))
+
+
+def _crossing(rng):
+    return Instance(_scatter(rng, 15, (-3, 3, -6, -1), 0.8), (0.0, 1.0))
+
+
+def _overtaking(rng):
+    return Instance(_scatter(rng, 10, (-3, 3, -1.5, 1.5), 0.8), (1.0, 0.0), speed_scale=0.5)
+
+
+def _corridor(rng):
+    # Walls of touching circles along y = +-1.6 (a 2.6 m wide corridor).
+    walls = [(x * 0.5, s * 1.9, 0.3) for x in range(-10, 11) for s in (-1, 1)]
+    return Instance(_scatter(rng, 8, (-3, 4, -1.0, 1.0), 0.8, walls), (-1.0, 0.0), walls)
+
+
+def _field_of_view(rng):
+    i = _crowd(15, (-3, 3, -2.5, 2.5))(rng)
+    i.field_of_view = True
+    return i
+
+
+def _social_force(rng):
+    i = _crowd(15, (-3, 3, -2.5, 2.5))(rng)
+    i.social_force = True
+    return i
+
+
+FAMILIES = {
+    "random": _random,
+    "crowd20": _crowd(20, (-3, 3, -2.5, 2.5)),
+    "crowd40": _crowd(40, (-4, 4, -3.5, 3.5)),
+    "crossing": _crossing,
+    "overtaking": _overtaking,
+    "corridor": _corridor,
+    "field_of_view": _field_of_view,
+    "social_force": _social_force,
+}
+
+
+def _model(profile, velocity, field_of_view):
+    zone = ("field_of_view { range: 2.0 half_angle_deg: 60 }" if field_of_view
+            else "sensing_radius { range: 2.0 }")
+    return f"""{{
+  u_nominal {{ x: {velocity[0]:.6f} y: {velocity[1]:.6f} }}
+  gain: {profile.gain}
+  influence_radius: 2.0
+  u_max: {profile.agent_u_max}
+  noise {{ {profile.noise} }}
+  modes {{ name: "attentive" attentive: true activations {{ {zone} }} }}
+  modes {{ name: "inattentive" attentive: false }}
+}}"""
+
+
+def scenario_text(family, profile, seed, precision="FLOAT"):
+    """The scenario file of instance `seed` of `family` under `profile` (a
+    Profile); precision of the rollouts FLOAT or DOUBLE (ecut-mean needs it)."""
+    rng = random.Random(f"{family}/{seed}")
+    inst = FAMILIES[family](rng)
+    speed = rng.uniform(*profile.speed) * inst.speed_scale
+    velocity = (speed * inst.direction[0], speed * inst.direction[1])
+    steps = int(round(profile.seconds / 0.05))
+    model = _model(profile, velocity, inst.field_of_view)
+    obstacles = "\n".join(
+        f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
+        for x, y, r in inst.obstacles)
+    people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
+    perception = ("sensor { position_std: 0.05 }\ntracker { kind: KALMAN measurement_std: 0.05 "
+                  "max_agents: 256 }\ntruth_social_force {}" if inst.social_force
+                  else "tracker { kind: DIRECT max_agents: 256 }")
+    return f"""# Benchmark suite: family {family}, profile {profile.name}, instance {seed}
+# (deploy/suite/families.py; regenerate rather than edit).
+name: "{family}_{profile.name}_{seed}"
+dt: 0.05
+episode_steps: {steps}
+goal {{ x: {GOAL[0]} y: {GOAL[1]} }}
+goal_tolerance: 0.3
+world {{
+{obstacles}
+}}
+robot {{
+  kind: SINGLE_INTEGRATOR
+  start {{ x: {START[0]} y: {START[1]} }}
+  u_max {{ x: {profile.robot_u_max} y: {profile.robot_u_max} }}
+}}
+agents {{
+{people}
+  belief_variance: 0.05
+}}
+{perception}
+predictor_model {model}
+truth_model {model}
+mppi {{
+  samples: 500 horizon: 40 noise_variance: {profile.mppi_noise}
+  lambda: 0.03 normalize_costs: true target_ess: {profile.target_ess}
+  initial_control {{ x: 1.0 y: 0.0 }} seed: 1 threads: 1 precision: {precision}
+}}
+cost {{
+  goal_weight: {profile.goal_weight} agent_weight: 10 obstacle_weight: 10
+  risk_alpha: 1.96 risk_form: MIN risk_discount: {profile.risk_discount}
+  robot_radius: {profile.radius} agent_radius: {profile.radius}
+}}
+"""
+
+

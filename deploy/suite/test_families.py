@@ -1,0 +1,52 @@
+"""The scenario generator: deterministic per seed, different across seeds,
+and its draws within the family's constraints."""
+
+import math
+import os
+import random
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import families  # noqa: E402
+
+SEEDS = range(1, 21)
+
+
+class FamiliesTest(unittest.TestCase):
+    def test_same_seed_same_file_other_seed_other_file(self):
+        for name in families.FAMILIES:
+            for profile in families.PROFILES.values():
+                a = families.scenario_text(name, profile, 7)
+                self.assertEqual(a, families.scenario_text(name, profile, 7), name)
+                self.assertNotEqual(a, families.scenario_text(name, profile, 8), name)
+
+    def test_people_keep_their_spacing_and_clear_of_obstacles(self):
+        for name, draw in families.FAMILIES.items():
+            for seed in SEEDS:
+                inst = draw(random.Random(f"{name}/{seed}"))
+                self.assertGreater(len(inst.people), 0, name)
+                for i, p in enumerate(inst.people):
+                    for q in inst.people[:i]:
+                        self.assertGreaterEqual(math.dist(p, q), 0.7, (name, seed))
+                    for x, y, r in inst.obstacles:
+                        self.assertGreater(math.dist(p, (x, y)), r, (name, seed))
+                self.assertAlmostEqual(math.hypot(*inst.direction), 1.0, places=12)
+
+    def test_obstacles_leave_start_and_goal_free(self):
+        for seed in SEEDS:
+            inst = families.FAMILIES["random"](random.Random(f"random/{seed}"))
+            for x, y, r in inst.obstacles:
+                self.assertGreater(math.dist((x, y), families.START), r + 0.5)
+                self.assertGreater(math.dist((x, y), families.GOAL), r + 0.5)
+
+    def test_profile_values_reach_the_file(self):
+        text = families.scenario_text("crowd20", families.PROFILES["realistic"], 3)
+        self.assertIn("risk_discount: 0.8", text)
+        self.assertIn("target_ess: 0.05", text)
+        self.assertIn("robot_radius: 0.3", text)
+        self.assertIn("episode_steps: 300", text)
+
+
+if __name__ == "__main__":
+    unittest.main()
