@@ -41,7 +41,10 @@ double FillWeights(const std::vector<double>& costs, double lo, double scale, do
   double sum = 0.0;
   for (size_t m = 0; m < costs.size(); ++m) {
     // A non-finite cost gets weight 0; the best finite sample has weight 1.
-    (*weights)[m] = std::isfinite(costs[m]) ? std::exp(-(costs[m] - lo) * scale / lambda) : 0.0;
+    // S - lo overflows to +inf for costs more than DBL_MAX apart; times a
+    // scale that underflowed to 0 that is NaN: weight 0 as well.
+    const double x = (costs[m] - lo) * scale / lambda;
+    (*weights)[m] = std::isfinite(costs[m]) && !std::isnan(x) ? std::exp(-x) : 0.0;
     sum += (*weights)[m];
   }
   return sum;
@@ -69,7 +72,8 @@ double InverseTemperatureForEss(const std::vector<double>& costs, double lo, dou
 double MppiWeights(const MppiParams& params, const std::vector<double>& costs,
                    std::vector<double>* weights) {
   const auto [lo, hi] = FiniteRange(costs);
-  const double range = hi - lo;
+  // Finite even for costs of opposite signs near DBL_MAX (a faulty worker).
+  const double range = std::min(hi - lo, std::numeric_limits<double>::max());
   weights->resize(costs.size());
   if (params.target_ess > 0.0 && range > 0.0) {
     const double inverse_temperature = InverseTemperatureForEss(

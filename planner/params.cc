@@ -56,8 +56,17 @@ std::string VariantName(const PredictionConfig& c) {
 
 void ValidatePlannerParams(const PlannerParams& p) {
   const MppiParams& m = p.mppi;
-  RequireParam(m.samples > 0, "mppi.samples", "> 0", m.samples);
-  RequireParam(m.horizon > 0, "mppi.horizon", "> 0", m.horizon);
+  RequireParam(m.samples > 0 && m.samples <= kMaxSamples, "mppi.samples",
+               "in [1, 1000000]", m.samples);
+  RequireParam(m.horizon > 0 && m.horizon <= kMaxHorizon, "mppi.horizon", "in [1, 1000]",
+               m.horizon);
+  const double sample_bytes = 16.0 * m.samples * m.horizon;
+  RequireParam(sample_bytes <= kMaxSampleBytes, "mppi.samples * mppi.horizon",
+               ("at most 2^28: the control samples alone would take " +
+                std::to_string(static_cast<long long>(sample_bytes / (1 << 20))) +
+                " MiB, more than 4 GiB")
+                   .c_str(),
+               static_cast<long long>(m.samples) * m.horizon);
   RequireParam(Positive(m.dt), "mppi.dt", "> 0", m.dt);
   RequireParam(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
   RequireParam(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
@@ -66,7 +75,8 @@ void ValidatePlannerParams(const PlannerParams& p) {
                "mppi.target_ess", "in [0, 1) (0: off)", m.target_ess);
   RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",
                m.initial_control.norm());
-  RequireParam(m.threads >= 0, "mppi.threads", ">= 0 (0: one per core)", m.threads);
+  RequireParam(m.threads >= 0 && m.threads <= kMaxThreads, "mppi.threads",
+               "in [0, 256] (0: one per core)", m.threads);
   const CostParams& c = p.cost;
   RequireParam(c.goal.allFinite(), "cost.goal", "finite", c.goal.norm());
   RequireParam(NonNegative(c.goal_weight), "cost.goal_weight", ">= 0", c.goal_weight);

@@ -98,6 +98,13 @@ struct PlannerParams {
   RobotParams robot{};
   PredictionConfig prediction{};
 };
+/// Upper bounds of the sizes a planner accepts: beyond them a typo (M = 1e9)
+/// would allocate until the process dies or hang its warm-up.
+inline constexpr int kMaxSamples = 1'000'000;
+inline constexpr int kMaxHorizon = 1000;
+inline constexpr int kMaxThreads = 256;
+/// The control samples alone take 16 M H bytes (two doubles per step).
+inline constexpr double kMaxSampleBytes = 4.0 * (1u << 30);
 void ValidatePlannerParams(const PlannerParams& params);
 
 /// The rollout threads mppi.threads asks for: itself, or with 0 one per

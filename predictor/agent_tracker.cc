@@ -99,7 +99,8 @@ void ValidateTrackerParams(const TrackerParams& p) {
     RequireParam(std::isfinite(value) && value > 0, name, "> 0", value);
   }
   RequireParam(p.track_timeout_ns > 0, "tracker.track_timeout_ns", "> 0", p.track_timeout_ns);
-  RequireParam(p.max_agents > 0, "tracker.max_agents", "> 0", p.max_agents);
+  RequireParam(p.max_agents > 0 && p.max_agents <= kMaxTrackedAgents, "tracker.max_agents",
+               "in [1, 10000]", p.max_agents);
   // The filter's own parameters, once squared / converted (cannot fail for
   // finite positive inputs unless measurement_std² underflows).
   RequireParam(p.measurement_std * p.measurement_std > 0, "tracker.measurement_std",

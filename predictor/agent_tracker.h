@@ -35,6 +35,9 @@ enum class TrackerKind {
 /// Lower-case name: "direct", "kalman"; "unknown" otherwise.
 const char* TrackerKindName(TrackerKind kind);
 
+/// The most people a tracker (and so a planner) may be configured for.
+inline constexpr int kMaxTrackedAgents = 10000;
+
 /// Parameters of AgentTracker. ValidateTrackerParams says which must hold.
 struct TrackerParams {
   TrackerKind kind{TrackerKind::kDirect};

@@ -339,6 +339,27 @@ TEST(MppiWeights, NonFiniteCostsGetWeightZero) {
   EXPECT_EQ(MppiWeights(p, {nan, nan}, &w), 0.0);
 }
 
+TEST(MppiWeights, FiniteForCostsThatSpanMoreThanTheDoubleRange) {
+  // A shard of +-1e308 (a faulty worker): max - min overflows; every weight
+  // must stay finite, the best sample weighs 1, for every weighting.
+  const std::vector<double> costs{1e308, -1e308, 5.0, 1e308, -std::numeric_limits<double>::infinity()};
+  for (const bool normalize : {true, false}) {
+    for (const double target : {0.0, 0.3}) {
+      MppiParams p;
+      p.normalize_costs = normalize;
+      p.target_ess = target;
+      std::vector<double> w;
+      const double sum = MppiWeights(p, costs, &w);
+      SCOPED_TRACE(std::string(normalize ? "normalised" : "raw") + ", target_ess " +
+                   std::to_string(target));
+      EXPECT_TRUE(std::isfinite(sum));
+      for (double x : w) EXPECT_TRUE(std::isfinite(x));
+      EXPECT_EQ(w[1], 1.0);
+      EXPECT_EQ(w[4], 0.0);
+    }
+  }
+}
+
 TEST(MppiPlanner, RejectsBadParameters) {
   PlannerParams p;
   p.mppi.samples = -3;
@@ -346,10 +367,25 @@ TEST(MppiPlanner, RejectsBadParameters) {
     MppiPlanner planner(p, AgentModelParams{}, {});
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "mppi.samples must be > 0, got -3");
+    EXPECT_STREQ(e.what(), "mppi.samples must be in [1, 1000000], got -3");
   }
   p = PlannerParams{};
   p.mppi.lambda = std::nan("");
+  EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument);
+  // Sizes beyond what a process should try to allocate.
+  p = PlannerParams{};
+  p.mppi.samples = 1'000'000;
+  p.mppi.horizon = 1000;
+  try {
+    MppiPlanner planner(p, AgentModelParams{}, {});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "mppi.samples * mppi.horizon must be at most 2^28: the control samples alone "
+                 "would take 15258 MiB, more than 4 GiB, got 1000000000");
+  }
+  p = PlannerParams{};
+  p.mppi.threads = 100'000;
   EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument);
 }
 

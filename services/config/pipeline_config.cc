@@ -61,6 +61,20 @@ class Checker {
     return static_cast<std::int64_t>(std::llround(ms * 1e6));
   }
 
+  /// Milliseconds >= 0 to nanoseconds.
+  std::int64_t NonNegativeMs(const char* field, double ms) const {
+    if (!std::isfinite(ms) || !(ms >= 0.0) || ms > 1e9) {
+      Fail(field, "must be a duration in [0, 1e9] ms, got " + std::to_string(ms));
+    }
+    return static_cast<std::int64_t>(std::llround(ms * 1e6));
+  }
+
+  /// A count in [1, 1e6].
+  int Count(const char* field, std::int32_t n) const {
+    if (n < 1 || n > 1'000'000) Fail(field, "must be in [1, 1000000], got " + std::to_string(n));
+    return n;
+  }
+
  private:
   const std::string& source_;
   const pb::Message& message_;
@@ -165,6 +179,14 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   }
   if (p.estimator().has_frame_id()) c.estimator.frame_id = p.estimator().frame_id();
   c.estimator.detections_best_effort = p.estimator().detections_best_effort();
+  if (p.estimator().has_max_future_stamp_ms()) {
+    c.estimator.max_future_stamp_ns =
+        estimator.NonNegativeMs("max_future_stamp_ms", p.estimator().max_future_stamp_ms());
+  }
+  if (p.estimator().has_stamp_resync_after()) {
+    c.estimator.stamp_resync_after =
+        estimator.Count("stamp_resync_after", p.estimator().stamp_resync_after());
+  }
 
   const Checker planner(path, p.planner(), nested("planner"), "planner");
   const config::Planner& pl = p.planner();
@@ -179,6 +201,13 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   }
   if (pl.has_evaluate_locally()) c.planner.evaluate_locally = pl.evaluate_locally();
   if (pl.has_goal_from_scenario()) c.planner.goal_from_scenario = pl.goal_from_scenario();
+  if (pl.has_max_future_stamp_ms()) {
+    c.planner.max_future_stamp_ns =
+        planner.NonNegativeMs("max_future_stamp_ms", pl.max_future_stamp_ms());
+  }
+  if (pl.has_stamp_resync_after()) {
+    c.planner.stamp_resync_after = planner.Count("stamp_resync_after", pl.stamp_resync_after());
+  }
   if (pl.has_frame_id()) c.planner.frame_id = pl.frame_id();
 
   const Checker worker(path, p.worker(), nested("worker"), "worker");

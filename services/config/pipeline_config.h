@@ -19,6 +19,8 @@ struct EstimatorConfig {
   double publish_rate_hz{0.0};
   std::string frame_id{"map"};         ///< detections in another frame are rejected
   bool detections_best_effort{false};  ///< reader QoS: true accepts best-effort trackers
+  std::int64_t max_future_stamp_ns{500'000'000};  ///< detections stamped further ahead: refused
+  int stamp_resync_after{20};  ///< stamps back this often in a row: the tracker restarts
 };
 
 struct PlannerServiceConfig {
@@ -31,6 +33,8 @@ struct PlannerServiceConfig {
   /// false: idle (WAITING) until a goal arrives on goal_pose or plan; true:
   /// the scenario's goal from the start (the simulator's pipelines).
   bool goal_from_scenario{false};
+  std::int64_t max_future_stamp_ns{500'000'000};  ///< beliefs stamped further ahead: refused
+  int stamp_resync_after{20};  ///< beliefs back this often in a row: followed from there
   std::string frame_id{"map"};
 };
 

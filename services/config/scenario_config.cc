@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <iomanip>
 #include <regex>
 #include <set>
@@ -124,11 +125,13 @@ double CheckDouble(const Node& node, const char* name, double value, Rule rule) 
   return value;
 }
 
-int CheckInt(const Node& node, const char* name, int value, int minimum) {
+int CheckInt(const Node& node, const char* name, int value, int minimum,
+             int maximum = std::numeric_limits<int>::max()) {
   if (value < minimum) {
     node.Fail(name, (minimum == 1 ? std::string("must be > 0") : "must be >= " + Show(minimum)) +
                         ", got " + Show(value));
   }
+  if (value > maximum) node.Fail(name, "must be <= " + Show(maximum) + ", got " + Show(value));
   return value;
 }
 
@@ -164,6 +167,12 @@ Ours MapEnum(const Node& node, const char* name, ProtoEnum value,
     if ((msg).has_##field()) {                                     \
       (dest) = CheckInt((node), #field, (msg).field(), (minimum)); \
     }                                                              \
+  } while (false)
+#define SP_INT_RANGE(node, msg, field, minimum, maximum, dest)                \
+  do {                                                                        \
+    if ((msg).has_##field()) {                                                \
+      (dest) = CheckInt((node), #field, (msg).field(), (minimum), (maximum)); \
+    }                                                                         \
   } while (false)
 #define SP_BOOL(msg, field, dest) \
   do {                            \
@@ -301,7 +310,7 @@ void ReadTracker(const Node& node, const cfg::Tracker& m, bool agents_set_belief
   if (m.has_track_timeout_ns()) {
     out->track_timeout_ns = CheckPositiveInt64(node, "track_timeout_ns", m.track_timeout_ns());
   }
-  SP_INT(node, m, max_agents, 1, out->max_agents);
+  SP_INT_RANGE(node, m, max_agents, 1, kMaxTrackedAgents, out->max_agents);
   SP_DOUBLE(node, m, max_position, Rule::kPositive, out->max_position);
 }
 
@@ -419,8 +428,16 @@ void ReadSocialForce(const Node& node, const cfg::SocialForce& m, SocialForcePar
 }
 
 void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
-  SP_INT(node, m, samples, 1, out->samples);
-  SP_INT(node, m, horizon, 1, out->horizon);
+  SP_INT_RANGE(node, m, samples, 1, kMaxSamples, out->samples);
+  SP_INT_RANGE(node, m, horizon, 1, kMaxHorizon, out->horizon);
+  const double sample_bytes = 16.0 * out->samples * out->horizon;  // two doubles per step
+  if (sample_bytes > kMaxSampleBytes) {
+    node.Fail(m.has_samples() ? "samples" : "horizon",
+              "samples x horizon = " + Show(static_cast<long long>(out->samples) * out->horizon) +
+                  ": the control samples alone would take " +
+                  Show(static_cast<long long>(sample_bytes / (1 << 20))) +
+                  " MiB, more than 4 GiB");
+  }
   SP_DOUBLE(node, m, noise_variance, Rule::kPositive, out->noise_variance);
   SP_BOOL(m, clip_noise, out->clip_noise);
   SP_DOUBLE(node, m, noise_clip, Rule::kPositive, out->noise_clip);
@@ -437,7 +454,7 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   if (m.has_seed()) {
     out->seed = m.seed();
   }
-  SP_INT(node, m, threads, 0, out->threads);
+  SP_INT_RANGE(node, m, threads, 0, kMaxThreads, out->threads);
   if (m.has_precision()) {
     out->precision = MapEnum(node, "precision", m.precision(),
                              {std::pair{cfg::Mppi::DOUBLE, RolloutPrecision::kDouble},
@@ -587,6 +604,14 @@ Scenario LoadScenarioFile(const std::string& path) {
   if (in.bad()) {
     throw ConfigError(path + ": cannot read file");
   }
+  // A file that sets nothing would run the built-in defaults unnoticed.
+  std::istringstream lines(text);
+  bool empty = true;
+  for (std::string line; empty && std::getline(lines, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    empty = first == std::string::npos || line[first] == '#';
+  }
+  if (empty) throw ConfigError(path + ": the scenario is empty (only blanks and comments)");
   return ParseScenarioText(text, path);
 }
 

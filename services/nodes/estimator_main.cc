@@ -7,6 +7,7 @@
 
 #include "predictor/agent_tracker.h"
 #include "services/nodes/node.h"
+#include "services/nodes/stamp_guard.h"
 
 namespace sigmaplan::nodes {
 namespace {
@@ -18,6 +19,7 @@ class EstimatorNode {
   explicit EstimatorNode(const PipelineConfig& config)
       : config_(config),
         tracker_(config.scenario.tracker),
+        stamps_(config.estimator.max_future_stamp_ns, config.estimator.stamp_resync_after),
         participant_(MakeParticipant(config, kRole)) {
     using transport::RosTopic;
     beliefs_ = participant_->CreateWriter<msgs::AgentBeliefs>(RosTopic(topics::kBeliefs),
@@ -69,6 +71,29 @@ class EstimatorNode {
                                            "', expected '" + config_.estimator.frame_id + "'");
       return;
     }
+    switch (stamps_.Check(m.header.stamp_ns, WallNs())) {
+      case StampGuard::Verdict::kInFuture:
+        Reject("rejected_stamp_in_future",
+               "batch stamp " + std::to_string(m.header.stamp_ns) + " ns is more than " +
+                   std::to_string(config_.estimator.max_future_stamp_ns / 1'000'000) +
+                   " ms ahead of this host's clock");
+        return;
+      case StampGuard::Verdict::kNotIncreasing:
+        Reject("rejected_stamp_not_increasing",
+               "batch stamp " + std::to_string(m.header.stamp_ns) +
+                   " ns is not after the last batch stamp " + std::to_string(stamps_.last_ns()));
+        return;
+      case StampGuard::Verdict::kAcceptAfterResync:
+        // The source's clock went back and stayed: its tracks are on the old clock.
+        counters_.Add("stamp_resyncs");
+        Log(kRole, "stamp_resync",
+            "detections followed from stamp " + std::to_string(m.header.stamp_ns) +
+                " ns; tracks dropped");
+        tracker_ = AgentTracker(config_.scenario.tracker);
+        break;
+      case StampGuard::Verdict::kAccept:
+        break;
+    }
     std::vector<Detection> detections;
     detections.reserve(m.detections.size());
     for (const msgs::AgentDetection& d : m.detections) {
@@ -118,6 +143,7 @@ class EstimatorNode {
 
   PipelineConfig config_;
   AgentTracker tracker_;
+  StampGuard stamps_;  ///< the detections' stamps against this host's clock
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::AgentBeliefs>> beliefs_;
   std::unique_ptr<transport::Writer<msgs::EstimatorStatus>> status_;

@@ -14,6 +14,7 @@
 #include "planner/robot_model.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
+#include "services/nodes/stamp_guard.h"
 #include "simulator/scenario.h"
 
 namespace sigmaplan::nodes {
@@ -132,11 +133,24 @@ class PlannerNode {
                                            config_.planner.frame_id + "'");
       return;
     }
-    if (beliefs_ && m.header.stamp_ns < beliefs_->header.stamp_ns) {
-      Reject("rejected_beliefs_stamp_backwards",
-             "beliefs stamp " + std::to_string(m.header.stamp_ns) + " < previous " +
-                 std::to_string(beliefs_->header.stamp_ns));
-      return;
+    switch (belief_stamps_.Check(m.header.stamp_ns, WallNs())) {
+      case StampGuard::Verdict::kInFuture:
+        Reject("rejected_beliefs_stamp_in_future",
+               "beliefs stamp " + std::to_string(m.header.stamp_ns) + " ns is more than " +
+                   std::to_string(config_.planner.max_future_stamp_ns / 1'000'000) +
+                   " ms ahead of this host's clock");
+        return;
+      case StampGuard::Verdict::kNotIncreasing:
+        Reject("rejected_beliefs_stamp_backwards",
+               "beliefs stamp " + std::to_string(m.header.stamp_ns) + " is not after " +
+                   std::to_string(belief_stamps_.last_ns()));
+        return;
+      case StampGuard::Verdict::kAcceptAfterResync:
+        counters_.Add("beliefs_stamp_resyncs");
+        Log(kRole, "stamp_resync", "beliefs followed from stamp " + std::to_string(m.header.stamp_ns));
+        break;
+      case StampGuard::Verdict::kAccept:
+        break;
     }
     if (new_beliefs_) counters_.Add("beliefs_superseded");
     beliefs_ = m;
@@ -225,6 +239,12 @@ class PlannerNode {
 
   void OnWorker(const msgs::WorkerStatus& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (workers_.size() >= kMaxWorkers && workers_.count(m.worker_id) == 0) {
+      // A flood of made-up ids cannot grow the table (nor the status).
+      Reject("rejected_worker_table_full", "worker '" + m.worker_id + "': already " +
+                                               std::to_string(kMaxWorkers) + " workers known");
+      return;
+    }
     WorkerEntry& w = workers_[m.worker_id];
     w.last_heard_ns = SteadyNs();
     if (w.params_hash != m.params_hash && m.params_hash != config_.params_hash) {
@@ -254,6 +274,13 @@ class PlannerNode {
   };
 
   void UpdateWorkers(std::int64_t now) {
+    // Workers silent for kForgetTimeouts timeouts leave the table.
+    for (auto it = workers_.begin(); it != workers_.end();) {
+      const bool forgotten =
+          !it->second.alive &&
+          now - it->second.last_heard_ns > kForgetTimeouts * config_.planner.worker_timeout_ns;
+      it = forgotten ? workers_.erase(it) : std::next(it);
+    }
     for (auto& [id, w] : workers_) {
       const bool alive = now - w.last_heard_ns <= config_.planner.worker_timeout_ns &&
                          w.params_hash == config_.params_hash;
@@ -611,6 +638,7 @@ class PlannerNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<msgs::AgentBeliefs> beliefs_;
+  StampGuard belief_stamps_{config_.planner.max_future_stamp_ns, config_.planner.stamp_resync_after};
   std::optional<msgs::Odometry> odom_;
   std::int64_t beliefs_rx_ns_{0};
   std::int64_t odom_rx_ns_{0};
@@ -624,6 +652,8 @@ class PlannerNode {
       static_cast<std::int64_t>(std::llround(config_.scenario.planner.mppi.dt * 1e9))};
   std::uint64_t missed_periods_{0};
   static constexpr double kAverageWeight = 0.2;  ///< of the newest value in moving averages
+  static constexpr std::size_t kMaxWorkers = 64;   ///< known workers (live or not) at most
+  static constexpr std::int64_t kForgetTimeouts = 20;  ///< silent this many worker timeouts: forgotten
   double local_ns_per_sample_{0.0};              ///< moving average, local evaluation
   std::vector<double> iteration_ms_, round_trip_ms_, transport_ms_;
   std::vector<double> worker_ms_per_sample_, local_ms_per_sample_;

@@ -3,13 +3,16 @@
 // every reader's converter; before, the simulator dereferenced its first
 // column) and one shorter than the horizon for the current iteration
 // (refused by the workers' forecast; before, it read past the plan). Waits
-// until a worker's WorkerStatus counts each. Exit 0 when both were counted.
+// until a worker's WorkerStatus counts each. Then floods WorkerStatus with
+// made-up worker ids: the planner's table (and its status) stays bounded and
+// it counts the refusals. Exit 0 when all of it was seen.
 //   inject_plans --config FILE --domain ID [--backend NAME]
 #include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "services/nodes/node.h"
@@ -89,5 +92,46 @@ int main(int argc, char** argv) {
   }
   std::cout << (ok ? "every malformed plan refused under its reason" : "MISSING counts")
             << std::endl;
+
+  // Made-up workers: more ids than the planner keeps.
+  constexpr int kFakeWorkers = 200;
+  constexpr std::size_t kMaxKnownWorkers = 64;  // planner_main.cc kMaxWorkers
+  std::optional<msgs::PlannerStatus> planner_status;
+  auto planner_reader = participant->CreateReader<msgs::PlannerStatus>(
+      transport::RosTopic(topics::kPlannerStatus), transport::kRos2Default,
+      [&](const msgs::PlannerStatus& s) {
+        std::lock_guard<std::mutex> l(mutex);
+        planner_status = s;
+        cv.notify_all();
+      });
+  auto fake = participant->CreateWriter<msgs::WorkerStatus>(
+      transport::RosTopic(topics::kWorkerStatus), transport::kRos2Default);
+  lock.unlock();
+  const auto match_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((fake->matched() < 1 || planner_reader->matched() < 1) &&
+         std::chrono::steady_clock::now() < match_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 0; i < kFakeWorkers; ++i) {
+    msgs::WorkerStatus w;
+    w.header = {WallNs(), args.config.planner.frame_id};
+    w.worker_id = "fake_" + std::to_string(i);
+    w.params_hash = 1;  // not the planner's: never given shards
+    fake->Write(w);
+    if (i % 20 == 19) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  lock.lock();
+  auto refused = [&] {
+    if (!planner_status) return std::uint64_t{0};
+    for (const msgs::Counter& c : planner_status->counters) {
+      if (c.name == "rejected_worker_table_full") return c.count;
+    }
+    return std::uint64_t{0};
+  };
+  const bool counted = cv.wait_for(lock, std::chrono::seconds(5), [&] { return refused() > 0; });
+  const std::size_t known = planner_status ? planner_status->workers.size() : 0;
+  std::cout << "rejected_worker_table_full: " << refused() << ", workers in the planner's status: "
+            << known << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
+  ok = ok && counted && known <= kMaxKnownWorkers;
   return ok ? 0 : 1;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Real time; malformed detections injected while the pipeline runs (NaN,
 # infinite, non-positive-definite and NaN covariances, duplicate ids, stamps
-# going backwards, unknown frame, too many agents): the estimator counts each
+# going backwards or years ahead, unknown frame, too many agents): the estimator counts each
 # under its own reason, and the pipeline keeps its rate. Then plans of the
 # wrong shape (no controls, fewer than the horizon) on sigmaplan/plan: the
 # worker counts both, and the simulator (which reads plans too) lives on.

@@ -148,6 +148,10 @@ TEST_F(PipelineConfigFiles, OnlyTheScenarioKeepsDefaults) {
   EXPECT_EQ(c.planner.shard_deadline_ns, d.planner.shard_deadline_ns);
   EXPECT_EQ(c.planner.goal_from_scenario, d.planner.goal_from_scenario);
   EXPECT_FALSE(d.planner.goal_from_scenario);  // idle until a goal arrives
+  EXPECT_EQ(c.estimator.max_future_stamp_ns, 500'000'000);
+  EXPECT_EQ(c.estimator.stamp_resync_after, 20);
+  EXPECT_EQ(c.planner.max_future_stamp_ns, 500'000'000);
+  EXPECT_EQ(c.planner.stamp_resync_after, 20);
   EXPECT_EQ(c.worker.threads, 1);
   EXPECT_EQ(c.simulator.lockstep_timeout_ns, d.simulator.lockstep_timeout_ns);
   EXPECT_EQ(c.simulator.seed, 1u);
@@ -230,6 +234,17 @@ TEST_F(PipelineConfigFiles, DomainIdOutOfRange) {
                 .find("p.pbtxt:2:13: transport.domain_id:"),
             std::string::npos);
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { domain_id: 232 }\n"), "");
+}
+
+TEST_F(PipelineConfigFiles, StampGuardBounds) {
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nestimator { max_future_stamp_ms: -1 }\n"),
+            dir_ + "/p.pbtxt:2:13: estimator.max_future_stamp_ms: must be a duration in [0, 1e9] "
+                   "ms, got -1.000000");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nplanner { stamp_resync_after: 0 }\n"),
+            dir_ + "/p.pbtxt:2:11: planner.stamp_resync_after: must be in [1, 1000000], got 0");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nestimator { max_future_stamp_ms: 0 "
+                    "stamp_resync_after: 5 }\nplanner { max_future_stamp_ms: 250 }\n"),
+            "");
 }
 
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {

@@ -348,6 +348,32 @@ TEST(ScenarioConfig, GoalYawTolerance) {
   EXPECT_EQ(ParseScenarioText("goal_yaw_tolerance: 0.25", "t.pbtxt").goal_checker.yaw_tolerance, 0.25);
 }
 
+TEST(ScenarioConfigErrors, SizesAreBounded) {
+  EXPECT_EQ(ErrorOf("mppi { samples: 1000000000 }"),
+            "t.pbtxt:1:8: mppi.samples: must be <= 1000000, got 1000000000");
+  EXPECT_EQ(ErrorOf("mppi { horizon: 1000000 }"),
+            "t.pbtxt:1:8: mppi.horizon: must be <= 1000, got 1000000");
+  EXPECT_EQ(ErrorOf("mppi { threads: 100000 }"),
+            "t.pbtxt:1:8: mppi.threads: must be <= 256, got 100000");
+  EXPECT_EQ(ErrorOf("tracker { max_agents: 100000 }"),
+            "t.pbtxt:1:11: tracker.max_agents: must be <= 10000, got 100000");
+  // Each within its bound, together too large: the memory estimate refuses it.
+  EXPECT_EQ(ErrorOf("mppi { samples: 1000000 horizon: 1000 }"),
+            "t.pbtxt:1:8: mppi.samples: samples x horizon = 1000000000: the control samples "
+            "alone would take 15258 MiB, more than 4 GiB");
+}
+
+TEST(ScenarioConfigErrors, EmptyFile) {
+  const std::string path = testing::TempDir() + "/empty_scenario.pbtxt";
+  std::ofstream(path) << "# only a comment\n\n   \n";
+  try {
+    LoadScenarioFile(path);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": the scenario is empty (only blanks and comments)");
+  }
+}
+
 TEST(ScenarioConfigErrors, MissingFile) {
   const std::string path = kDeployDir + "/no_such_file.pbtxt";
   try {

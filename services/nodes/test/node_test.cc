@@ -1,5 +1,6 @@
 // The helpers every process shares: percentiles of reported figures, the
-// named counters of the status messages and the throttled rejection log.
+// named counters of the status messages, the throttled rejection log and
+// the stamp guard.
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "services/nodes/node.h"
+#include "services/nodes/stamp_guard.h"
 
 namespace sigmaplan::nodes {
 namespace {
@@ -54,6 +56,43 @@ TEST(CountRejection, CountsAllLogsPowersOfTen) {
   EXPECT_NE(log.find("planner rejected rejected_frame: in 'odom'\n"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (10 so far)"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (100 so far)"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace sigmaplan::nodes
+
+namespace sigmaplan::nodes {
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+TEST(StampGuard, RefusesStampsTooFarAheadWithoutMovingTheLastStamp) {
+  StampGuard guard(kSecond / 2, 3);
+  const std::int64_t now = 100 * kSecond;
+  EXPECT_EQ(guard.Check(now, now), StampGuard::Verdict::kAccept);
+  // A poison pill stamped years ahead: refused, and the next ordinary stamp
+  // is still accepted.
+  EXPECT_EQ(guard.Check(now + 12 * 365 * 24 * 3600 * kSecond, now), StampGuard::Verdict::kInFuture);
+  EXPECT_EQ(guard.last_ns(), now);
+  EXPECT_EQ(guard.Check(now + kSecond / 20, now + kSecond / 20), StampGuard::Verdict::kAccept);
+  // Within the skew bound ahead of the receiver's clock: accepted.
+  EXPECT_EQ(guard.Check(now + kSecond / 2, now + kSecond / 10), StampGuard::Verdict::kAccept);
+}
+
+TEST(StampGuard, ResynchronisesAfterEnoughStampsInARowGoBack) {
+  StampGuard guard(kSecond, 3);
+  EXPECT_EQ(guard.Check(50 * kSecond, 50 * kSecond), StampGuard::Verdict::kAccept);
+  // The source restarts its clock at 1 s: refused twice, then followed.
+  EXPECT_EQ(guard.Check(1 * kSecond, 51 * kSecond), StampGuard::Verdict::kNotIncreasing);
+  EXPECT_EQ(guard.Check(2 * kSecond, 51 * kSecond), StampGuard::Verdict::kNotIncreasing);
+  EXPECT_EQ(guard.Check(3 * kSecond, 51 * kSecond), StampGuard::Verdict::kAcceptAfterResync);
+  EXPECT_EQ(guard.last_ns(), 3 * kSecond);
+  EXPECT_EQ(guard.Check(4 * kSecond, 51 * kSecond), StampGuard::Verdict::kAccept);
+  // One late sample is refused and the count starts again after an accept.
+  EXPECT_EQ(guard.Check(3 * kSecond, 51 * kSecond), StampGuard::Verdict::kNotIncreasing);
+  EXPECT_EQ(guard.Check(5 * kSecond, 51 * kSecond), StampGuard::Verdict::kAccept);
+  EXPECT_EQ(guard.Check(4 * kSecond, 51 * kSecond), StampGuard::Verdict::kNotIncreasing);
+  EXPECT_EQ(guard.Check(4 * kSecond, 51 * kSecond), StampGuard::Verdict::kNotIncreasing);
 }
 
 }  // namespace
