@@ -9,12 +9,12 @@ namespace sigmaplan {
 
 void ValidateGoalCheckerParams(const GoalCheckerParams& p) {
   RequireParam(std::isfinite(p.xy_tolerance) && p.xy_tolerance > 0.0, "goal_tolerance", "> 0",
-          p.xy_tolerance);
-  RequireParam(std::isfinite(p.yaw_tolerance) && (p.yaw_tolerance < 0.0 ||
-                                             (p.yaw_tolerance > 0.0 && p.yaw_tolerance <= M_PI)),
-          "goal_yaw_tolerance", "in (0, pi] or negative (not checked)", p.yaw_tolerance);
+               p.xy_tolerance);
+  RequireParam(std::isfinite(p.yaw_tolerance) &&
+                   (p.yaw_tolerance < 0.0 || (p.yaw_tolerance > 0.0 && p.yaw_tolerance <= M_PI)),
+               "goal_yaw_tolerance", "in (0, pi] or negative (not checked)", p.yaw_tolerance);
   RequireParam(std::isfinite(p.rotate_gain) && p.rotate_gain > 0.0, "goal_rotate_gain", "> 0",
-          p.rotate_gain);
+               p.rotate_gain);
 }
 
 GoalChecker::GoalChecker(const GoalCheckerParams& params) : params_(params) {

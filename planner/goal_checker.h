@@ -2,9 +2,8 @@
 // Nav2's SimpleGoalChecker: the xy tolerance latches, then the heading).
 #pragma once
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "planner/params.h"
 
@@ -36,7 +35,10 @@ class GoalChecker {
   explicit GoalChecker(const GoalCheckerParams& params);
 
   /// A new goal: nothing latched.
-  void Reset() { xy_reached_ = false; reached_ = false; }
+  void Reset() {
+    xy_reached_ = false;
+    reached_ = false;
+  }
 
   /// The state for the robot at `robot` [x, y, theta]. Once within
   /// xy_tolerance that part stays met (the robot may drift while turning);

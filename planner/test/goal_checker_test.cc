@@ -1,9 +1,9 @@
 #include "planner/goal_checker.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 namespace sigmaplan {
 namespace {

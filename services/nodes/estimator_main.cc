@@ -71,28 +71,21 @@ class EstimatorNode {
                                            "', expected '" + config_.estimator.frame_id + "'");
       return;
     }
-    switch (stamps_.Check(m.header.stamp_ns, WallNs())) {
-      case StampGuard::Verdict::kInFuture:
-        Reject("rejected_stamp_in_future",
-               "batch stamp " + std::to_string(m.header.stamp_ns) + " ns is more than " +
-                   std::to_string(config_.estimator.max_future_stamp_ns / 1'000'000) +
-                   " ms ahead of this host's clock");
-        return;
-      case StampGuard::Verdict::kNotIncreasing:
-        Reject("rejected_stamp_not_increasing",
-               "batch stamp " + std::to_string(m.header.stamp_ns) +
-                   " ns is not after the last batch stamp " + std::to_string(stamps_.last_ns()));
-        return;
-      case StampGuard::Verdict::kAcceptAfterResync:
-        // The source's clock went back and stayed: its tracks are on the old clock.
-        counters_.Add("stamp_resyncs");
-        Log(kRole, "stamp_resync",
-            "detections followed from stamp " + std::to_string(m.header.stamp_ns) +
-                " ns; tracks dropped");
-        tracker_ = AgentTracker(config_.scenario.tracker);
-        break;
-      case StampGuard::Verdict::kAccept:
-        break;
+    const StampGuard::Verdict verdict = stamps_.Check(m.header.stamp_ns, WallNs());
+    if (verdict == StampGuard::Verdict::kInFuture ||
+        verdict == StampGuard::Verdict::kNotIncreasing) {
+      Reject(verdict == StampGuard::Verdict::kInFuture ? "rejected_stamp_in_future"
+                                                       : "rejected_stamp_not_increasing",
+             "batch " + stamps_.Why(verdict, m.header.stamp_ns));
+      return;
+    }
+    if (verdict == StampGuard::Verdict::kAcceptAfterResync) {
+      // The source's clock went back and stayed: its tracks are on the old clock.
+      counters_.Add("stamp_resyncs");
+      Log(kRole, "stamp_resync",
+          "detections followed from stamp " + std::to_string(m.header.stamp_ns) +
+              " ns; tracks dropped");
+      tracker_ = AgentTracker(config_.scenario.tracker);
     }
     std::vector<Detection> detections;
     detections.reserve(m.detections.size());

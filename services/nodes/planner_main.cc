@@ -133,24 +133,17 @@ class PlannerNode {
                                            config_.planner.frame_id + "'");
       return;
     }
-    switch (belief_stamps_.Check(m.header.stamp_ns, WallNs())) {
-      case StampGuard::Verdict::kInFuture:
-        Reject("rejected_beliefs_stamp_in_future",
-               "beliefs stamp " + std::to_string(m.header.stamp_ns) + " ns is more than " +
-                   std::to_string(config_.planner.max_future_stamp_ns / 1'000'000) +
-                   " ms ahead of this host's clock");
-        return;
-      case StampGuard::Verdict::kNotIncreasing:
-        Reject("rejected_beliefs_stamp_backwards",
-               "beliefs stamp " + std::to_string(m.header.stamp_ns) + " is not after " +
-                   std::to_string(belief_stamps_.last_ns()));
-        return;
-      case StampGuard::Verdict::kAcceptAfterResync:
-        counters_.Add("beliefs_stamp_resyncs");
-        Log(kRole, "stamp_resync", "beliefs followed from stamp " + std::to_string(m.header.stamp_ns));
-        break;
-      case StampGuard::Verdict::kAccept:
-        break;
+    const StampGuard::Verdict verdict = belief_stamps_.Check(m.header.stamp_ns, WallNs());
+    if (verdict == StampGuard::Verdict::kInFuture ||
+        verdict == StampGuard::Verdict::kNotIncreasing) {
+      Reject(verdict == StampGuard::Verdict::kInFuture ? "rejected_beliefs_stamp_in_future"
+                                                       : "rejected_beliefs_stamp_backwards",
+             "beliefs " + belief_stamps_.Why(verdict, m.header.stamp_ns));
+      return;
+    }
+    if (verdict == StampGuard::Verdict::kAcceptAfterResync) {
+      counters_.Add("beliefs_stamp_resyncs");
+      Log(kRole, "stamp_resync", "beliefs followed from stamp " + std::to_string(m.header.stamp_ns));
     }
     if (new_beliefs_) counters_.Add("beliefs_superseded");
     beliefs_ = m;

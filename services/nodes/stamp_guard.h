@@ -8,16 +8,18 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace sigmaplan::nodes {
 
 class StampGuard {
  public:
   enum class Verdict {
-    kAccept,              ///< after the last accepted stamp, not too far ahead
-    kAcceptAfterResync,   ///< accepted as the start of a new clock (state kept on the old one is stale)
-    kInFuture,            ///< more than max_future_ns after the receiver's clock
-    kNotIncreasing,       ///< not after the last accepted stamp
+    kAccept,             ///< after the last accepted stamp, not too far ahead
+    kAcceptAfterResync,  ///< accepted as the start of a new clock (state kept on the old one is
+                         ///< stale)
+    kInFuture,           ///< more than max_future_ns after the receiver's clock
+    kNotIncreasing,      ///< not after the last accepted stamp
   };
 
   /// max_future_ns >= 0; resync_after >= 1 (refusals in a row).
@@ -35,6 +37,15 @@ class StampGuard {
     }
     Take(stamp_ns);
     return Verdict::kAccept;
+  }
+
+  /// Why `stamp_ns` got a refusing verdict, for the log: "stamp S ns is ...".
+  std::string Why(Verdict verdict, std::int64_t stamp_ns) const {
+    const std::string stamp = "stamp " + std::to_string(stamp_ns) + " ns";
+    return verdict == Verdict::kInFuture
+               ? stamp + " is more than " + std::to_string(max_future_ns_ / 1'000'000) +
+                     " ms ahead of this host's clock"
+               : stamp + " is not after the last accepted stamp " + std::to_string(last_ns_);
   }
 
   bool has_last() const { return has_last_; }

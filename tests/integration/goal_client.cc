@@ -60,9 +60,8 @@ int main(int argc, char** argv) {
   std::unique_lock<std::mutex> lock(seen.mutex);
   // A state of the planner, within `seconds`.
   auto wait_for = [&](std::uint8_t state, double seconds, const std::string& what) {
-    const bool ok = seen.cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] {
-      return seen.status && seen.status->state == state;
-    });
+    const bool ok = seen.cv.wait_for(lock, std::chrono::duration<double>(seconds),
+                                     [&] { return seen.status && seen.status->state == state; });
     if (!ok) {
       Fail("no " + what + " within " + std::to_string(seconds) + " s; last state " +
            (seen.status ? std::to_string(seen.status->state) + " '" + seen.status->reason + "'"
@@ -125,8 +124,9 @@ int main(int argc, char** argv) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   lock.lock();
   if (seen.status->iteration <= reached_at) return Fail("the iteration counter did not go on"), 1;
-  std::printf("PASS: idle without a goal, GOAL_REACHED at iteration %u, held, planning again "
-              "(iteration %u)\n",
-              reached_at, seen.status->iteration);
+  std::printf(
+      "PASS: idle without a goal, GOAL_REACHED at iteration %u, held, planning again "
+      "(iteration %u)\n",
+      reached_at, seen.status->iteration);
   return 0;
 }

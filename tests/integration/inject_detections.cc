@@ -85,12 +85,13 @@ int main(int argc, char** argv) {
        }},
       {"rejected_stamp_not_increasing",
        [&] { return batch({good(1006)}, WallNs() - 1'000'000'000, frame); }},
-      // A poison pill: stamped 12 years ahead. Refused, it must not become
-      // the last stamp (the simulator's batches after it still count: the
-      // test's rate and goal checks).
+      // A poison pill: stamped 10 years ahead (still within the int32
+      // seconds of builtin_interfaces/Time). Refused, it must not become the
+      // last stamp (the simulator's batches after it still count: the test's
+      // rate and goal checks).
       {"rejected_stamp_in_future",
        [&] {
-         return batch({good(1008)}, WallNs() + 12LL * 365 * 24 * 3600 * 1'000'000'000, frame);
+         return batch({good(1008)}, WallNs() + 10LL * 365 * 24 * 3600 * 1'000'000'000, frame);
        }},
       {"rejected_unknown_frame", [&] { return batch({good(1007)}, WallNs(), "odom"); }},
       {"rejected_too_many_agents", [&] { return batch(crowd, WallNs(), frame); }},

@@ -21,8 +21,7 @@ using namespace sigmaplan;
 using namespace sigmaplan::nodes;
 
 int main(int argc, char** argv) {
-  NodeArgs args =
-      ParseNodeArgs(argc, argv, "inject-plans", "Test tool: plans of the wrong shape.");
+  NodeArgs args = ParseNodeArgs(argc, argv, "inject-plans", "Test tool: plans of the wrong shape.");
   auto participant = MakeParticipant(args.config, "inject_plans");
   auto writer = participant->CreateWriter<msgs::PlanMsg>(transport::RosTopic(topics::kPlan),
                                                          transport::kRos2Default);
@@ -47,6 +46,7 @@ int main(int argc, char** argv) {
       [&](const msgs::RolloutRequest& r) {
         std::lock_guard<std::mutex> lock(mutex);
         iteration = r.iteration;
+        cv.notify_all();
       });
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while ((writer->matched() < 1 || status->matched() < 1 || requests->matched() < 1) &&
@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
       {"rejected_plan_shape", [&] { return plan(1); }},
   };
   // A short plan is looked at only while its iteration is the worker's
-  // newest request (a new one comes every period): sent until counted.
+  // newest request (a new one comes every period, and the planner's own plan
+  // follows it): sent as soon as a new request is seen, until counted.
   constexpr int kAttempts = 40;
   std::unique_lock<std::mutex> lock(mutex);
   bool ok = true;
@@ -79,6 +80,8 @@ int main(int argc, char** argv) {
     bool counted = false;
     for (int attempt = 0; attempt < kAttempts && !counted; ++attempt) {
       const std::uint64_t before = counters[c.counter];
+      const std::uint32_t seen = iteration;
+      cv.wait_for(lock, std::chrono::seconds(1), [&] { return iteration != seen; });
       const msgs::PlanMsg m = c.make();
       lock.unlock();
       writer->Write(m);
@@ -130,8 +133,9 @@ int main(int argc, char** argv) {
   };
   const bool counted = cv.wait_for(lock, std::chrono::seconds(5), [&] { return refused() > 0; });
   const std::size_t known = planner_status ? planner_status->workers.size() : 0;
-  std::cout << "rejected_worker_table_full: " << refused() << ", workers in the planner's status: "
-            << known << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
+  std::cout << "rejected_worker_table_full: " << refused()
+            << ", workers in the planner's status: " << known
+            << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
   ok = ok && counted && known <= kMaxKnownWorkers;
   return ok ? 0 : 1;
 }

@@ -74,6 +74,7 @@ TEST(StampGuard, RefusesStampsTooFarAheadWithoutMovingTheLastStamp) {
   // is still accepted.
   EXPECT_EQ(guard.Check(now + 12 * 365 * 24 * 3600 * kSecond, now), StampGuard::Verdict::kInFuture);
   EXPECT_EQ(guard.last_ns(), now);
+  EXPECT_EQ(guard.Why(StampGuard::Verdict::kInFuture, 7), "stamp 7 ns is more than 500 ms ahead of this host's clock");
   EXPECT_EQ(guard.Check(now + kSecond / 20, now + kSecond / 20), StampGuard::Verdict::kAccept);
   // Within the skew bound ahead of the receiver's clock: accepted.
   EXPECT_EQ(guard.Check(now + kSecond / 2, now + kSecond / 10), StampGuard::Verdict::kAccept);

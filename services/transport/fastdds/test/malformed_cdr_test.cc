@@ -5,6 +5,8 @@
 // the bad ones still arrives. Intraprocess delivery is off, so the samples
 // take the path they take between processes (before the fix, Fast DDS's
 // receive thread ended the process). The random campaign's seed is printed.
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,8 +19,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastrtps/attributes/LibrarySettingsAttributes.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <map>
 #include <mutex>
 #include <random>
@@ -248,13 +248,13 @@ class MalformedCdr : public testing::TestWithParam<std::string> {
   RawParticipant raw_;
 };
 
-TEST_P(MalformedCdr, EveryTypeSurvivesBadHeadersAndTruncation) {
-#define SIGMAPLAN_ATTACK(domain, pkg, wire)                                              \
-  {                                                                                      \
-    const Bytes valid = Serialise(Valid<msgs::domain>());                                \
-    Attack<msgs::domain>(#domain, HeaderCases(valid), valid, 3);                         \
+TEST_P(MalformedCdr, EveryTypeSurvivesBadHeadersAndTruncation){
+#define SIGMAPLAN_ATTACK(domain, pkg, wire)                      \
+  {                                                              \
+    const Bytes valid = Serialise(Valid<msgs::domain>());        \
+    Attack<msgs::domain>(#domain, HeaderCases(valid), valid, 3); \
   }
-  SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_ATTACK)
+    SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_ATTACK)
 #undef SIGMAPLAN_ATTACK
 }
 
