@@ -1,4 +1,4 @@
-// Risk-aware MPPI (SPEC §4): sample, evaluate with agents predicted inside
+// Risk-aware MPPI (docs/ALGORITHM.md §4): sample, evaluate with agents predicted inside
 // every rollout, weight, update, warm start.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Parameters of the risk-aware MPPI planner (SPEC §3, §4). SI units.
+// Parameters of the risk-aware MPPI planner (docs/ALGORITHM.md §3, §4). SI units.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 namespace sigmaplan {
 
-/// How agents are predicted inside each rollout (SPEC §3).
+/// How agents are predicted inside each rollout (docs/ALGORITHM.md §3).
 enum class PredictionVariant {
   kEcutAware,      ///< ECUT, mode per sigma point (proposed)
   kEcutMean,       ///< ECUT, mode and velocity from the sigma points' mean

@@ -1,5 +1,5 @@
 // Rollout evaluation: the cost of sampled robot control sequences with agents
-// predicted inside every rollout (SPEC §3, §4).
+// predicted inside every rollout (docs/ALGORITHM.md §3, §4).
 //
 // Layout: controls are structure of arrays over samples (ControlSamples::ux
 // and ::uy are M x H, column k contiguous over samples), so batch evaluators

@@ -1,6 +1,6 @@
 // Evaluation of any range of an iteration's samples from a self-contained
 // input: what the planner runs locally and what a remote worker runs for the
-// shards it is handed (ARCHITECTURE.md, "ECUT inside the loop").
+// shards it is handed (docs/ARCHITECTURE.md, "Rollouts shared across processes").
 #pragma once
 
 #include <memory>

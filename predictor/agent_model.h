@@ -1,4 +1,4 @@
-// Agents as stochastic hybrid systems (SPEC §1).
+// Agents as stochastic hybrid systems (docs/ALGORITHM.md §1).
 //
 // Notation: p_agent is an agent position in the world frame [m], p_robot the
 // robot position [m], v an agent velocity [m/s]. A mode is active where all
@@ -12,7 +12,7 @@
 
 namespace sigmaplan {
 
-/// Floors of the potential fields and the noise model (SPEC §1: max(d, 0.01)).
+/// Floors of the potential fields and the noise model (docs/ALGORITHM.md §1: max(d, 0.01)).
 inline constexpr double kDistanceFloor = 0.01;  ///< [m]
 inline constexpr double kSpeedFloor = 1e-9;     ///< [m/s] below it tanh(beta/|v|) is 1
 
@@ -47,8 +47,8 @@ enum class NoiseModel {
   kConstant,        ///< constant velocity variance (reference code)
 };
 
-/// The §1 potential-field agent model, shared by the predictor and (with its
-/// own values) the ground-truth simulator.
+/// The potential-field agent model of docs/ALGORITHM.md §1, shared by the
+/// predictor and (with its own values) the ground-truth simulator.
 struct AgentModelParams {
   Eigen::Vector2d u_nominal{3.0, 0.0};  ///< [m/s] nominal velocity
   double gain{2.0};                     ///< potential-field gain g [m/s]

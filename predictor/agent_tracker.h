@@ -2,7 +2,7 @@
 // to one belief per person (mean, covariance, velocity).
 //
 // Two observation models (TrackerKind):
-//   * kDirect, the paper's (SPEC §5): mean = the last detected position,
+//   * kDirect, the paper's (docs/ALGORITHM.md §5): mean = the last detected position,
 //     covariance = belief_variance * I, velocity = the finite difference of
 //     the last two detections of that id over their stamp difference (zero
 //     for a track's first detection). A detection's covariance is checked

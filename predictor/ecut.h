@@ -1,5 +1,5 @@
-// Expansion-Compression Unscented Transform (SPEC §2) and the per-agent
-// prediction steps of SPEC §3.
+// Expansion-Compression Unscented Transform (docs/ALGORITHM.md §2) and the per-agent
+// prediction steps of docs/ALGORITHM.md §3.
 #pragma once
 
 #include <vector>
@@ -30,12 +30,12 @@ void CompressPoints(const WeightedPoints& expanded, Eigen::VectorXd* mean, Eigen
 /// Closed form of expansion followed by compression:
 ///   mu+ = sum_i w_i f_i,  Sigma+ = sum_i w_i [q_i + (f_i - mu+)(f_i - mu+)'].
 /// Equal to ExpandSigmaPoints + CompressPoints when the covariance weights of
-/// a child set sum to 1 (alpha^2 = 1 + beta, true for the SPEC defaults).
+/// a child set sum to 1 (alpha^2 = 1 + beta, true for the docs/ALGORITHM.md §2 defaults).
 void EcutClosedForm(const UtWeights& weights, const std::vector<Eigen::VectorXd>& f,
                     const std::vector<Eigen::MatrixXd>& q, Eigen::VectorXd* mean,
                     Eigen::MatrixXd* cov);
 
-/// How the mode of an agent is chosen during prediction (SPEC §3).
+/// How the mode of an agent is chosen during prediction (docs/ALGORITHM.md §3).
 enum class Switching {
   kPerSigmaPoint,  ///< each sigma point under its own mode (ecut-aware)
   kMean,           ///< mode and velocity of the mean for all points (ecut-mean)

@@ -1,4 +1,4 @@
-// Sigma points of Julier's scaled unscented transform (SPEC §2).
+// Sigma points of Julier's scaled unscented transform (docs/ALGORITHM.md §2).
 #pragma once
 
 #include <array>
@@ -8,7 +8,7 @@
 
 namespace sigmaplan {
 
-/// Julier's scaled unscented transform parameters (SPEC §2 defaults).
+/// Julier's scaled unscented transform parameters (docs/ALGORITHM.md §2 defaults).
 struct UtParams {
   double alpha{1.0};
   double beta{0.0};
@@ -30,7 +30,7 @@ UtWeights ComputeUtWeights(int n, const UtParams& params);
 /// covariance's largest diagonal entry.
 inline constexpr double kRelativeJitter = 1e-12;
 
-/// Counts covariance repairs (SPEC §2: count and report, never emit NaN).
+/// Counts covariance repairs (docs/ALGORITHM.md §2: count and report, never emit NaN).
 struct RepairStats {
   long jittered{0};   ///< Cholesky needed added jitter
   long non_finite{0}; ///< a non-finite covariance was replaced

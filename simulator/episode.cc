@@ -76,7 +76,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
   for (int step = 0; step < scenario.episode_steps; ++step) {
     // The planner sees the people through the sensor and the tracker; with
     // the defaults (exact sensor, direct tracker) that is the paper's
-    // observation model (SPEC §5). A rejected detection leaves its person
+    // observation model (docs/ALGORITHM.md §5). A rejected detection leaves its person
     // out of this step's beliefs.
     const std::int64_t stamp_ns = world.stamp_ns();
     tracker.Update(stamp_ns, world.Detections());

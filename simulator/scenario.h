@@ -1,4 +1,4 @@
-// A scenario: world, robot task, agents, planner and ground truth (SPEC §5).
+// A scenario: world, robot task, agents, planner and ground truth (docs/ALGORITHM.md §5).
 #pragma once
 
 #include <string>
@@ -19,7 +19,7 @@ struct AgentStart {
 };
 
 /// Social-force agents (Helbing & Molnar 1995) with circular potentials: a
-/// model-mismatch option for the ground truth (SPEC §5; values of SPEC §6).
+/// model-mismatch option for the ground truth (docs/ALGORITHM.md §5; values of §6).
 struct SocialForceParams {
   double relaxation_time{0.5};     ///< tau [s] to reach the desired velocity
   double max_speed_factor{1.5};    ///< speed <= factor * |desired velocity|
@@ -29,10 +29,11 @@ struct SocialForceParams {
   double obstacle_range{0.2};      ///< R [m]
 };
 
-/// Ground-truth agents. By default the §1 model with its own parameters
-/// (`model`: gains, noise, repulsion may differ from the planner's). With
-/// `social_force`, agents accelerate towards model.u_nominal (the desired
-/// velocity) under social forces, with model's velocity noise on top.
+/// Ground-truth agents. By default the docs/ALGORITHM.md §1 model with its
+/// own parameters (`model`: gains, noise, repulsion may differ from the
+/// planner's). With `social_force`, agents accelerate towards
+/// model.u_nominal (the desired velocity) under social forces, with model's
+/// velocity noise on top.
 struct TruthParams {
   AgentModelParams model{};
   bool social_force{false};
@@ -59,8 +60,9 @@ struct Scenario {
   PlannerParams planner{};
   SensorParams sensor{};               ///< how the people are detected
   /// Detections to the planner's beliefs. The default, kDirect with
-  /// belief_variance 0.05, is the paper's observation model (SPEC §5): mean =
-  /// observed position, covariance = 0.05 I [m²], finite-difference velocity.
+  /// belief_variance 0.05, is the paper's observation model
+  /// (docs/ALGORITHM.md §5): mean = observed position, covariance = 0.05 I
+  /// [m²], finite-difference velocity.
   TrackerParams tracker{};
 };
 

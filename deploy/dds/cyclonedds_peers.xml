@@ -4,7 +4,7 @@
      (this one included) under Peers and name this host's interface. Edit the
      addresses: 192.0.2.x are placeholders from the documentation range
      (RFC 5737). With multicast blocked, AllowMulticast must be false
-     (DDS-NOTES.md: left on, dds_delete() hung). -->
+     (docs/DDS.md: left on, dds_delete() hung). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>

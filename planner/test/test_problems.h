@@ -9,7 +9,7 @@
 
 namespace sigmaplan::testing {
 
-/// The case-1 world of SPEC §5: two obstacles, ten agents, robot and goal.
+/// The case-1 world of docs/ALGORITHM.md §5: two obstacles, ten agents, robot and goal.
 struct Case1Problem {
   PlannerParams params;
   AgentModelParams model;

@@ -1,6 +1,6 @@
-// Tests of the §1 potential-field agent model (SPEC §1).
+// Tests of the potential-field agent model (docs/ALGORITHM.md §1).
 //
-// Reference values are hand-computed from the SPEC §1 formulas with the
+// Reference values are hand-computed from the docs/ALGORITHM.md §1 formulas with the
 // standard values tanh(1) = 0.7615941559557649 and tanh(2) = 0.9640275800758169
 // (Abramowitz & Stegun table 4.21; also Python's math.tanh). The geometry is
 // chosen so that every unit vector is (0.6, 0.8), a 3-4-5 triangle.
@@ -40,7 +40,7 @@ TEST(RobotField, HandComputedValueAtDistanceOne) {
   const AgentModelParams params;  // g = 2, d_s = 2
   const Eigen::Vector2d robot(1.0, 1.0);
   const Eigen::Vector2d agent = robot + 1.0 * kUnit34;  // d = 1
-  // SPEC §1: g tanh(1/d) (x_p - x_r) / d = 2 tanh(1) (0.6, 0.8).
+  // docs/ALGORITHM.md §1: g tanh(1/d) (x_p - x_r) / d = 2 tanh(1) (0.6, 0.8).
   const Eigen::Vector2d expected = 2.0 * kTanh1 * kUnit34;
   const Eigen::Vector2d field = RobotField(params, agent, robot);
   EXPECT_NEAR(field.x(), expected.x(), kFormulaTol);
@@ -90,7 +90,7 @@ TEST(ObstacleField, HandComputedValueAtHalfMetreClearance) {
   const AgentModelParams params;
   const Circle obstacle{Eigen::Vector2d(-1.0, 2.0), 1.0};
   const Eigen::Vector2d agent = obstacle.center + 1.5 * kUnit34;  // d_c = 1.5, clearance 0.5
-  // SPEC §1: g tanh(1/(d_c - r)) (x_p - o)/d_c = 2 tanh(2) (0.6, 0.8).
+  // docs/ALGORITHM.md §1: g tanh(1/(d_c - r)) (x_p - o)/d_c = 2 tanh(2) (0.6, 0.8).
   const Eigen::Vector2d expected = 2.0 * kTanh2 * kUnit34;
   const Eigen::Vector2d field = ObstacleField(params, agent, {obstacle});
   EXPECT_NEAR(field.x(), expected.x(), kFormulaTol);
@@ -175,7 +175,7 @@ TEST(DeterministicVelocity, AttentiveOnlyInsideTheSensingRadius) {
   EXPECT_EQ(mode, 1);
   EXPECT_EQ(v_out, params.u_nominal);
 
-  // SPEC §1: the region is ||x_p - x_r|| <= d_s, so the boundary is attentive.
+  // docs/ALGORITHM.md §1: the region is ||x_p - x_r|| <= d_s, so the boundary is attentive.
   DeterministicVelocity(params, agent, Eigen::Vector2d(2.0, 0.0), kNoObstacles, kNoOthers, &mode);
   EXPECT_EQ(mode, 0);
 }

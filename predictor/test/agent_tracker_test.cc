@@ -78,10 +78,10 @@ TEST(RejectReason, StableNames) {
   EXPECT_STREQ(TrackerKindName(TrackerKind::kKalman), "kalman");
 }
 
-// The numbers RunEpisode has always handed the planner (SPEC §5): mean = the
-// detected position, covariance 0.05 I, velocity = (p_k - p_{k-1}) / 0.05 and
-// zero at the first step. Compared with EXPECT_EQ: the same operations in the
-// same order give the same bits.
+// The numbers RunEpisode has always handed the planner (docs/ALGORITHM.md
+// §5): mean = the detected position, covariance 0.05 I, velocity =
+// (p_k - p_{k-1}) / 0.05 and zero at the first step. Compared with EXPECT_EQ:
+// the same operations in the same order give the same bits.
 TEST(AgentTrackerDirect, ReproducesTheEpisodeBeliefs) {
   const double dt = 0.05;
   AgentTracker tracker(TrackerParams{});

@@ -1,5 +1,5 @@
 // Tests of the Expansion-Compression Unscented Transform and the per-agent
-// prediction steps (SPEC §2, §3).
+// prediction steps (docs/ALGORITHM.md §2, §3).
 #include "predictor/ecut.h"
 
 #include <algorithm>
@@ -20,10 +20,10 @@
 namespace sigmaplan {
 namespace {
 
-// Closed form vs. explicit expansion: algebraically identical (SPEC §2); the
-// explicit route sums (2n+1)^2 <= 49 products after a Cholesky per child, on
-// O(1..10) numbers, so roundoff is ~1e-15 relative and 1e-12 (the brief's
-// figure) leaves a thousandfold headroom.
+// Closed form vs. explicit expansion: algebraically identical
+// (docs/ALGORITHM.md §2); the explicit route sums (2n+1)^2 <= 49 products
+// after a Cholesky per child, on O(1..10) numbers, so roundoff is ~1e-15
+// relative and 1e-12 (the brief's figure) leaves a thousandfold headroom.
 constexpr double kClosedFormRelTol = 1e-12;
 
 // Two evaluations of the same formula (e.g. EcutStep's 2-D specialisation of
@@ -31,14 +31,14 @@ constexpr double kClosedFormRelTol = 1e-12;
 // O(1) terms: a few ulp; 1e-14 is ~50 ulp, far below any modelling change.
 constexpr double kSameSumsTol = 1e-14;
 
-constexpr double kDt = 0.05;  // [s] SPEC §5
+constexpr double kDt = 0.05;  // [s] docs/ALGORITHM.md §5
 
 const std::vector<Eigen::Vector2d> kNoOthers;
 
 using testing::RandomCovariance;
 using testing::RandomMatrix;
 
-// The case-1 agent model with the paper's noise alpha = 4/dt = 80 (SPEC §1).
+// The case-1 agent model with the paper's noise alpha = 4/dt = 80 (docs/ALGORITHM.md §1).
 AgentModelParams CaseOneModel() {
   AgentModelParams model;
   model.noise_alpha = 4.0 / kDt;
@@ -94,7 +94,8 @@ TEST(EcutClosedForm, EqualsExplicitExpansionAndCompression) {
   SCOPED_TRACE("seed = " + std::to_string(kSeed));
   std::mt19937_64 rng(kSeed);
   constexpr int kTrials = 20;
-  // The SPEC defaults and another kappa; the identity needs alpha^2 = 1 + beta.
+  // The defaults of docs/ALGORITHM.md §2 and another kappa; the identity
+  // needs alpha^2 = 1 + beta.
   for (const UtParams& p : {UtParams{}, UtParams{1.0, 0.0, 2.0}}) {
     for (int n : {2, 3}) {
       const UtWeights w = ComputeUtWeights(n, p);
@@ -182,7 +183,8 @@ CloudMoments Moments(const std::vector<Eigen::Vector2d>& particles) {
 }
 
 // One step of the hybrid model for every particle, written out here from
-// SPEC §1 independently of ParticleStep: x += dt (v(x) + sigma(v) w), w ~ N(0, I).
+// docs/ALGORITHM.md §1 independently of ParticleStep:
+// x += dt (v(x) + sigma(v) w), w ~ N(0, I).
 void HybridModelStep(const AgentModelParams& model, const Eigen::Vector2d& robot,
                      std::mt19937_64& rng, std::vector<Eigen::Vector2d>* particles) {
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -250,7 +252,7 @@ TEST(EcutVsMonteCarlo, MomentsAgreeWithTheHybridModelAlongACrossingPath) {
   constexpr std::uint64_t kSeed = 0xec07c0de;
   constexpr int kParticles = 100000;
   constexpr int kSteps = 20;
-  constexpr double kInitialVariance = 0.05;  // [m^2] per axis, SPEC §5
+  constexpr double kInitialVariance = 0.05;  // [m^2] per axis, docs/ALGORITHM.md §5
   std::cout << "[ seed ] EcutVsMonteCarlo seed = " << kSeed << ", " << kParticles
             << " particles\n";
   SCOPED_TRACE("seed = " + std::to_string(kSeed));

@@ -1,4 +1,4 @@
-// Tests of the sigma points and covariance repair (SPEC §2).
+// Tests of the sigma points and covariance repair (docs/ALGORITHM.md §2).
 #include "predictor/unscented.h"
 
 #include <cmath>
@@ -59,7 +59,7 @@ double MaxAbsDiagonal(const Eigen::MatrixXd& m) { return m.diagonal().cwiseAbs()
 
 TEST(UtWeights, MeanWeightsSumToOne) {
   const std::vector<UtParams> variants = {
-      {1.0, 0.0, 1.0},   // SPEC §2 defaults
+      {1.0, 0.0, 1.0},   // docs/ALGORITHM.md §2 defaults
       {0.5, 2.0, 0.0},   // Wan & van der Merwe style, Gaussian beta
       {1e-3, 2.0, 0.0},  // a tiny alpha: large negative centre weight
       {1.0, 0.0, 0.0},   // kappa = 0
@@ -84,8 +84,9 @@ TEST(UtWeights, MeanWeightsSumToOne) {
 }
 
 TEST(UtWeights, SpecValuesForTwoDimensions) {
-  // SPEC §2: alpha 1, beta 0, kappa 1, n = 2: lambda = 1, w_0 = 1/3, w_i = 1/6,
-  // spread sqrt(n + lambda) = sqrt(3), the same weights for mean and covariance.
+  // docs/ALGORITHM.md §2: alpha 1, beta 0, kappa 1, n = 2: lambda = 1,
+  // w_0 = 1/3, w_i = 1/6, spread sqrt(n + lambda) = sqrt(3), the same weights
+  // for mean and covariance.
   constexpr double kTol = 4 * kEps;  // a few ulp: each value is one or two flops
   const UtWeights w = ComputeUtWeights(2, UtParams{});
   EXPECT_NEAR(w.spread * w.spread - 2.0, 1.0, kTol);  // lambda
@@ -271,7 +272,7 @@ TEST(RobustCholesky, PositiveDefiniteInputIsNotJittered) {
 }
 
 TEST(RobustCholesky, SymmetrisesTheInput) {
-  // An asymmetric input is treated as its symmetric part (SPEC §2).
+  // An asymmetric input is treated as its symmetric part (docs/ALGORITHM.md §2).
   const Eigen::Matrix2d cov = (Eigen::Matrix2d() << 2.0, 0.4, 0.6, 1.0).finished();
   const Eigen::Matrix2d sym = 0.5 * (cov + cov.transpose());
   const Eigen::MatrixXd l = RobustCholesky(cov, nullptr);

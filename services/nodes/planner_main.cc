@@ -1,4 +1,4 @@
-// sigmaplan-planner: the MPPI coordinator (ARCHITECTURE.md). Plans on every
+// sigmaplan-planner: the MPPI coordinator (docs/ARCHITECTURE.md). Plans on every
 // new beliefs message; shards the samples over live workers with a deadline,
 // evaluates its own share and every missing shard itself in the same period.
 #include <algorithm>

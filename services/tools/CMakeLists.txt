@@ -1,5 +1,5 @@
 # Command-line tools: sigmaplan-episode (one in-process episode) and sigmaplan-eval (the
-# Monte Carlo comparison of prediction variants, SPEC §5).
+# Monte Carlo comparison of prediction variants, docs/ALGORITHM.md §5).
 
 # Shared by both tools: flag parsing, reports (statistics, summaries, CSVs),
 # output directories, plot scripts, progress bar.

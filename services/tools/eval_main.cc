@@ -1,6 +1,7 @@
-// sigmaplan-eval: the Monte Carlo comparison of prediction variants (SPEC §5):
-// N episodes per variant with paired seeds, run on worker threads, summarised
-// as a markdown table; optionally the per-step CSV and plots.
+// sigmaplan-eval: the Monte Carlo comparison of prediction variants
+// (docs/ALGORITHM.md §5): N episodes per variant with paired seeds, run on
+// worker threads, summarised as a markdown table; optionally the per-step CSV
+// and plots.
 #include <algorithm>
 #include <atomic>
 #include <chrono>

@@ -21,7 +21,7 @@ enum class Reliability { kReliable, kBestEffort };
 enum class Durability { kVolatile, kTransientLocal };
 
 /// Every QoS policy the services set; all are set explicitly on both sides,
-/// since vendor defaults differ (DDS-NOTES.md).
+/// since vendor defaults differ (docs/DDS.md).
 struct Qos {
   Reliability reliability{Reliability::kReliable};
   Durability durability{Durability::kVolatile};

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The layers of ARCHITECTURE.md, checked on the includes:
+# The layers of docs/ARCHITECTURE.md, checked on the includes:
 #  * predictor/, planner/, simulator/ include no DDS, protobuf or services header;
 #  * vendor (Fast DDS, Cyclone DDS) headers and generated wire types appear
 #    only in services/transport/fastdds/ and services/transport/cyclonedds/

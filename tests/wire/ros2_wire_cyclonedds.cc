@@ -2,7 +2,7 @@
 // (one participant with user_data "enclave=/;", topics rt/<name>, types
 // <pkg>::msg::dds_::<Type>_ from tests/wire/humble/*.idl by `idlc -x final`,
 // rclcpp::QoS(10) set explicitly). Loopback configuration given to
-// dds_create_domain (DDS-NOTES.md): lo only, no multicast, peer 127.0.0.1.
+// dds_create_domain (docs/DDS.md): lo only, no multicast, peer 127.0.0.1.
 // Modes and checks: wire_node.h.
 #include <dds/dds.h>
 

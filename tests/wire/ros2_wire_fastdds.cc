@@ -2,7 +2,7 @@
 // participant with user_data "enclave=/;", topics rt/<name>, types
 // <pkg>::msg::dds_::<Type>_ from tests/wire/humble/*.idl by fastddsgen,
 // rclcpp::QoS(10) set explicitly). UDPv4 on 127.0.0.1 only, initial peer
-// 127.0.0.1 (DDS-NOTES.md, loopback). Modes and checks: wire_node.h.
+// 127.0.0.1 (docs/DDS.md, loopback). Modes and checks: wire_node.h.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 

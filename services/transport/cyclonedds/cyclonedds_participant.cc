@@ -29,7 +29,7 @@ struct QosHandle {
 };
 
 /// Every policy the services rely on, set explicitly (vendor defaults
-/// differ, DDS-NOTES.md). Writers send XCDR1, the one encoding Fast DDS 2.9
+/// differ, docs/DDS.md). Writers send XCDR1, the one encoding Fast DDS 2.9
 /// reads; readers accept what Cyclone accepts for @final types.
 void ApplyQos(const Qos& q, bool writer, dds_qos_t* qos) {
   dds_qset_reliability(qos,

@@ -212,7 +212,7 @@ class FastParticipant final : public Participant {
   explicit FastParticipant(const ParticipantOptions& options) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // Reads FASTRTPS_DEFAULT_PROFILES_FILE now: it is otherwise read lazily
-    // and silently skipped (DDS-NOTES.md).
+    // and silently skipped (docs/DDS.md).
     factory->load_profiles();
     if (!options.profiles_file.empty() &&
         factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK) {
