@@ -137,5 +137,8 @@ int main(int argc, char** argv) {
             << ", workers in the planner's status: " << known
             << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
   ok = ok && counted && known <= kMaxKnownWorkers;
+  // Unlocked before the reader declared after `lock` is deleted: deleting a
+  // reader waits for its running callback, which waits for the mutex.
+  lock.unlock();
   return ok ? 0 : 1;
 }
