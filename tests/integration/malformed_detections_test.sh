@@ -10,12 +10,14 @@ out="${PIPELINE_LOGS}/run"
 mkdir -p "${out}"
 start_pipeline "${CONFIG_RT}" w1
 (
-  sleep 3
+  sleep 2
   rc=0
-  "${BUILD_DIR}/tests/integration/inject_detections" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
+  # Plans first: a short plan is only looked at while the planner plans
+  # (it stops at the goal).
+  "${BUILD_DIR}/tests/integration/inject_plans" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
     --backend "$(backend_of tracker)" \
     > "${PIPELINE_LOGS}/inject.out" 2>&1 || rc=$?
-  "${BUILD_DIR}/tests/integration/inject_plans" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
+  "${BUILD_DIR}/tests/integration/inject_detections" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
     --backend "$(backend_of tracker)" \
     >> "${PIPELINE_LOGS}/inject.out" 2>&1 || rc=$?
   echo "${rc}" > "${PIPELINE_LOGS}/inject.rc"
