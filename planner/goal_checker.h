@@ -52,8 +52,6 @@ class GoalChecker {
   Eigen::Vector2d TurnCommand(const RobotParams& robot_params, const Eigen::Vector3d& robot,
                               const Goal& goal) const;
 
-  const GoalCheckerParams& params() const { return params_; }
-
  private:
   GoalCheckerParams params_;
   bool xy_reached_{false};

@@ -43,15 +43,14 @@ def run_instance(eval_bin, family, profile, seed, variants, out_dir, jobs):
                     "--episodes", "1", "--seed-base", str(seed), "--jobs", str(jobs),
                     "--out-dir", run_dir], check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
-    p = profile
     result = {}
     for (variant, s), rows in metrics.read_eval_csv(os.path.join(run_dir, "steps.csv")).items():
         episode = metrics.Episode(
             variant=variant, seed=s, dt=0.05, t=[r["t"] for r in rows],
             robot=[(r["robot_x"], r["robot_y"]) for r in rows],
             min_agent_dist=[r["min_agent_dist"] for r in rows], start=families.START,
-            goal=families.GOAL, goal_tolerance=0.3, contact_distance=p.contact,
-            episode_time=p.seconds)
+            goal=families.GOAL, goal_tolerance=0.3, contact_distance=profile.contact,
+            episode_time=profile.seconds)
         m = metrics.episode_metrics(episode)
         m["planner_ms"] = statistics.mean(r["planner_ms"] for r in rows)
         result[variant] = m

@@ -48,7 +48,6 @@ class StampGuard {
                : stamp + " is not after the last accepted stamp " + std::to_string(last_ns_);
   }
 
-  bool has_last() const { return has_last_; }
   std::int64_t last_ns() const { return last_ns_; }
 
  private:
