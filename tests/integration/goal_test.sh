@@ -11,7 +11,7 @@ mkdir -p "${out}"
 start_pipeline "${config}" w1
 (
   rc=0
-  "${BUILD_DIR}/tests/integration/goal_client" --config "${config}" --domain "${DOMAIN}" \
+  bounded 120 "${BUILD_DIR}/tests/integration/goal_client" --config "${config}" --domain "${DOMAIN}" \
     --backend "$(backend_of tracker)" > "${PIPELINE_LOGS}/goal.out" 2>&1 || rc=$?
   echo "${rc}" > "${PIPELINE_LOGS}/goal.rc"
 ) &

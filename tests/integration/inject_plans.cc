@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
   }
   std::cout << (ok ? "every malformed plan refused under its reason" : "MISSING counts")
             << std::endl;
+  // Entities are created and deleted with the mutex free: matching the new
+  // WorkerStatus writer to our own `status` reader takes that reader's lock,
+  // which Fast DDS holds while its callback waits for the mutex (a deadlock
+  // seen once in CI).
+  lock.unlock();
 
   // Made-up workers: more ids than the planner keeps.
   constexpr int kFakeWorkers = 200;
@@ -109,7 +114,6 @@ int main(int argc, char** argv) {
       });
   auto fake = participant->CreateWriter<msgs::WorkerStatus>(
       transport::RosTopic(topics::kWorkerStatus), transport::kRos2Default);
-  lock.unlock();
   const auto match_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while ((fake->matched() < 1 || planner_reader->matched() < 1) &&
          std::chrono::steady_clock::now() < match_by) {
@@ -137,8 +141,6 @@ int main(int argc, char** argv) {
             << ", workers in the planner's status: " << known
             << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
   ok = ok && counted && known <= kMaxKnownWorkers;
-  // Unlocked before the reader declared after `lock` is deleted: deleting a
-  // reader waits for its running callback, which waits for the mutex.
   lock.unlock();
   return ok ? 0 : 1;
 }

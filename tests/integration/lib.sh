@@ -53,6 +53,28 @@ start_pipeline() {
   role_start planner planner "${config}"
 }
 
+# bounded SECONDS CMD...: CMD with a time limit; on a hang, every thread's
+# stack goes to stderr (gdb, where installed) before CMD is killed.
+bounded() {
+  local limit="$1" pid waited=0
+  shift
+  "$@" &
+  pid=$!
+  while kill -0 "${pid}" 2> /dev/null; do
+    if [ "${waited}" -ge "$((limit * 10))" ]; then
+      echo "TIMEOUT: $* ran longer than ${limit} s; its threads:" >&2
+      command -v gdb > /dev/null &&
+        timeout 30 gdb -batch -p "${pid}" -ex "thread apply all bt" >&2 2> /dev/null || true
+      kill -9 "${pid}" 2> /dev/null || true
+      wait "${pid}" || true
+      return 124
+    fi
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  wait "${pid}"
+}
+
 # run_sim CONFIG OUT_DIR: the simulator in the foreground; its summary on stdout.
 run_sim() {
   timeout 120 "${PIPELINE_BIN}/sigmaplan-sim" --config "$1" --domain "${DOMAIN}" --out-dir "$2" \

@@ -14,10 +14,10 @@ start_pipeline "${CONFIG_RT}" w1
   rc=0
   # Plans first: a short plan is only looked at while the planner plans
   # (it stops at the goal).
-  "${BUILD_DIR}/tests/integration/inject_plans" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
+  bounded 120 "${BUILD_DIR}/tests/integration/inject_plans" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
     --backend "$(backend_of tracker)" \
     > "${PIPELINE_LOGS}/inject.out" 2>&1 || rc=$?
-  "${BUILD_DIR}/tests/integration/inject_detections" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
+  bounded 120 "${BUILD_DIR}/tests/integration/inject_detections" --config "${CONFIG_RT}" --domain "${DOMAIN}" \
     --backend "$(backend_of tracker)" \
     >> "${PIPELINE_LOGS}/inject.out" 2>&1 || rc=$?
   echo "${rc}" > "${PIPELINE_LOGS}/inject.rc"
