@@ -53,9 +53,9 @@ suite() {
     --variants "${variants}" --out "${out}/suite_${profile}_${tag}" "$@" > /dev/null
 }
 suite realistic "${episodes}" ecut-aware,ecut-unaware,const-velocity main
-# The same people with the paper's planner settings: what the two options change.
-suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity undiscounted \
-  --risk-discount 1 --target-ess 0
+# The same people with the paper's planner settings: what the four options change.
+suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity plain \
+  --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0
 suite paper "${episodes}" ecut-aware,ecut-unaware,const-velocity main
 minutes=$(( ($(date +%s) - started + 59) / 60 ))
 
@@ -97,7 +97,7 @@ EOF
   body "${out}/case1_reference_70.md"
   echo
   cat "${out}/case1_reference_70.convergence.md"
-  for run in realistic_main realistic_undiscounted paper_main; do
+  for run in realistic_main realistic_plain paper_main; do
     echo
     sed 's/^# /## /; s/^## \([a-z_0-9]*\)$/### \1/; s/^## All families$/### All families/' \
       "${out}/suite_${run}/report.md"

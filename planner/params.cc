@@ -86,8 +86,11 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(NonNegative(c.robot_radius), "cost.robot_radius", ">= 0", c.robot_radius);
   RequireParam(NonNegative(c.agent_radius), "cost.agent_radius", ">= 0", c.agent_radius);
   RequireParam(Positive(c.barrier_floor), "cost.barrier_floor", "> 0", c.barrier_floor);
+  RequireParam(c.barrier_range > 0.0, "cost.barrier_range", "> 0", c.barrier_range);
   RequireParam(std::isfinite(c.risk_discount) && c.risk_discount > 0.0 && c.risk_discount <= 1.0,
                "cost.risk_discount", "in (0, 1]", c.risk_discount);
+  RequireParam(Positive(c.geodesic_resolution), "cost.geodesic_resolution", "> 0", c.geodesic_resolution);
+  RequireParam(NonNegative(c.geodesic_clearance), "cost.geodesic_clearance", ">= 0", c.geodesic_clearance);
   RequireParam(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
   RequireParam(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
                "finite and > 0", p.robot.u_max.minCoeff());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -49,12 +50,24 @@ struct CostParams {
   double robot_radius{0.0};      ///< [m] subtracted from every distance
   double agent_radius{0.0};      ///< [m]
   double barrier_floor{0.01};    ///< [m] denominators floored here
+  /// [m] > 0: every barrier w / d becomes w (1 - d/range)² / d: the same
+  /// near the body, zero with a zero slope from `range` on. Infinite: the
+  /// paper's barriers, which push at any distance (and hold the robot off a
+  /// goal with an obstacle or a person a few metres away).
+  double barrier_range{std::numeric_limits<double>::infinity()};
   bool obstacle_center_distance{false};  ///< reference variant: centre distance
   double control_weight{0.0};    ///< gamma: weight of v' Sigma^-1 u
   /// delta in (0, 1]: the agent (risk) term of horizon step k (k = 0 the
   /// first predicted step) is weighted delta^k. 1: the paper (undiscounted);
   /// < 1: far, wide forecasts weigh less (the plan is redone every period).
   double risk_discount{1.0};
+  /// The goal cost on the distance around the obstacles (planner/goal_field.h)
+  /// instead of the straight one. false: the paper.
+  bool geodesic_goal{false};
+  double geodesic_resolution{0.1};  ///< [m] its grid, > 0
+  /// [m] >= 0: obstacles are grown by robot_radius + this for the field (a
+  /// gap narrower than twice that is no way through).
+  double geodesic_clearance{0.1};
 };
 
 enum class RobotKind { kSingleIntegrator, kUnicycle };

@@ -106,17 +106,24 @@ double AgentWeightAt(const CostParams& cost, int k) {
 
 double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
                   double agent_weight) {
+  // w (1 - d/R)² / d with d floored, zero beyond R = barrier_range: w / d
+  // near the body, value and slope zero at R (with R infinite: w / d exactly).
+  const double inv_range = 1.0 / cost.barrier_range;
+  auto barrier = [&](double w, double d) {
+    const double floored = std::max(d, cost.barrier_floor);
+    const double t = std::max(1.0 - floored * inv_range, 0.0);
+    return w * t * t / floored;
+  };
   double q = 0.0;
   if (!lcbs.empty()) {
     if (cost.risk_form == RiskForm::kMin) {
-      const double lcb_min = *std::min_element(lcbs.begin(), lcbs.end());
-      q += agent_weight / std::max(lcb_min, cost.barrier_floor);
+      q += barrier(agent_weight, *std::min_element(lcbs.begin(), lcbs.end()));
     } else {
       const double w = agent_weight / static_cast<double>(lcbs.size());
-      for (double l : lcbs) q += w / std::max(l, cost.barrier_floor);
+      for (double l : lcbs) q += barrier(w, l);
     }
   }
-  if (std::isfinite(clearance)) q += cost.obstacle_weight / std::max(clearance, cost.barrier_floor);
+  if (std::isfinite(clearance)) q += barrier(cost.obstacle_weight, clearance);
   return q;
 }
 
@@ -127,15 +134,40 @@ RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModel
   ValidateAgentModel(model_);
   weights_ = ComputeUtWeights(2, params_.prediction.ut);
   noise_inverse_ = Eigen::Matrix2d::Identity() / params_.mppi.noise_variance;
+  // Made here for the configured goal: copies share it.
+  goal_field_ = MakeGoalField(params_.cost, obstacles_, params_.cost.goal);
 }
 
 PredictionContext RolloutEvaluator::Context() const {
   return {&model_, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
 }
 
+std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
+                                               const std::vector<Circle>& obstacles,
+                                               const Eigen::Vector2d& goal) {
+  if (!cost.geodesic_goal) return nullptr;
+  GoalFieldParams field;
+  field.resolution = cost.geodesic_resolution;
+  field.inflation = cost.robot_radius + cost.geodesic_clearance;
+  return std::make_shared<const GoalField>(goal, obstacles, field);
+}
+
+std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,
+                                                 const CostParams& cost,
+                                                 const std::vector<Circle>& obstacles,
+                                                 const Eigen::Vector2d& goal) {
+  if (current != nullptr && current->goal() == goal) return current;
+  return MakeGoalField(cost, obstacles, goal);
+}
+
+void RolloutEvaluator::SetGoal(const Eigen::Vector2d& goal) {
+  params_.cost.goal = goal;
+  goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, goal);
+}
+
 void RolloutEvaluator::SetInput(const RolloutInput& input) {
   input_ = input;
-  params_.cost.goal = input.goal;
+  SetGoal(input.goal);
   initial_sigma_.clear();
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(
@@ -236,7 +268,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
                     ? DistanceLcb(cost, p_next, cloud[a].data(), particle_weights.data(), particles)
                     : DistanceLcb(cost, p_next, sigma[a].data(), sigma_weights.data(), kSigma2);
     }
-    const double qc = GoalCost(cost, p_next);
+    const double qc = GoalCost(cost, goal_field_.get(), p_next);
     const double qh =
         SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next), AgentWeightAt(cost, k));
     const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
@@ -252,7 +284,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
       trace->control_cost += qu;
     }
   }
-  const double terminal = GoalCost(cost, x.head<2>());
+  const double terminal = GoalCost(cost, goal_field_.get(), x.head<2>());
   if (trace != nullptr) trace->goal_cost += terminal;
   return total + terminal;
 }

@@ -8,10 +8,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "planner/goal_field.h"
 #include "planner/params.h"
 #include "predictor/agent_model.h"
 #include "predictor/ecut.h"
@@ -77,10 +79,25 @@ double AgentWeightAt(const CostParams& cost, int k);
 double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
                   double agent_weight);
 
-/// Q_c = gamma1 ||p - goal||².
-inline double GoalCost(const CostParams& cost, const Eigen::Vector2d& p) {
-  return cost.goal_weight * (p - cost.goal).squaredNorm();
+/// Q_c = gamma1 D(p)²: D the straight distance to cost.goal, or with a field
+/// (cost.geodesic_goal) the distance around the obstacles.
+inline double GoalCost(const CostParams& cost, const GoalField* field, const Eigen::Vector2d& p) {
+  if (field == nullptr) return cost.goal_weight * (p - cost.goal).squaredNorm();
+  const double d = field->Distance(p);
+  return cost.goal_weight * d * d;
 }
+
+/// The goal field of cost.geodesic_goal for `goal` (null without it). Every
+/// evaluator builds it the same way: the same bits in every process.
+std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
+                                               const std::vector<Circle>& obstacles,
+                                               const Eigen::Vector2d& goal);
+
+/// `current` if it was made for `goal`, else a new one (MakeGoalField).
+std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,
+                                                 const CostParams& cost,
+                                                 const std::vector<Circle>& obstacles,
+                                                 const Eigen::Vector2d& goal);
 
 /// What one rollout predicted, step by step (for plans, forecasts, plots).
 struct RolloutTrace {
@@ -113,6 +130,10 @@ class RolloutEvaluator {
   /// Sets the iteration's input and precomputes what all samples share.
   void SetInput(const RolloutInput& input);
 
+  /// Only the goal (and its field) of SetInput: for an evaluator kept for
+  /// traces while another one evaluates the samples.
+  void SetGoal(const Eigen::Vector2d& goal);
+
   /// Cost S_m of sample m; fills *trace if not null. Thread-safe (const).
   double EvaluateSample(const ControlSamples& samples, int m, RolloutTrace* trace,
                         RepairStats* stats) const;
@@ -135,6 +156,7 @@ class RolloutEvaluator {
   RolloutInput input_;
   std::vector<Sigma2> initial_sigma_;  ///< per agent, from the beliefs
   Eigen::Matrix2d noise_inverse_{Eigen::Matrix2d::Identity()};
+  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal
 };
 
 }  // namespace sigmaplan

@@ -146,6 +146,7 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
   std::string why;
   if (!Supports(params_, model_, &why)) throw std::invalid_argument("batch evaluator: " + why);
   weights_ = ComputeUtWeights(2, params_.prediction.ut);
+  goal_field_ = MakeGoalField(params_.cost, obstacles_, params_.cost.goal);
   // Beyond the largest range an attentive mode needs, no point is attentive.
   double range = -std::numeric_limits<double>::infinity();
   for (const Mode& mode : model_.modes) {
@@ -174,6 +175,7 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   input_ = input;
   params_.cost.goal = input.goal;
+  goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, input.goal);
   const PredictionConfig& pred = params_.prediction;
   initial_sigma_.clear();
   belief_factor_.clear();
@@ -553,8 +555,23 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const T radii = static_cast<T>(cost.robot_radius + cost.agent_radius);
   const T risk_alpha = static_cast<T>(cost.risk_alpha);
   const T barrier_floor = static_cast<T>(cost.barrier_floor);
+  const T inv_range = static_cast<T>(1.0 / cost.barrier_range);
+  auto barrier = [&](T w, T d) {  // SafetyCost's
+    const T floored = std::max(d, barrier_floor);
+    const T t = std::max(T(1) - floored * inv_range, T(0));
+    return w * t * t / floored;
+  };
   const T goal_weight = static_cast<T>(cost.goal_weight);
   const T goal_x = static_cast<T>(cost.goal.x()), goal_y = static_cast<T>(cost.goal.y());
+  const GoalField* field = goal_field_.get();
+  auto goal_cost = [&](T x, T y) {
+    if (field != nullptr) {
+      const T d = field->Lookup<T>(x, y);
+      return goal_weight * d * d;
+    }
+    const T gx = x - goal_x, gy = y - goal_y;
+    return goal_weight * (gx * gx + gy * gy);
+  };
   long jittered = 0;
 
   // Initial agent state: ECUT agents start on the shared trajectory.
@@ -732,12 +749,12 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         for (int l = 0; l < N; ++l) {
           T lo = b->lcb[0][l];
           for (int a = 1; a < agents; ++a) lo = std::min(lo, b->lcb[a][l]);
-          qh[l] = weight / std::max(lo, barrier_floor);
+          qh[l] = barrier(weight, lo);
         }
       } else {
         const T wa = static_cast<T>(AgentWeightAt(cost, k) / agents);
         for (int a = 0; a < agents; ++a) {
-          for (int l = 0; l < N; ++l) qh[l] += wa / std::max(b->lcb[a][l], barrier_floor);
+          for (int l = 0; l < N; ++l) qh[l] += barrier(wa, b->lcb[a][l]);
         }
       }
     }
@@ -753,20 +770,17 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         }
       }
       const T weight = static_cast<T>(cost.obstacle_weight);
-      for (int l = 0; l < N; ++l) qh[l] += weight / std::max(clear[l], barrier_floor);
+      for (int l = 0; l < N; ++l) qh[l] += barrier(weight, clear[l]);
     }
     const T vkx = static_cast<T>(input_.nominal(0, k) * inv_noise * cost.control_weight);
     const T vky = static_cast<T>(input_.nominal(1, k) * inv_noise * cost.control_weight);
     for (int l = 0; l < N; ++l) {
-      const T gx = rx[l] - goal_x, gy = ry[l] - goal_y;
-      const T qc = goal_weight * (gx * gx + gy * gy);
       const T qu = vkx * ux[l] + vky * uy[l];
-      total[l] += qc + qh[l] + qu;
+      total[l] += goal_cost(rx[l], ry[l]) + qh[l] + qu;
     }
   }
   for (int l = 0; l < count; ++l) {
-    const T gx = rx[l] - goal_x, gy = ry[l] - goal_y;
-    costs[m0 + l] = static_cast<double>(total[l] + goal_weight * (gx * gx + gy * gy));
+    costs[m0 + l] = static_cast<double>(total[l] + goal_cost(rx[l], ry[l]));
   }
   if (stats != nullptr) stats->jittered += jittered;
 }

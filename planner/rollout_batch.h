@@ -101,6 +101,7 @@ class BatchRolloutEvaluator {
   /// nominal velocity and its noise variance, computed in the precision's T.
   double nominal_vx_{0.0}, nominal_vy_{0.0}, nominal_var_{0.0};
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
+  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal
 };
 
 }  // namespace sigmaplan

@@ -33,6 +33,7 @@ void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
   }
   if (batch_) {
     batch_->SetInput(input);
+    evaluator_.SetGoal(input.goal);  // reference(), for traces
   } else {
     evaluator_.SetInput(input);
   }

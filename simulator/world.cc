@@ -82,7 +82,7 @@ void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
   lcbs.reserve(agents.size());
   const double one = 1.0;
   for (const auto& a : agents) lcbs.push_back(DistanceLcb(cost, p_robot, &a, &one, 1));
-  *qc = GoalCost(cost, p_robot);
+  *qc = GoalCost(cost, nullptr, p_robot);  // the paper's Q_c, whatever the planner uses
   *total = *qc + SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles, p_robot),
                             cost.agent_weight);
 }

@@ -13,7 +13,7 @@ velocity for everybody), so a "flow" is head-on, crossing or overtaking.
 
 import math
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 START = (-5.0, 0.0)
 GOAL = (5.0, 0.0)
@@ -35,21 +35,47 @@ class Profile:
     target_ess: float        # mppi.target_ess (0: lambda with normalised costs)
     goal_weight: float
     seconds: float           # episode length [s]
+    geodesic: bool           # cost.geodesic_goal: the goal distance around obstacles
+    barrier_range: float     # cost.barrier_range [m]; 0: barriers of unbounded range
+    margin: float            # [m] added to the people's radius in the planner's cost
 
 
 PROFILES = {
     # People walk 1.0-1.5 m/s with modest, speed-dependent noise, step aside
     # gently (g = 1 m/s), bodies of 0.3 m; the robot is as fast as a person.
-    # Planner: the risk of horizon step k weighs 0.8^k, and the temperature
-    # keeps 5 % of the samples effective (docs/RESULTS.md, "Benchmark suite").
+    # Planner: the risk of horizon step k weighs 0.8^k, the temperature
+    # keeps 5 % of the samples effective, the goal distance goes around the
+    # obstacles and every barrier ends 2 m from its person or obstacle
+    # (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
-                         1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 2.0, 15.0),
+                         1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 2.0, 15.0, True, 2.0, 0.0),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
     "paper": Profile("paper", (3.0, 3.0), "state_dependent { alpha: 80.0 beta: 1.0 }",
-                     2.0, 4.0, 4.0, 0.0, 0.3, 4.0, 1.0, 0.0, 2.0, 6.0),
+                     2.0, 4.0, 4.0, 0.0, 0.3, 4.0, 1.0, 0.0, 2.0, 6.0, False, 0.0, 0.0),
 }
+
+
+def override(profile, assignments):
+    """`profile` with FIELD=VALUE assignments applied (each value parsed as
+    its field's type); ValueError naming the field otherwise."""
+    types = {f.name: f.type for f in fields(Profile)}
+    changes = {}
+    for text in assignments:
+        name, sep, value = text.partition("=")
+        if not sep or name not in types:
+            raise ValueError(f"{text!r}: not FIELD=VALUE with FIELD one of {', '.join(types)}")
+        kind = types[name]
+        if kind is bool:
+            if value.lower() not in ("true", "false", "1", "0"):
+                raise ValueError(f"{name}: {value!r} is not true or false")
+            changes[name] = value.lower() in ("true", "1")
+        elif kind is float:
+            changes[name] = float(value)
+        else:
+            raise ValueError(f"{name}: a {kind.__name__} field cannot be set from the command line")
+    return replace(profile, **changes)
 
 
 @dataclass
@@ -152,6 +178,9 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
     speed = rng.uniform(*profile.speed) * inst.speed_scale
     velocity = (speed * inst.direction[0], speed * inst.direction[1])
     steps = int(round(profile.seconds / 0.05))
+    options = "\n  geodesic_goal {}" if profile.geodesic else ""
+    if profile.barrier_range > 0:
+        options += f"\n  barrier_range: {profile.barrier_range}"
     model = _model(profile, velocity, inst.field_of_view)
     obstacles = "\n".join(
         f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
@@ -190,7 +219,7 @@ mppi {{
 cost {{
   goal_weight: {profile.goal_weight} agent_weight: 10 obstacle_weight: 10
   risk_alpha: 1.96 risk_form: MIN risk_discount: {profile.risk_discount}
-  robot_radius: {profile.radius} agent_radius: {profile.radius}
+  robot_radius: {profile.radius} agent_radius: {profile.radius + profile.margin}{options}
 }}
 """
 

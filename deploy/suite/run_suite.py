@@ -14,7 +14,6 @@ per episode) and OUT/report.md; prints the report.
 
 import argparse
 import csv
-import dataclasses
 import math
 import os
 import statistics
@@ -131,14 +130,14 @@ def main():
     parser.add_argument("--first-seed", type=int, default=1)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--risk-discount", type=float, help="override the profile's")
-    parser.add_argument("--target-ess", type=float, help="override the profile's")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="override one of the profile's fields (families.Profile), "
+                             "e.g. risk_discount=1 or geodesic=false; repeatable")
     args = parser.parse_args()
-    profile = families.PROFILES[args.profile]
-    if args.risk_discount is not None:
-        profile = dataclasses.replace(profile, risk_discount=args.risk_discount)
-    if args.target_ess is not None:
-        profile = dataclasses.replace(profile, target_ess=args.target_ess)
+    try:
+        profile = families.override(families.PROFILES[args.profile], args.set)
+    except ValueError as e:
+        sys.exit(f"run_suite: {e}")
     eval_bin = os.path.join(args.build, "services", "tools", "sigmaplan-eval")
     if not os.access(eval_bin, os.X_OK):
         sys.exit(f"run_suite: {eval_bin} is not built (deploy/build.sh)")
@@ -149,8 +148,8 @@ def main():
             sys.exit(f"run_suite: unknown family {name!r}; one of {', '.join(families.FAMILIES)}")
     os.makedirs(args.out, exist_ok=True)
     started = time.monotonic()
-    report = [f"# Benchmark suite: profile `{args.profile}` (risk_discount "
-              f"{profile.risk_discount}, target_ess {profile.target_ess})", "",
+    changed = f" with {', '.join(args.set)}" if args.set else ""
+    report = [f"# Benchmark suite: profile `{args.profile}`{changed}", "",
               f"{args.episodes} instances per family (seeds {args.first_seed} to "
               f"{args.first_seed + args.episodes - 1}), the same instance and seed for every "
               f"variant. Intervals: 95 % (Wilson for rates, percentile bootstrap for the "

@@ -46,6 +46,21 @@ class FamiliesTest(unittest.TestCase):
         self.assertIn("target_ess: 0.05", text)
         self.assertIn("robot_radius: 0.3", text)
         self.assertIn("episode_steps: 300", text)
+        self.assertIn("geodesic_goal {}", text)
+        self.assertIn("barrier_range: 2.0", text)
+        paper = families.scenario_text("crowd20", families.PROFILES["paper"], 3)
+        self.assertNotIn("geodesic_goal", paper)
+        self.assertNotIn("barrier_range", paper)
+
+    def test_override_parses_each_field_type_and_names_bad_ones(self):
+        base = families.PROFILES["realistic"]
+        p = families.override(base, ["geodesic=false", "risk_discount=1", "margin=0.1"])
+        self.assertEqual((p.geodesic, p.risk_discount, p.margin), (False, 1.0, 0.1))
+        self.assertEqual(families.override(base, []), base)
+        for bad in (["nosuch=1"], ["geodesic"], ["geodesic=maybe"], ["noise=x"],
+                    ["risk_discount=fast"]):
+            with self.assertRaises(ValueError, msg=bad):
+                families.override(base, bad)
 
 
 if __name__ == "__main__":

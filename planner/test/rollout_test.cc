@@ -46,6 +46,23 @@ TEST(SafetyCost, MinAndSumFormsWithFloors) {
   EXPECT_EQ(SafetyCost(cost, {}, std::numeric_limits<double>::infinity(), cost.agent_weight), 0.0);
 }
 
+TEST(SafetyCost, BarrierRangeEndsEveryBarrierContinuously) {
+  CostParams cost;
+  cost.agent_weight = 10.0;
+  cost.obstacle_weight = 4.0;
+  cost.barrier_range = 2.0;
+  // Within range: w (1 - d/2)² / d; at and beyond it: nothing.
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, {0.5}, 1.0, 10.0), 10.0 * 0.5625 / 0.5 + 4.0 * 0.25 / 1.0);
+  EXPECT_EQ(SafetyCost(cost, {2.0}, 2.0, 10.0), 0.0);
+  EXPECT_EQ(SafetyCost(cost, {7.0}, 30.0, 10.0), 0.0);
+  // Its slope vanishes at the range: (B(2 - e) - B(2)) / e -> 0.
+  constexpr double e = 1e-4;
+  EXPECT_LT(SafetyCost(cost, {}, 2.0 - e, 10.0) / e, 1e-3);
+  // The sum form cuts each person's term.
+  cost.risk_form = RiskForm::kSum;
+  EXPECT_DOUBLE_EQ(SafetyCost(cost, {0.5, 5.0}, 30.0, 10.0), 5.0 * 0.5625 / 0.5);
+}
+
 TEST(SafetyCost, RiskDiscountWeighsStepKByDeltaToTheK) {
   CostParams cost;
   cost.agent_weight = 10.0;
@@ -134,6 +151,15 @@ void DiscountedSum(PlannerParams* p, AgentModelParams* m) {
   ReferenceProfile(p, m);
   p->cost.risk_discount = 0.8;
 }
+void Geodesic(PlannerParams* p, AgentModelParams*) {
+  p->cost.geodesic_goal = true;
+  p->cost.robot_radius = 0.2;
+  p->cost.barrier_range = 1.5;
+}
+void RangedSum(PlannerParams* p, AgentModelParams* m) {
+  ReferenceProfile(p, m);
+  p->cost.barrier_range = 2.0;
+}
 void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.kind = RobotKind::kUnicycle;
   p->robot.u_max = {1.5, 2.0};
@@ -214,6 +240,8 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"mean_field_of_view", "ecut-mean", FieldOfView},
                           BatchCase{"aware_unicycle", "ecut-aware", Unicycle},
                           BatchCase{"aware_discounted", "ecut-aware", Discounted},
+                          BatchCase{"aware_geodesic_ranged", "ecut-aware", Geodesic},
+                          BatchCase{"aware_ranged_sum", "ecut-aware", RangedSum},
                           BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {

@@ -475,11 +475,19 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
   SP_DOUBLE(node, c, robot_radius, Rule::kNonNegative, out->robot_radius);
   SP_DOUBLE(node, c, agent_radius, Rule::kNonNegative, out->agent_radius);
   SP_DOUBLE(node, c, barrier_floor, Rule::kPositive, out->barrier_floor);
+  SP_DOUBLE(node, c, barrier_range, Rule::kPositive, out->barrier_range);
   SP_BOOL(c, obstacle_center_distance, out->obstacle_center_distance);
   SP_DOUBLE(node, c, control_weight, Rule::kNonNegative, out->control_weight);
   SP_DOUBLE(node, c, risk_discount, Rule::kPositive, out->risk_discount);
   if (out->risk_discount > 1.0) {
     node.Fail("risk_discount", "must be <= 1, got " + Show(out->risk_discount));
+  }
+  if (c.has_geodesic_goal()) {
+    const Node gn = node.Child(c.geodesic_goal(), "geodesic_goal");
+    const cfg::GeodesicGoal& g = c.geodesic_goal();
+    out->geodesic_goal = true;
+    SP_DOUBLE(gn, g, resolution, Rule::kPositive, out->geodesic_resolution);
+    SP_DOUBLE(gn, g, clearance, Rule::kNonNegative, out->geodesic_clearance);
   }
 }
 

@@ -327,6 +327,8 @@ TEST(ScenarioConfigErrors, OtherRanges) {
             "KIND_UNSPECIFIED");
   EXPECT_EQ(ErrorOf("cost { barrier_floor: 0 }"),
             "t.pbtxt:1:8: cost.barrier_floor: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("cost { barrier_range: -1 }"),
+            "t.pbtxt:1:8: cost.barrier_range: must be > 0, got -1");
   EXPECT_EQ(ErrorOf("cost { goal_weight: -1 }"),
             "t.pbtxt:1:8: cost.goal_weight: must be >= 0, got -1");
   EXPECT_EQ(ErrorOf("predictor_model { noise { state_dependent { beta: 0 } } }"),
@@ -341,6 +343,19 @@ TEST(ScenarioConfigErrors, OtherRanges) {
             "t.pbtxt:1:1: goal_yaw_tolerance: must be > 0, got 0");
   EXPECT_EQ(ErrorOf("\ngoal_yaw_tolerance: 4"),
             "t.pbtxt:2:1: goal_yaw_tolerance: must be <= pi, got 4");
+}
+
+TEST(ScenarioConfig, GeodesicGoal) {
+  EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.cost.geodesic_goal);
+  const Scenario s =
+      ParseScenarioText("cost { geodesic_goal { resolution: 0.05 } }", "t.pbtxt");
+  EXPECT_TRUE(s.planner.cost.geodesic_goal);
+  EXPECT_EQ(s.planner.cost.geodesic_resolution, 0.05);
+  EXPECT_EQ(s.planner.cost.geodesic_clearance, 0.1);  // default
+  EXPECT_EQ(ErrorOf("cost { geodesic_goal { resolution: 0 } }"),
+            "t.pbtxt:1:24: cost.geodesic_goal.resolution: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("cost {\n geodesic_goal { clearance: -1 } }"),
+            "t.pbtxt:2:18: cost.geodesic_goal.clearance: must be >= 0, got -1");
 }
 
 TEST(ScenarioConfig, GoalYawTolerance) {
