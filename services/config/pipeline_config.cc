@@ -209,6 +209,17 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.planner.stamp_resync_after = planner.Count("stamp_resync_after", pl.stamp_resync_after());
   }
   if (pl.has_frame_id()) c.planner.frame_id = pl.frame_id();
+  if (pl.has_verify_samples()) {
+    c.planner.verify_samples = pl.verify_samples();
+    if (c.planner.verify_samples < 0 || c.planner.verify_samples > kMaxSamples) {
+      planner.Fail("verify_samples", "must be in [0, " + std::to_string(kMaxSamples) + "], got " +
+                                         std::to_string(c.planner.verify_samples));
+    }
+  }
+  if (pl.has_worker_backoff_ms()) {
+    c.planner.worker_backoff_ns = planner.NonNegativeMs("worker_backoff_ms", pl.worker_backoff_ms());
+  }
+  if (pl.has_verify_seed()) c.planner.verify_seed = pl.verify_seed();
 
   const Checker worker(path, p.worker(), nested("worker"), "worker");
   if (p.worker().has_threads()) {

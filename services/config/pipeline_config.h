@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "services/config/scenario_config.h"
@@ -36,6 +37,12 @@ struct PlannerServiceConfig {
   std::int64_t max_future_stamp_ns{500'000'000};  ///< beliefs stamped further ahead: refused
   int stamp_resync_after{20};  ///< beliefs back this often in a row: followed from there
   std::string frame_id{"map"};
+  /// Samples of every returned shard evaluated again here (a random run of
+  /// them); a worker whose costs differ in any bit is kept out for
+  /// worker_backoff_ns. 0: workers are trusted.
+  int verify_samples{32};
+  std::int64_t worker_backoff_ns{10'000'000'000};
+  std::optional<std::uint64_t> verify_seed;  ///< unset: drawn at start
 };
 
 struct WorkerConfig {

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <random>
 
 #include "planner/goal_checker.h"
 #include "planner/mppi.h"
@@ -34,7 +36,11 @@ struct WorkerEntry {
   msgs::WorkerHealth health;
   bool alive{false};
   double round_trip_ns{0.0};  ///< moving average of its shards' round trips
+  std::int64_t excluded_until_ns{0};  ///< steady clock: its costs differed from ours
 };
+
+/// Whether two costs are the same bits (NaN included).
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 class PlannerNode {
  public:
@@ -44,6 +50,9 @@ class PlannerNode {
         planner_(config.scenario.planner, config.scenario.predictor_model,
                  config.scenario.obstacles),
         goal_checker_(config.scenario.goal_checker),
+        verify_seed_(config.planner.verify_seed ? *config.planner.verify_seed
+                                                : std::random_device{}()),
+        verify_rng_(verify_seed_),
         participant_(MakeParticipant(config, kRole)) {
     if (config.planner.goal_from_scenario) goal_ = Goal{config.scenario.planner.cost.goal, {}};
     using transport::RosTopic;
@@ -91,7 +100,9 @@ class PlannerNode {
     Log(kRole, "started",
         "samples=" + std::to_string(config_.scenario.planner.mppi.samples) +
             " variant=" + VariantName(config_.scenario.planner.prediction) +
-            " domain=" + std::to_string(config_.transport.domain_id));
+            " domain=" + std::to_string(config_.transport.domain_id) +
+            " verify_samples=" + std::to_string(config_.planner.verify_samples) +
+            " verify_seed=" + std::to_string(verify_seed_));
     std::unique_lock<std::mutex> lock(mutex_);
     {
       // Before the first period, and under the lock (goal and cost
@@ -401,7 +412,7 @@ class PlannerNode {
     // Shards: one per live worker, plus the planner's own share.
     std::vector<std::string> live;
     for (const auto& [id, w] : workers_) {
-      if (w.alive) live.push_back(id);
+      if (w.alive && t0 >= w.excluded_until_ns) live.push_back(id);
     }
     const int shares =
         static_cast<int>(live.size()) + (config_.planner.evaluate_locally || live.empty());
@@ -491,6 +502,7 @@ class PlannerNode {
         planner_.EvaluateLocal(static_cast<int>(b), static_cast<int>(shard.end), &result);
         lock->lock();
       }
+      remote -= VerifyShards(&result, lock);
       pending_.reset();
     }
     planner_.Finish(&result);
@@ -605,6 +617,67 @@ class PlannerNode {
             Percentiles(sample_marker_ms_) + " missed_periods=" + std::to_string(missed_periods_));
   }
 
+  /// A sample's cost is the same bits wherever it is evaluated (the same
+  /// input, the same counter RNG), so the planner checks its workers. Of
+  /// every shard a worker returned, it evaluates again here the sample the
+  /// worker gave the lowest cost (a worker that promotes a sample to steer
+  /// the plan must give it a low cost: caught at once) and a random run of
+  /// verify_samples samples (any other lie, with a probability of
+  /// verify_samples over the shard's size each period). Where any differs,
+  /// the whole shard is evaluated here and that worker gets no shards for
+  /// worker_backoff. Returns the samples taken back.
+  int VerifyShards(PlanResult* result, std::unique_lock<std::mutex>* lock) {
+    const int verify = config_.planner.verify_samples;
+    int taken_back = 0;
+    if (verify == 0) return 0;
+    const std::vector<double>& costs = planner_.costs();
+    // The first sample of [first, first + n) whose cost here differs from
+    // the worker's (sample -1: none) and what the worker sent for it.
+    struct Difference {
+      int sample{-1};
+      double claimed{0.0};
+    };
+    auto check = [&](int first, int n) {
+      claimed_.assign(costs.begin() + first, costs.begin() + first + n);
+      lock->unlock();
+      planner_.EvaluateLocal(first, first + n, result);
+      lock->lock();
+      for (int i = 0; i < n; ++i) {
+        if (!SameBits(claimed_[i], costs[first + i])) return Difference{first + i, claimed_[i]};
+      }
+      return Difference{};
+    };
+    for (auto& [b, shard] : pending_->shards) {
+      if (!shard.done) continue;
+      const int begin = static_cast<int>(b), end = static_cast<int>(shard.end);
+      int lowest = begin;
+      for (int m = begin + 1; m < end; ++m) {
+        if (costs[m] < costs[lowest] || std::isnan(costs[lowest])) lowest = m;
+      }
+      const int n = std::min(verify, end - begin);
+      Difference d = check(lowest, 1);
+      if (d.sample < 0) d = check(std::uniform_int_distribution<int>(begin, end - n)(verify_rng_), n);
+      if (d.sample < 0) {
+        counters_.Add("samples_verified", static_cast<std::uint64_t>(1 + n));
+        continue;
+      }
+      auto worker = workers_.find(shard.worker_id);
+      if (worker != workers_.end()) {
+        worker->second.excluded_until_ns = SteadyNs() + config_.planner.worker_backoff_ns;
+      }
+      Reject("rejected_worker_costs",
+             shard.worker_id + " sent " + std::to_string(d.claimed) + " for sample " +
+                 std::to_string(d.sample) + ", evaluated here " + std::to_string(costs[d.sample]) +
+                 ": its shard evaluated here, no shards for " +
+                 std::to_string(config_.planner.worker_backoff_ns / 1'000'000) + " ms");
+      lock->unlock();
+      planner_.EvaluateLocal(begin, end, result);
+      lock->lock();
+      taken_back += end - begin;
+    }
+    return taken_back;
+  }
+
   void WorkerHealth(const std::string& id, bool returned) {
     auto it = workers_.find(id);
     if (it == workers_.end()) return;
@@ -616,6 +689,9 @@ class PlannerNode {
   SampleMarkerOptions sample_options_;
   MppiPlanner planner_;
   GoalChecker goal_checker_;
+  std::uint64_t verify_seed_;
+  std::mt19937_64 verify_rng_;  ///< which samples of a shard are checked
+  std::vector<double> claimed_;  ///< a worker's costs under check
   std::optional<Goal> goal_;  ///< none: idle (WAITING)
   GoalState goal_state_{GoalState::kApproaching};
   msgs::PlanMsg last_plan_;  ///< storage of the last plan published

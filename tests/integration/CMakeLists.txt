@@ -11,8 +11,12 @@ target_link_libraries(goal_client PRIVATE sigmaplan_node)
 add_executable(inject_plans inject_plans.cc)
 target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_plans PRIVATE sigmaplan_node)
+add_executable(lying_worker lying_worker.cc)
+target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
 
-set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal)
+set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal
+    lying_worker)
 set(vendor_configs fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND vendor_configs cyclonedds mixed)

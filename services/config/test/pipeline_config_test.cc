@@ -152,6 +152,9 @@ TEST_F(PipelineConfigFiles, OnlyTheScenarioKeepsDefaults) {
   EXPECT_EQ(c.estimator.stamp_resync_after, 20);
   EXPECT_EQ(c.planner.max_future_stamp_ns, 500'000'000);
   EXPECT_EQ(c.planner.stamp_resync_after, 20);
+  EXPECT_EQ(c.planner.verify_samples, 32);  // workers are checked by default
+  EXPECT_EQ(c.planner.worker_backoff_ns, 10'000'000'000);
+  EXPECT_FALSE(c.planner.verify_seed.has_value());
   EXPECT_EQ(c.worker.threads, 1);
   EXPECT_EQ(c.simulator.lockstep_timeout_ns, d.simulator.lockstep_timeout_ns);
   EXPECT_EQ(c.simulator.seed, 1u);
@@ -245,6 +248,19 @@ TEST_F(PipelineConfigFiles, StampGuardBounds) {
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nestimator { max_future_stamp_ms: 0 "
                     "stamp_resync_after: 5 }\nplanner { max_future_stamp_ms: 250 }\n"),
             "");
+}
+
+TEST_F(PipelineConfigFiles, WorkerVerification) {
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nplanner { verify_samples: -1 }\n"),
+            dir_ + "/p.pbtxt:2:11: planner.verify_samples: must be in [0, 1000000], got -1");
+  EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { worker_backoff_ms: -1 }\n")
+                .find("planner.worker_backoff_ms: must be a duration"),
+            std::string::npos);
+  File("s.pbtxt", Slurp(kScenario));
+  const PipelineConfig c = LoadPipelineFile(File(
+      "p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { verify_samples: 0 verify_seed: 7 }\n"));
+  EXPECT_EQ(c.planner.verify_samples, 0);
+  EXPECT_EQ(c.planner.verify_seed, std::optional<std::uint64_t>(7));
 }
 
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {
