@@ -121,13 +121,23 @@ void MppiPlanner::Reset() {
   nominal_ = params_.mppi.initial_control.replicate(1, params_.mppi.horizon);
 }
 
-void MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents) {
+bool MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+                         const std::function<bool()>& cancelled) {
   const std::uint32_t iteration = iteration_;
   const Eigen::Matrix2Xd nominal = nominal_;
   PlanResult scratch;
-  Plan(robot, agents, &scratch);
+  bool done = true;
+  if (Begin(robot, agents, &scratch)) {
+    const int samples = params_.mppi.samples;
+    for (int begin = 0; begin < samples && done; begin += kWarmUpChunk) {
+      done = !(cancelled && cancelled());
+      if (done) EvaluateLocal(begin, std::min(begin + kWarmUpChunk, samples), &scratch);
+    }
+    if (done) Finish(&scratch);
+  }
   iteration_ = iteration;
   nominal_ = nominal;
+  return done;
 }
 
 PlanResult MppiPlanner::Plan(const Eigen::Vector3d& robot,

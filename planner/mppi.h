@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,8 +78,13 @@ class MppiPlanner {
   /// One iteration on (robot, agents) that changes nothing a later one
   /// sees (iteration counter, warm start): it only takes the first-use
   /// costs (page faults, workspaces, the pool's first run) out of the first
-  /// real period of a real-time process.
-  void WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents);
+  /// real period of a real-time process. Evaluates in chunks of
+  /// kWarmUpChunk samples and gives up (returns false) when `cancelled`
+  /// (if given) returns true between two of them: a process told to stop
+  /// during a long warm-up stops.
+  bool WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
+              const std::function<bool()>& cancelled = {});
+  static constexpr int kWarmUpChunk = 64;
 
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();

@@ -147,7 +147,7 @@ TEST(Mppi, WarmUpChangesNoLaterPlan) {
   MppiPlanner cold(problem.params, problem.model, problem.obstacles);
   std::vector<AgentBelief> elsewhere = problem.agents;
   for (AgentBelief& b : elsewhere) b.mean.x() += 1.0;
-  warmed.WarmUp(Eigen::Vector3d(0.0, -1.0, 0.0), elsewhere);
+  EXPECT_TRUE(warmed.WarmUp(Eigen::Vector3d(0.0, -1.0, 0.0), elsewhere));
   Eigen::Vector3d robot = problem.robot;
   for (int i = 0; i < 2; ++i) {
     const PlanResult a = warmed.Plan(robot, problem.agents);
@@ -156,6 +156,19 @@ TEST(Mppi, WarmUpChangesNoLaterPlan) {
     EXPECT_TRUE(a.plan == b.plan) << "iteration " << i;
     robot.head<2>() += problem.params.mppi.dt * a.command;
   }
+}
+
+// A warm-up asked to stop gives up between two chunks and changes nothing.
+TEST(Mppi, WarmUpStopsWhenCancelled) {
+  testing::Case1Problem problem;
+  problem.params.mppi.samples = 3 * MppiPlanner::kWarmUpChunk;
+  MppiPlanner planner(problem.params, problem.model, problem.obstacles);
+  MppiPlanner cold(problem.params, problem.model, problem.obstacles);
+  int asked = 0;
+  EXPECT_FALSE(planner.WarmUp(problem.robot, problem.agents, [&] { return ++asked == 2; }));
+  EXPECT_EQ(asked, 2);  // one chunk evaluated, then it stopped
+  EXPECT_TRUE(planner.Plan(problem.robot, problem.agents).plan ==
+              cold.Plan(problem.robot, problem.agents).plan);
 }
 
 // Samples are sharded over threads; each cost is independent of the split, so

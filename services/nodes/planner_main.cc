@@ -109,7 +109,10 @@ class PlannerNode {
       // callbacks touch the planner): first-use costs out of the way.
       const std::int64_t t0 = SteadyNs();
       const RolloutInput warm = StartInput(config_.scenario);
-      planner_.WarmUp(warm.robot, warm.agents);
+      if (!planner_.WarmUp(warm.robot, warm.agents, [] { return g_stop.load(); })) {
+        Log(kRole, "stopped", "signal during warm-up");
+        return;
+      }
       Log(kRole, "warmed_up", std::to_string((SteadyNs() - t0) / 1'000'000) + " ms");
     }
     while (!g_stop.load()) {

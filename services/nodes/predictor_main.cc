@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <optional>
 
+#include "planner/mppi.h"
 #include "planner/rollout_worker.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
@@ -65,7 +66,15 @@ class WorkerNode {
       worker_.SetInput(StartInput(config_.scenario), 0, samples);
       costs_buffer_.resize(samples);
       RepairStats stats;
-      worker_.Evaluate(0, samples, costs_buffer_.data(), &stats);
+      // In chunks, so that a signal during a long warm-up is honoured.
+      for (int begin = 0; begin < samples; begin += MppiPlanner::kWarmUpChunk) {
+        if (g_stop.load()) {
+          Log(Role(), "stopped", "signal during warm-up");
+          return;
+        }
+        worker_.Evaluate(begin, std::min(begin + MppiPlanner::kWarmUpChunk, samples),
+                         costs_buffer_.data(), &stats);
+      }
       Log(Role(), "warmed_up", std::to_string((SteadyNs() - t0) / 1'000'000) + " ms");
     }
     Log(Role(), "started",
