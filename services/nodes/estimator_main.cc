@@ -30,7 +30,7 @@ class EstimatorNode {
         RosTopic(topics::kDetections),
         config.estimator.detections_best_effort ? transport::kSensorData : transport::kRos2Default,
         [this](const msgs::AgentDetections& m) { OnDetections(m); },
-        [this](const std::string& what) { Reject("rejected_malformed", what); });
+        MalformedCounter(kRole, &counters_, topics::kDetections));
   }
 
   // Readers first: their callbacks use the members declared after them.

@@ -73,6 +73,14 @@ void CountRejection(const std::string& role, Counters* counters, const std::stri
       counter + ": " + what + (count > 1 ? " (" + std::to_string(count) + " so far)" : ""));
 }
 
+transport::ErrorCallback MalformedCounter(const std::string& role, Counters* counters,
+                                          const std::string& topic) {
+  return [role, counters, topic](const std::string& what) {
+    counters->Add("rejected_malformed:" + topic);
+    CountRejection(role, counters, "rejected_malformed", what);
+  };
+}
+
 std::uint64_t Counters::Get(const std::string& name) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = counts_.find(name);
@@ -98,8 +106,8 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
               true});
   parser.Add({"domain", "ID", "DDS domain id, overrides transport.domain_id", "", false});
   parser.Add({"backend", "NAME",
-              "DDS implementation: fastdds or cyclonedds; overrides " +
-                  std::string(kBackendEnv) + " and transport.backend",
+              "DDS implementation: fastdds or cyclonedds; overrides " + std::string(kBackendEnv) +
+                  " and transport.backend",
               "", false});
   for (const tools::FlagSpec& flag : extra) parser.Add(flag);
   try {

@@ -53,6 +53,12 @@ class Counters {
 void CountRejection(const std::string& role, Counters* counters, const std::string& counter,
                     const std::string& what);
 
+/// The on_error of a reader of `topic`: counts every sample it dropped as
+/// malformed under rejected_malformed (logged as CountRejection does) and
+/// under rejected_malformed:<topic>, so the status says which topic.
+transport::ErrorCallback MalformedCounter(const std::string& role, Counters* counters,
+                                          const std::string& topic);
+
 /// Parsed command line of a role: the pipeline file plus role flags.
 struct NodeArgs {
   PipelineConfig config;

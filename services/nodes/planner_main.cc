@@ -35,7 +35,7 @@ struct WorkerEntry {
   std::uint64_t params_hash{0};
   msgs::WorkerHealth health;
   bool alive{false};
-  double round_trip_ns{0.0};  ///< moving average of its shards' round trips
+  double round_trip_ns{0.0};          ///< moving average of its shards' round trips
   std::int64_t excluded_until_ns{0};  ///< steady clock: its costs differed from ours
 };
 
@@ -72,25 +72,27 @@ class PlannerNode {
       sample_options_.lifetime_ns = std::max<std::int64_t>(
           1'000'000'000, 3 * static_cast<std::int64_t>(sample_flags_.every) * period_ns_);
     }
-    auto error = [this](const std::string& what) { Reject("rejected_malformed", what); };
+    auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
     readers_.push_back(participant_->CreateReader<msgs::AgentBeliefs>(
         RosTopic(topics::kBeliefs), q, [this](const msgs::AgentBeliefs& m) { OnBeliefs(m); },
-        error));
+        error(topics::kBeliefs)));
     // Best effort: matches the reliable and the best-effort odometry of
     // robot drivers (docs/ROS2.md, QoS).
     readers_.push_back(participant_->CreateReader<msgs::Odometry>(
         RosTopic(topics::kOdom), transport::kSensorData,
-        [this](const msgs::Odometry& m) { OnOdometry(m); }, error));
+        [this](const msgs::Odometry& m) { OnOdometry(m); }, error(topics::kOdom)));
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
-        RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); }, error));
+        RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); },
+        error(topics::kGoalPose)));
     readers_.push_back(participant_->CreateReader<msgs::Path>(
-        RosTopic(topics::kGlobalPlan), q, [this](const msgs::Path& m) { OnGlobalPlan(m); }, error));
+        RosTopic(topics::kGlobalPlan), q, [this](const msgs::Path& m) { OnGlobalPlan(m); },
+        error(topics::kGlobalPlan)));
     readers_.push_back(participant_->CreateReader<msgs::RolloutCosts>(
         RosTopic(topics::kRolloutCosts), transport::kRollout,
-        [this](const msgs::RolloutCosts& m) { OnCosts(m); }, error));
+        [this](const msgs::RolloutCosts& m) { OnCosts(m); }, error(topics::kRolloutCosts)));
     readers_.push_back(participant_->CreateReader<msgs::WorkerStatus>(
         RosTopic(topics::kWorkerStatus), q, [this](const msgs::WorkerStatus& m) { OnWorker(m); },
-        error));
+        error(topics::kWorkerStatus)));
   }
 
   // Readers first: their callbacks use the members declared after them.
@@ -157,7 +159,8 @@ class PlannerNode {
     }
     if (verdict == StampGuard::Verdict::kAcceptAfterResync) {
       counters_.Add("beliefs_stamp_resyncs");
-      Log(kRole, "stamp_resync", "beliefs followed from stamp " + std::to_string(m.header.stamp_ns));
+      Log(kRole, "stamp_resync",
+          "beliefs followed from stamp " + std::to_string(m.header.stamp_ns));
     }
     if (new_beliefs_) counters_.Add("beliefs_superseded");
     beliefs_ = m;
@@ -380,8 +383,9 @@ class PlannerNode {
     if (goal_state_ == GoalState::kTurning) {
       const RobotParams& robot_params = config_.scenario.planner.robot;
       const Eigen::Vector2d u = goal_checker_.TurnCommand(robot_params, robot, *goal_);
-      PublishPlan(robot, u.replicate(1, config_.scenario.planner.mppi.horizon), planner_.iteration(),
-                  0.0, 0.0, beliefs_->detection_stamp_ns, odom_->header.stamp_ns);
+      PublishPlan(robot, u.replicate(1, config_.scenario.planner.mppi.horizon),
+                  planner_.iteration(), 0.0, 0.0, beliefs_->detection_stamp_ns,
+                  odom_->header.stamp_ns);
       status.state = msgs::PlannerStatus::kPlanning;
       status.reason = "turning to the goal heading";
       if (stopped_) Log(kRole, "planning", "turning to the goal heading");
@@ -482,8 +486,7 @@ class PlannerNode {
           const double round_trip = worker->second.round_trip_ns > 0.0
                                         ? worker->second.round_trip_ns
                                         : local_ns_per_sample_ * (shard.end - b);
-          const auto expected =
-              pending_->sent_ns + static_cast<std::int64_t>(1.25 * round_trip);
+          const auto expected = pending_->sent_ns + static_cast<std::int64_t>(1.25 * round_trip);
           const auto local_done =
               now + static_cast<std::int64_t>(local_ns_per_sample_ * (shard.end - b));
           if (expected < local_done) {
@@ -518,8 +521,8 @@ class PlannerNode {
     if (stopped_) Log(kRole, "planning", "resumed");
     stopped_ = false;
     const msgs::PlanMsg& plan =
-        PublishPlan(robot, result.plan, result.iteration, result.min_cost,
-                    result.effective_samples, beliefs.detection_stamp_ns, odom_stamp);
+        PublishPlan(robot, result.plan, result.iteration, result.min_cost, result.effective_samples,
+                    beliefs.detection_stamp_ns, odom_stamp);
 
     const std::int64_t elapsed = SteadyNs() - t0;
     iteration_ms_.push_back(elapsed * 1e-6);
@@ -659,7 +662,8 @@ class PlannerNode {
       }
       const int n = std::min(verify, end - begin);
       Difference d = check(lowest, 1);
-      if (d.sample < 0) d = check(std::uniform_int_distribution<int>(begin, end - n)(verify_rng_), n);
+      if (d.sample < 0)
+        d = check(std::uniform_int_distribution<int>(begin, end - n)(verify_rng_), n);
       if (d.sample < 0) {
         counters_.Add("samples_verified", static_cast<std::uint64_t>(1 + n));
         continue;
@@ -693,9 +697,9 @@ class PlannerNode {
   MppiPlanner planner_;
   GoalChecker goal_checker_;
   std::uint64_t verify_seed_;
-  std::mt19937_64 verify_rng_;  ///< which samples of a shard are checked
+  std::mt19937_64 verify_rng_;   ///< which samples of a shard are checked
   std::vector<double> claimed_;  ///< a worker's costs under check
-  std::optional<Goal> goal_;  ///< none: idle (WAITING)
+  std::optional<Goal> goal_;     ///< none: idle (WAITING)
   GoalState goal_state_{GoalState::kApproaching};
   msgs::PlanMsg last_plan_;  ///< storage of the last plan published
   std::unique_ptr<transport::Participant> participant_;
@@ -710,7 +714,8 @@ class PlannerNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<msgs::AgentBeliefs> beliefs_;
-  StampGuard belief_stamps_{config_.planner.max_future_stamp_ns, config_.planner.stamp_resync_after};
+  StampGuard belief_stamps_{config_.planner.max_future_stamp_ns,
+                            config_.planner.stamp_resync_after};
   std::optional<msgs::Odometry> odom_;
   std::int64_t beliefs_rx_ns_{0};
   std::int64_t odom_rx_ns_{0};
@@ -723,10 +728,11 @@ class PlannerNode {
   const std::int64_t period_ns_{
       static_cast<std::int64_t>(std::llround(config_.scenario.planner.mppi.dt * 1e9))};
   std::uint64_t missed_periods_{0};
-  static constexpr double kAverageWeight = 0.2;  ///< of the newest value in moving averages
-  static constexpr std::size_t kMaxWorkers = 64;   ///< known workers (live or not) at most
-  static constexpr std::int64_t kForgetTimeouts = 20;  ///< silent this many worker timeouts: forgotten
-  double local_ns_per_sample_{0.0};              ///< moving average, local evaluation
+  static constexpr double kAverageWeight = 0.2;   ///< of the newest value in moving averages
+  static constexpr std::size_t kMaxWorkers = 64;  ///< known workers (live or not) at most
+  static constexpr std::int64_t kForgetTimeouts =
+      20;                            ///< silent this many worker timeouts: forgotten
+  double local_ns_per_sample_{0.0};  ///< moving average, local evaluation
   std::vector<double> iteration_ms_, round_trip_ms_, transport_ms_;
   std::vector<double> worker_ms_per_sample_, local_ms_per_sample_;
   std::vector<double> sample_marker_ms_;  ///< building and writing one array

@@ -34,7 +34,7 @@ class WorkerNode {
     status_ = participant_->CreateWriter<msgs::WorkerStatus>(RosTopic(topics::kWorkerStatus), q);
     forecast_ = participant_->CreateWriter<msgs::AgentForecast>(RosTopic(topics::kForecast), q);
     markers_ = participant_->CreateWriter<msgs::MarkerArray>(RosTopic(topics::kForecastMarkers), q);
-    auto error = [this](const std::string& what) { Reject("rejected_malformed", what); };
+    auto error = [this](const char* topic) { return MalformedCounter(Role(), &counters_, topic); };
     readers_.push_back(participant_->CreateReader<msgs::RolloutRequest>(
         RosTopic(topics::kRolloutRequest), transport::kRollout,
         [this](const msgs::RolloutRequest& m) {
@@ -43,7 +43,7 @@ class WorkerNode {
           request_ = m;
           cv_.notify_all();
         },
-        error));
+        error(topics::kRolloutRequest)));
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
         RosTopic(topics::kPlan), q,
         [this](const msgs::PlanMsg& m) {
@@ -51,7 +51,7 @@ class WorkerNode {
           plan_ = m;
           cv_.notify_all();
         },
-        error));
+        error(topics::kPlan)));
   }
 
   // Readers first: their callbacks use the members declared after them.

@@ -39,11 +39,10 @@ class SimNode {
         participant_->CreateWriter<msgs::AgentDetections>(RosTopic(topics::kDetections), q);
     truth_ = participant_->CreateWriter<msgs::AgentStates>(RosTopic(topics::kGroundTruth), q);
     clock_ = participant_->CreateWriter<msgs::Clock>(RosTopic(topics::kClock), q);
-    auto error = [this](const std::string& what) {
-      CountRejection(kRole, &counters_, "rejected_malformed", what);
-    };
+    auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
     readers_.push_back(participant_->CreateReader<msgs::Twist>(
-        RosTopic(topics::kCmdVel), q, [this](const msgs::Twist& m) {
+        RosTopic(topics::kCmdVel), q,
+        [this](const msgs::Twist& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!m.linear.allFinite() || !m.angular.allFinite()) {
             counters_.Add("rejected_cmd_vel_non_finite");
@@ -57,17 +56,19 @@ class SimNode {
           ++cmd_count_;
           cv_.notify_all();
         },
-        error));
+        error(topics::kCmdVel)));
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
-        RosTopic(topics::kPlan), q, [this](const msgs::PlanMsg& m) {
+        RosTopic(topics::kPlan), q,
+        [this](const msgs::PlanMsg& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           plans_.push_back(m);
           if (plans_.size() > 64) plans_.pop_front();
           cv_.notify_all();
         },
-        error));
+        error(topics::kPlan)));
     readers_.push_back(participant_->CreateReader<msgs::PlannerStatus>(
-        RosTopic(topics::kPlannerStatus), q, [this](const msgs::PlannerStatus& m) {
+        RosTopic(topics::kPlannerStatus), q,
+        [this](const msgs::PlannerStatus& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           status_ = m;
           answered_stamp_ = m.detection_stamp_ns;
@@ -78,7 +79,7 @@ class SimNode {
           }
           cv_.notify_all();
         },
-        error));
+        error(topics::kPlannerStatus)));
   }
 
   // Readers first: their callbacks use the members declared after them.

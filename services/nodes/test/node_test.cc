@@ -58,6 +58,23 @@ TEST(CountRejection, CountsAllLogsPowersOfTen) {
   EXPECT_NE(log.find("rejected_frame: in 'odom' (100 so far)"), std::string::npos) << log;
 }
 
+// A reader's malformed samples: the total and the topic's own counter.
+TEST(MalformedCounter, CountsPerTopicAndInTotal) {
+  Counters counters;
+  testing::internal::CaptureStderr();
+  const transport::ErrorCallback odom = MalformedCounter("planner", &counters, "odom");
+  const transport::ErrorCallback goal = MalformedCounter("planner", &counters, "goal_pose");
+  odom("odom: truncated sample (3 bytes)");
+  odom("odom: malformed sample");
+  goal("goal_pose: malformed sample");
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(counters.Get("rejected_malformed"), 3u);
+  EXPECT_EQ(counters.Get("rejected_malformed:odom"), 2u);
+  EXPECT_EQ(counters.Get("rejected_malformed:goal_pose"), 1u);
+  EXPECT_NE(log.find("rejected_malformed: odom: truncated sample (3 bytes)"), std::string::npos)
+      << log;
+}
+
 }  // namespace
 }  // namespace sigmaplan::nodes
 
