@@ -41,7 +41,10 @@ for vendors in "${vendor_configs[@]}"; do
 for m in "${samples[@]}"; do
   run="${out}/${vendors}_m${m}"
   mkdir -p "${run}"
+  # The goal out of reach: the planner plans for the whole run (at the goal
+  # it would stop).
   sed -e "s/^  samples: .*/  samples: ${m}/" -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
+    -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" \
     deploy/config/case1_pipeline.pbtxt > "${run}/scenario.pbtxt"
   sed -e "s#^scenario: .*#scenario: \"${root}/${run}/scenario.pbtxt\"#" \
     -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \

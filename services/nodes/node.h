@@ -47,6 +47,28 @@ class Counters {
   std::map<std::string, std::uint64_t> counts_;
 };
 
+/// The most recent kCapacity values of a timing, for percentiles: a
+/// process that runs for days keeps a bounded window (1000 s at 20 Hz).
+class RecentValues {
+ public:
+  static constexpr std::size_t kCapacity = 20'000;
+  void push_back(double v) {
+    if (values_.size() < kCapacity) {
+      values_.push_back(v);
+    } else {
+      values_[count_ % kCapacity] = v;
+    }
+    ++count_;
+  }
+  const std::vector<double>& values() const { return values_; }  ///< in no order
+  std::uint64_t count() const { return count_; }                  ///< ever pushed
+  bool empty() const { return count_ == 0; }
+
+ private:
+  std::vector<double> values_;
+  std::uint64_t count_{0};
+};
+
 /// Counts a rejected input under `counter` and logs it ("rejected counter:
 /// what") the 1st, 10th, 100th, ... time, so a source that keeps sending bad
 /// data cannot flood the log; the count is in the role's status message.

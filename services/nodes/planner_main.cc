@@ -601,8 +601,9 @@ class PlannerNode {
     return cmd;
   }
 
-  static std::string Percentiles(const std::vector<double>& v, double scale = 1.0) {
-    if (v.empty()) return "n/a";
+  static std::string Percentiles(const RecentValues& recent, double scale = 1.0) {
+    if (recent.empty()) return "n/a";
+    const std::vector<double>& v = recent.values();
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.3f/%.3f", Percentile(v, 0.5) * scale,
                   Percentile(v, 0.99) * scale);
@@ -614,12 +615,12 @@ class PlannerNode {
   /// in-process evaluation of the same number of samples.
   void LogTimings() {
     Log(kRole, "timings",
-        "iterations=" + std::to_string(iteration_ms_.size()) + " iteration_ms=" +
+        "iterations=" + std::to_string(iteration_ms_.count()) + " iteration_ms=" +
             Percentiles(iteration_ms_) + " shard_round_trip_ms=" + Percentiles(round_trip_ms_) +
             " transport_ms=" + Percentiles(transport_ms_) +
             " worker_us_per_sample=" + Percentiles(worker_ms_per_sample_, 1e3) +
             " local_us_per_sample=" + Percentiles(local_ms_per_sample_, 1e3) +
-            " sample_markers=" + std::to_string(sample_marker_ms_.size()) + " sample_markers_ms=" +
+            " sample_markers=" + std::to_string(sample_marker_ms_.count()) + " sample_markers_ms=" +
             Percentiles(sample_marker_ms_) + " missed_periods=" + std::to_string(missed_periods_));
   }
 
@@ -733,9 +734,10 @@ class PlannerNode {
   static constexpr std::int64_t kForgetTimeouts =
       20;                            ///< silent this many worker timeouts: forgotten
   double local_ns_per_sample_{0.0};  ///< moving average, local evaluation
-  std::vector<double> iteration_ms_, round_trip_ms_, transport_ms_;
-  std::vector<double> worker_ms_per_sample_, local_ms_per_sample_;
-  std::vector<double> sample_marker_ms_;  ///< building and writing one array
+  // Timings of the last RecentValues::kCapacity events (percentiles at exit).
+  RecentValues iteration_ms_, round_trip_ms_, transport_ms_;
+  RecentValues worker_ms_per_sample_, local_ms_per_sample_;
+  RecentValues sample_marker_ms_;  ///< building and writing one array
 };
 
 }  // namespace

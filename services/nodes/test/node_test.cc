@@ -1,6 +1,7 @@
 // The helpers every process shares: percentiles of reported figures, the
 // named counters of the status messages, the throttled rejection log and
 // the stamp guard.
+#include <algorithm>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -56,6 +57,18 @@ TEST(CountRejection, CountsAllLogsPowersOfTen) {
   EXPECT_NE(log.find("planner rejected rejected_frame: in 'odom'\n"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (10 so far)"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (100 so far)"), std::string::npos) << log;
+}
+
+// A timing window keeps its capacity's most recent values and counts all.
+TEST(RecentValues, KeepsABoundedWindowOfTheNewest) {
+  RecentValues r;
+  EXPECT_TRUE(r.empty());
+  const std::size_t n = RecentValues::kCapacity + 7;
+  for (std::size_t i = 0; i < n; ++i) r.push_back(static_cast<double>(i));
+  EXPECT_EQ(r.count(), n);
+  ASSERT_EQ(r.values().size(), RecentValues::kCapacity);
+  EXPECT_EQ(*std::min_element(r.values().begin(), r.values().end()), 7.0);  // 0..6 overwritten
+  EXPECT_EQ(*std::max_element(r.values().begin(), r.values().end()), static_cast<double>(n - 1));
 }
 
 // A reader's malformed samples: the total and the topic's own counter.
