@@ -73,6 +73,22 @@ void CountRejection(const std::string& role, Counters* counters, const std::stri
       counter + ": " + what + (count > 1 ? " (" + std::to_string(count) + " so far)" : ""));
 }
 
+void WriterWatch::Check(const std::string& role, Counters* counters) {
+  const int writers = reader_->matched();
+  if (writers > expected_ && writers != reported_) {
+    counters->Add("duplicate_writers:" + topic_);
+    Log(role, "duplicate_writers",
+        std::to_string(writers) + " writers of " + topic_ + " on the domain, expected " +
+            std::to_string(expected_) +
+            ": a second planner or simulator, another node, or another deployment on this "
+            "domain");
+    reported_ = writers;
+  } else if (writers <= expected_ && reported_ > 0) {
+    Log(role, "duplicate_writers", topic_ + " has " + std::to_string(writers) + " writers again");
+    reported_ = 0;
+  }
+}
+
 transport::ErrorCallback MalformedCounter(const std::string& role, Counters* counters,
                                           const std::string& topic) {
   return [role, counters, topic](const std::string& what) {

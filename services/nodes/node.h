@@ -69,6 +69,26 @@ class RecentValues {
   std::uint64_t count_{0};
 };
 
+/// Reports loudly when a topic has more writers on the domain than this
+/// deployment puts there (two planners driving one robot, two simulators,
+/// two deployments sharing a domain): logs each change of the count while
+/// it is too high ("duplicate_writers"), counts it under
+/// duplicate_writers:<topic>, and logs when it is back.
+class WriterWatch {
+ public:
+  /// `reader` of `topic` (any callback; it may be the role's own reader).
+  WriterWatch(const transport::Reader* reader, std::string topic, int expected)
+      : reader_(reader), topic_(std::move(topic)), expected_(expected) {}
+  /// Call now and then (about once a second).
+  void Check(const std::string& role, Counters* counters);
+
+ private:
+  const transport::Reader* reader_;
+  std::string topic_;
+  int expected_;
+  int reported_{0};  ///< the count last logged as too high; 0: none
+};
+
 /// Counts a rejected input under `counter` and logs it ("rejected counter:
 /// what") the 1st, 10th, 100th, ... time, so a source that keeps sending bad
 /// data cannot flood the log; the count is in the role's status message.

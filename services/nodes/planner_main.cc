@@ -93,10 +93,17 @@ class PlannerNode {
     readers_.push_back(participant_->CreateReader<msgs::WorkerStatus>(
         RosTopic(topics::kWorkerStatus), q, [this](const msgs::WorkerStatus& m) { OnWorker(m); },
         error(topics::kWorkerStatus)));
+    // Our own cmd_vel writer matches it: one writer expected.
+    cmd_vel_watch_reader_ = participant_->CreateReader<msgs::Twist>(
+        RosTopic(topics::kCmdVel), q, [](const msgs::Twist&) {}, error(topics::kCmdVel));
+    cmd_vel_watch_.emplace(cmd_vel_watch_reader_.get(), topics::kCmdVel, 1);
   }
 
   // Readers first: their callbacks use the members declared after them.
-  ~PlannerNode() { readers_.clear(); }
+  ~PlannerNode() {
+    readers_.clear();
+    cmd_vel_watch_reader_.reset();
+  }
 
   void Run() {
     Log(kRole, "started",
@@ -121,6 +128,10 @@ class PlannerNode {
       // Wake for new beliefs, when the inputs would turn stale, and once a
       // period while stopped or waiting (the stop command is repeated).
       const std::int64_t now = SteadyNs();
+      if (now >= next_watch_ns_) {
+        cmd_vel_watch_->Check(kRole, &counters_);
+        next_watch_ns_ = now + 1'000'000'000;
+      }
       const std::int64_t max_age = config_.planner.max_input_age_ns;
       std::int64_t wake = now + (stopped_ ? period_ns_ : max_age);
       if (!stopped_ && beliefs_rx_ns_ > 0) {
@@ -711,6 +722,9 @@ class PlannerNode {
   std::unique_ptr<transport::Writer<msgs::RolloutRequest>> request_;
   std::unique_ptr<transport::Writer<msgs::MarkerArray>> sample_markers_;  ///< null: off
   std::vector<std::unique_ptr<transport::Reader>> readers_;
+  std::unique_ptr<transport::Reader> cmd_vel_watch_reader_;  ///< only counts writers
+  std::optional<WriterWatch> cmd_vel_watch_;
+  std::int64_t next_watch_ns_{0};
 
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -80,10 +80,19 @@ class SimNode {
           cv_.notify_all();
         },
         error(topics::kPlannerStatus)));
+    // One planner drives the robot (readers_[0] reads cmd_vel); our own
+    // odometry writer matches the watch: one writer each.
+    odom_watch_reader_ = participant_->CreateReader<msgs::Odometry>(
+        RosTopic(topics::kOdom), q, [](const msgs::Odometry&) {}, error(topics::kOdom));
+    watches_.emplace_back(readers_[0].get(), topics::kCmdVel, 1);
+    watches_.emplace_back(odom_watch_reader_.get(), topics::kOdom, 1);
   }
 
   // Readers first: their callbacks use the members declared after them.
-  ~SimNode() { readers_.clear(); }
+  ~SimNode() {
+    readers_.clear();
+    odom_watch_reader_.reset();
+  }
 
   int Run() {
     const Scenario& s = config_.scenario;
@@ -121,6 +130,9 @@ class SimNode {
         }
       }
       fresh_commands += CommandCount() > cmds_before;
+      if (k % 20 == 0) {
+        for (WriterWatch& w : watches_) w.Check(kRole, &counters_);
+      }
       MatchLatencies();
       const Eigen::Vector2d applied = world_.Step(u);
       applied_ = applied;
@@ -353,6 +365,8 @@ class SimNode {
   std::unique_ptr<transport::Writer<msgs::AgentStates>> truth_;
   std::unique_ptr<transport::Writer<msgs::Clock>> clock_;
   std::vector<std::unique_ptr<transport::Reader>> readers_;
+  std::unique_ptr<transport::Reader> odom_watch_reader_;  ///< only counts writers
+  std::vector<WriterWatch> watches_;
   std::mutex mutex_;
   std::condition_variable cv_;
   static constexpr std::int64_t kCommandTimeoutNs = 500'000'000;
