@@ -53,9 +53,10 @@ suite() {
     --variants "${variants}" --out "${out}/suite_${profile}_${tag}" "$@" > /dev/null
 }
 suite realistic "${episodes}" ecut-aware,ecut-unaware,const-velocity main
-# The same people with the paper's planner settings: what the four options change.
+# The same people with the paper's planner settings: what the five options change.
 suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity plain \
-  --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0
+  --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0 \
+  --set linear_goal=false --set goal_weight=2
 suite paper "${episodes}" ecut-aware,ecut-unaware,const-velocity main
 minutes=$(( ($(date +%s) - started + 59) / 60 ))
 

@@ -110,8 +110,8 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
   }
 
   // Fast marching. Nodes within two cells of the goal start with their exact
-  // (straight) distance: the first-order scheme is least accurate next to a
-  // point source.
+  // (straight) distance: the upwind scheme is least accurate next to a point
+  // source.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   value_.assign(nodes, kInf);
   std::vector<char> accepted(nodes, 0);

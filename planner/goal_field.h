@@ -7,8 +7,8 @@
 // minimum: it is the length of the shortest path that keeps the robot
 // (inflated by its radius and a clearance) out of every obstacle.
 //
-// Solved once per goal by the fast marching method (first order, Sethian
-// 1996) on a grid of nodes; crossing an obstacle is allowed but costs
+// Solved once per goal by the fast marching method (Sethian 1996, its
+// second-order upwind update) on a grid of nodes; crossing an obstacle is allowed but costs
 // `obstacle_slowness` metres per metre, so the field is finite and
 // continuous everywhere (a robot that starts inside an inflated obstacle
 // still has a way out). Looked up with bilinear interpolation; outside the

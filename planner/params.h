@@ -64,6 +64,10 @@ struct CostParams {
   /// The goal cost on the distance around the obstacles (planner/goal_field.h)
   /// instead of the straight one. false: the paper.
   bool geodesic_goal{false};
+  /// Q_c = gamma1 D instead of gamma1 D²: the same pull at every distance
+  /// (a cost to go), so the goal term neither swamps the risk far from the
+  /// goal nor fades next to it. false: the paper.
+  bool linear_goal{false};
   double geodesic_resolution{0.1};  ///< [m] its grid, > 0
   /// [m] >= 0: obstacles are grown by robot_radius + this for the field (a
   /// gap narrower than twice that is no way through).

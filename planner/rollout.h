@@ -79,12 +79,15 @@ double AgentWeightAt(const CostParams& cost, int k);
 double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
                   double agent_weight);
 
-/// Q_c = gamma1 D(p)²: D the straight distance to cost.goal, or with a field
-/// (cost.geodesic_goal) the distance around the obstacles.
+/// Q_c = gamma1 D(p)² (or gamma1 D(p) with cost.linear_goal): D the
+/// straight distance to cost.goal, or with a field (cost.geodesic_goal) the
+/// distance around the obstacles.
 inline double GoalCost(const CostParams& cost, const GoalField* field, const Eigen::Vector2d& p) {
-  if (field == nullptr) return cost.goal_weight * (p - cost.goal).squaredNorm();
-  const double d = field->Distance(p);
-  return cost.goal_weight * d * d;
+  if (field == nullptr && !cost.linear_goal) {
+    return cost.goal_weight * (p - cost.goal).squaredNorm();
+  }
+  const double d = field != nullptr ? field->Distance(p) : (p - cost.goal).norm();
+  return cost.goal_weight * (cost.linear_goal ? d : d * d);
 }
 
 /// The goal field of cost.geodesic_goal for `goal` (null without it). Every

@@ -564,13 +564,18 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const T goal_weight = static_cast<T>(cost.goal_weight);
   const T goal_x = static_cast<T>(cost.goal.x()), goal_y = static_cast<T>(cost.goal.y());
   const GoalField* field = goal_field_.get();
-  auto goal_cost = [&](T x, T y) {
+  const bool linear = cost.linear_goal;
+  auto goal_cost = [&](T x, T y) {  // GoalCost's
+    T d2;
     if (field != nullptr) {
       const T d = field->Lookup<T>(x, y);
-      return goal_weight * d * d;
+      d2 = linear ? d : d * d;
+    } else {
+      const T gx = x - goal_x, gy = y - goal_y;
+      d2 = gx * gx + gy * gy;
+      if (linear) d2 = std::sqrt(d2);
     }
-    const T gx = x - goal_x, gy = y - goal_y;
-    return goal_weight * (gx * gx + gy * gy);
+    return goal_weight * d2;
   };
   long jittered = 0;
 

@@ -38,17 +38,19 @@ class Profile:
     geodesic: bool           # cost.geodesic_goal: the goal distance around obstacles
     barrier_range: float     # cost.barrier_range [m]; 0: barriers of unbounded range
     margin: float            # [m] added to the people's radius in the planner's cost
+    linear_goal: bool = False  # cost.linear_goal: Q_c = goal_weight * D
 
 
 PROFILES = {
     # People walk 1.0-1.5 m/s with modest, speed-dependent noise, step aside
     # gently (g = 1 m/s), bodies of 0.3 m; the robot is as fast as a person.
     # Planner: the risk of horizon step k weighs 0.8^k, the temperature
-    # keeps 5 % of the samples effective, the goal distance goes around the
-    # obstacles and every barrier ends 2 m from its person or obstacle
-    # (docs/PLANNING.md).
+    # keeps 5 % of the samples effective, the goal cost is linear in the
+    # distance around the obstacles (weight 20 per metre), and every barrier
+    # ends 2 m from its person or obstacle (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
-                         1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 2.0, 15.0, True, 2.0, 0.0),
+                         1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 20.0, 15.0, True, 2.0, 0.0,
+                         linear_goal=True),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
@@ -179,6 +181,8 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
     velocity = (speed * inst.direction[0], speed * inst.direction[1])
     steps = int(round(profile.seconds / 0.05))
     options = "\n  geodesic_goal {}" if profile.geodesic else ""
+    if profile.linear_goal:
+        options += "\n  linear_goal: true"
     if profile.barrier_range > 0:
         options += f"\n  barrier_range: {profile.barrier_range}"
     model = _model(profile, velocity, inst.field_of_view)

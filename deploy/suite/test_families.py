@@ -48,9 +48,12 @@ class FamiliesTest(unittest.TestCase):
         self.assertIn("episode_steps: 300", text)
         self.assertIn("geodesic_goal {}", text)
         self.assertIn("barrier_range: 2.0", text)
+        self.assertIn("linear_goal: true", text)
+        self.assertIn("goal_weight: 20.0", text)
         paper = families.scenario_text("crowd20", families.PROFILES["paper"], 3)
         self.assertNotIn("geodesic_goal", paper)
         self.assertNotIn("barrier_range", paper)
+        self.assertNotIn("linear_goal", paper)
 
     def test_override_parses_each_field_type_and_names_bad_ones(self):
         base = families.PROFILES["realistic"]

@@ -46,6 +46,16 @@ TEST(SafetyCost, MinAndSumFormsWithFloors) {
   EXPECT_EQ(SafetyCost(cost, {}, std::numeric_limits<double>::infinity(), cost.agent_weight), 0.0);
 }
 
+TEST(GoalCost, QuadraticOrLinearInTheDistance) {
+  CostParams cost;
+  cost.goal = {1.0, 2.0};
+  cost.goal_weight = 3.0;
+  const Eigen::Vector2d p(4.0, 6.0);  // 5 m from the goal
+  EXPECT_DOUBLE_EQ(GoalCost(cost, nullptr, p), 75.0);
+  cost.linear_goal = true;
+  EXPECT_DOUBLE_EQ(GoalCost(cost, nullptr, p), 15.0);
+}
+
 TEST(SafetyCost, BarrierRangeEndsEveryBarrierContinuously) {
   CostParams cost;
   cost.agent_weight = 10.0;
@@ -156,6 +166,11 @@ void Geodesic(PlannerParams* p, AgentModelParams*) {
   p->cost.robot_radius = 0.2;
   p->cost.barrier_range = 1.5;
 }
+void LinearGoal(PlannerParams* p, AgentModelParams*) { p->cost.linear_goal = true; }
+void LinearGeodesic(PlannerParams* p, AgentModelParams* m) {
+  Geodesic(p, m);
+  p->cost.linear_goal = true;
+}
 void RangedSum(PlannerParams* p, AgentModelParams* m) {
   ReferenceProfile(p, m);
   p->cost.barrier_range = 2.0;
@@ -242,6 +257,8 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"aware_discounted", "ecut-aware", Discounted},
                           BatchCase{"aware_geodesic_ranged", "ecut-aware", Geodesic},
                           BatchCase{"aware_ranged_sum", "ecut-aware", RangedSum},
+                          BatchCase{"aware_linear_goal", "ecut-aware", LinearGoal},
+                          BatchCase{"aware_linear_geodesic", "ecut-aware", LinearGeodesic},
                           BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {

@@ -482,6 +482,7 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
   if (out->risk_discount > 1.0) {
     node.Fail("risk_discount", "must be <= 1, got " + Show(out->risk_discount));
   }
+  SP_BOOL(c, linear_goal, out->linear_goal);
   if (c.has_geodesic_goal()) {
     const Node gn = node.Child(c.geodesic_goal(), "geodesic_goal");
     const cfg::GeodesicGoal& g = c.geodesic_goal();

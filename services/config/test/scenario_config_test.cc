@@ -347,6 +347,8 @@ TEST(ScenarioConfigErrors, OtherRanges) {
 
 TEST(ScenarioConfig, GeodesicGoal) {
   EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.cost.geodesic_goal);
+  EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.cost.linear_goal);
+  EXPECT_TRUE(ParseScenarioText("cost { linear_goal: true }", "t.pbtxt").planner.cost.linear_goal);
   const Scenario s =
       ParseScenarioText("cost { geodesic_goal { resolution: 0.05 } }", "t.pbtxt");
   EXPECT_TRUE(s.planner.cost.geodesic_goal);
