@@ -55,7 +55,30 @@ double Update(const ValueAt& value, int i, int j, double s, double h) {
   return terms[0].a + s / std::sqrt(terms[0].c2);
 }
 
+// The grid's box: the goal and the inflated obstacles, plus the margin.
+void GridBox(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
+             const GoalFieldParams& params, Eigen::Vector2d* lo, Eigen::Vector2d* hi) {
+  *lo = goal;
+  *hi = goal;
+  for (const Circle& c : obstacles) {
+    const double r = c.radius + params.inflation;
+    *lo = lo->cwiseMin(c.center - Eigen::Vector2d::Constant(r));
+    *hi = hi->cwiseMax(c.center + Eigen::Vector2d::Constant(r));
+  }
+  *lo -= Eigen::Vector2d::Constant(params.margin);
+  *hi += Eigen::Vector2d::Constant(params.margin);
+}
+
 }  // namespace
+
+double GoalField::Nodes(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
+                        const GoalFieldParams& params) {
+  Eigen::Vector2d lo, hi;
+  GridBox(goal, obstacles, params, &lo, &hi);
+  const double nodes = (std::ceil((hi.x() - lo.x()) / params.resolution) + 1.0) *
+                       (std::ceil((hi.y() - lo.y()) / params.resolution) + 1.0);
+  return std::isfinite(nodes) ? nodes : std::numeric_limits<double>::infinity();
+}
 
 GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
                      const GoalFieldParams& params)
@@ -70,15 +93,8 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
   Require(std::isfinite(params.obstacle_slowness) && params.obstacle_slowness >= 1.0,
           "obstacle_slowness must be >= 1, got " + std::to_string(params.obstacle_slowness));
 
-  // The grid: the box of the goal and the inflated obstacles, plus the margin.
-  Eigen::Vector2d lo = goal, hi = goal;
-  for (const Circle& c : obstacles) {
-    const double r = c.radius + params.inflation;
-    lo = lo.cwiseMin(c.center - Eigen::Vector2d::Constant(r));
-    hi = hi.cwiseMax(c.center + Eigen::Vector2d::Constant(r));
-  }
-  lo -= Eigen::Vector2d::Constant(params.margin);
-  hi += Eigen::Vector2d::Constant(params.margin);
+  Eigen::Vector2d lo, hi;
+  GridBox(goal, obstacles, params, &lo, &hi);
   const double cells_x = std::ceil((hi.x() - lo.x()) / h_);
   const double cells_y = std::ceil((hi.y() - lo.y()) / h_);
   Require(std::isfinite(cells_x) && std::isfinite(cells_y) &&

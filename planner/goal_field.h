@@ -45,6 +45,11 @@ class GoalField {
   GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
             const GoalFieldParams& params);
 
+  /// The nodes the grid for these would have (may exceed kMaxGoalFieldNodes;
+  /// +inf for non-finite input).
+  static double Nodes(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
+                      const GoalFieldParams& params);
+
   /// Geodesic distance from p to the goal [m].
   double Distance(const Eigen::Vector2d& p) const { return Lookup<double>(p.x(), p.y()); }
 

@@ -142,14 +142,28 @@ PredictionContext RolloutEvaluator::Context() const {
   return {&model_, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
 }
 
+namespace {
+
+GoalFieldParams FieldParams(const CostParams& cost) {
+  GoalFieldParams field;
+  field.resolution = cost.geodesic_resolution;
+  field.inflation = cost.robot_radius + cost.geodesic_clearance;
+  return field;
+}
+
+}  // namespace
+
 std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
                                                const std::vector<Circle>& obstacles,
                                                const Eigen::Vector2d& goal) {
   if (!cost.geodesic_goal) return nullptr;
-  GoalFieldParams field;
-  field.resolution = cost.geodesic_resolution;
-  field.inflation = cost.robot_radius + cost.geodesic_clearance;
-  return std::make_shared<const GoalField>(goal, obstacles, field);
+  return std::make_shared<const GoalField>(goal, obstacles, FieldParams(cost));
+}
+
+bool GoalFieldFits(const CostParams& cost, const std::vector<Circle>& obstacles,
+                   const Eigen::Vector2d& goal) {
+  return !cost.geodesic_goal ||
+         GoalField::Nodes(goal, obstacles, FieldParams(cost)) <= kMaxGoalFieldNodes;
 }
 
 std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,

@@ -96,6 +96,12 @@ std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
                                                const std::vector<Circle>& obstacles,
                                                const Eigen::Vector2d& goal);
 
+/// Whether MakeGoalField can make the field of `goal` (always without
+/// cost.geodesic_goal): false for a goal so far from the obstacles that its
+/// grid would exceed kMaxGoalFieldNodes, which MakeGoalField refuses.
+bool GoalFieldFits(const CostParams& cost, const std::vector<Circle>& obstacles,
+                   const Eigen::Vector2d& goal);
+
 /// `current` if it was made for `goal`, else a new one (MakeGoalField).
 std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,
                                                  const CostParams& cost,

@@ -102,6 +102,16 @@ TEST(GoalField, FloatLookupFollowsTheDoubleOne) {
   }
 }
 
+TEST(GoalField, NodesPredictsTheGridAndFlagsNonFiniteInput) {
+  GoalFieldParams params;  // 0.1 m, margin 6 m
+  const GoalField field({0.0, 0.0}, {}, params);
+  EXPECT_EQ(GoalField::Nodes({0.0, 0.0}, {}, params),
+            static_cast<double>(field.nx()) * static_cast<double>(field.ny()));
+  EXPECT_GT(GoalField::Nodes({1e6, 0.0}, {Circle{{0.0, 0.0}, 1.0}}, params),
+            static_cast<double>(kMaxGoalFieldNodes));
+  EXPECT_TRUE(std::isinf(GoalField::Nodes({std::nan(""), 0.0}, {}, params)));
+}
+
 TEST(GoalField, RefusesBadParameters) {
   GoalFieldParams zero;
   zero.resolution = 0.0;

@@ -56,6 +56,16 @@ TEST(GoalCost, QuadraticOrLinearInTheDistance) {
   EXPECT_DOUBLE_EQ(GoalCost(cost, nullptr, p), 15.0);
 }
 
+TEST(GoalCost, AGoalTooFarForTheGeodesicGridIsFlagged) {
+  CostParams cost;
+  const std::vector<Circle> obstacles{Circle{{0.0, 0.0}, 1.0}};
+  EXPECT_TRUE(GoalFieldFits(cost, obstacles, {1e5, 1e5}));  // straight distance: any goal
+  cost.geodesic_goal = true;
+  EXPECT_TRUE(GoalFieldFits(cost, obstacles, {5.0, 0.0}));
+  EXPECT_FALSE(GoalFieldFits(cost, obstacles, {1e5, 1e5}));
+  EXPECT_THROW(MakeGoalField(cost, obstacles, {1e5, 1e5}), std::invalid_argument);
+}
+
 TEST(SafetyCost, BarrierRangeEndsEveryBarrierContinuously) {
   CostParams cost;
   cost.agent_weight = 10.0;

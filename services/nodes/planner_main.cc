@@ -23,6 +23,8 @@ namespace sigmaplan::nodes {
 namespace {
 
 constexpr const char* kRole = "planner";
+/// Goals further out than this [m] on either axis are refused.
+constexpr double kMaxGoalCoordinate = 1e6;
 
 /// sigmaplan/sample_markers: how many sampled trajectories, how often.
 struct SampleMarkerFlags {
@@ -201,6 +203,15 @@ class PlannerNode {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!std::isfinite(m.pose.x) || !std::isfinite(m.pose.y)) {
       Reject("rejected_goal_non_finite", "goal is not finite");
+      return;
+    }
+    const Eigen::Vector2d position(m.pose.x, m.pose.y);
+    if (position.cwiseAbs().maxCoeff() > kMaxGoalCoordinate ||
+        !GoalFieldFits(config_.scenario.planner.cost, config_.scenario.obstacles, position)) {
+      Reject("rejected_goal_out_of_range",
+             "goal (" + std::to_string(m.pose.x) + ", " + std::to_string(m.pose.y) +
+                 ") is beyond " + std::to_string(kMaxGoalCoordinate) +
+                 " m or too far from the obstacles for the geodesic goal's grid");
       return;
     }
     // RViz stamps goals with its fixed frame; an empty frame is taken as the

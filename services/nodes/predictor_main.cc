@@ -92,7 +92,15 @@ class WorkerNode {
         request.swap(request_);
         plan.swap(plan_);
       }
-      if (request) Evaluate(*request);
+      if (request) {
+        // A request comes from the wire: whatever it holds, it must not end
+        // the worker (the evaluators throw on what they cannot take).
+        try {
+          Evaluate(*request);
+        } catch (const std::exception& e) {
+          Reject("rejected_request", e.what());
+        }
+      }
       if (plan) Forecast(*plan);
       if (SteadyNs() >= next_status) {
         PublishStatus();
@@ -124,6 +132,10 @@ class WorkerNode {
     if (static_cast<int>(r.samples) != mppi.samples || r.nominal.cols() != mppi.horizon) {
       Reject("rejected_request_shape", "request for " + std::to_string(r.samples) + " x " +
                                            std::to_string(r.nominal.cols()) + " samples");
+      return;
+    }
+    if (!GoalFieldFits(worker_.params().cost, config_.scenario.obstacles, r.goal)) {
+      Reject("rejected_request_goal", "goal too far from the obstacles for the geodesic grid");
       return;
     }
     RolloutInput input{r.robot_state, {}, r.nominal, r.goal, r.seed, r.iteration};

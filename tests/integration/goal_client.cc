@@ -118,6 +118,24 @@ int main(int argc, char** argv) {
     return Fail("iterations counted while the goal was reached"), 1;
   }
 
+  // A goal far out (a poison pill once: every cost non-finite) is refused
+  // and changes nothing.
+  send_goal(1e200, 1e200);
+  auto refused = [&] {
+    for (const msgs::Counter& c : seen.status->counters) {
+      if (c.name == "rejected_goal_out_of_range") return c.count;
+    }
+    return std::uint64_t{0};
+  };
+  if (!seen.cv.wait_for(lock, std::chrono::seconds(3), [&] { return refused() > 0; })) {
+    return Fail("a goal at (1e200, 1e200) was not refused"), 1;
+  }
+  if (seen.status->state != msgs::PlannerStatus::kGoalReached) {
+    return Fail("a refused goal changed the state"), 1;
+  }
+  std::printf("goal (1e200, 1e200) refused: rejected_goal_out_of_range %llu\n",
+              static_cast<unsigned long long>(refused()));
+
   send_goal(goal.x() + 2.0, goal.y() + 1.0);
   if (!wait_for(msgs::PlannerStatus::kPlanning, 5.0, "PLANNING after a new goal")) return 1;
   lock.unlock();
