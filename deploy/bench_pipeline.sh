@@ -18,6 +18,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root="$(pwd)"
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
 out="${OUT:-out/bench_pipeline}"
+case "${out}" in /*) ;; *) out="${root}/${out}" ;; esac
 seconds="${SECONDS_PER_RUN:-60}"
 domain="${SIGMAPLAN_DOMAIN:-43}"
 read -r -a vendor_configs <<< "${VENDOR_CONFIGS:-fastdds}"
@@ -41,15 +42,7 @@ for vendors in "${vendor_configs[@]}"; do
 for m in "${samples[@]}"; do
   run="${out}/${vendors}_m${m}"
   mkdir -p "${run}"
-  # The goal out of reach: the planner plans for the whole run (at the goal
-  # it would stop).
-  sed -e "s/^  samples: .*/  samples: ${m}/" -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
-    -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" \
-    deploy/config/case1_pipeline.pbtxt > "${run}/scenario.pbtxt"
-  sed -e "s#^scenario: .*#scenario: \"${root}/${run}/scenario.pbtxt\"#" \
-    -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \
-    -e "s/^  steps: .*/  steps: ${steps}/" \
-    deploy/config/pipeline_case1.pbtxt > "${run}/pipeline.pbtxt"
+  pipeline_long_run "${run}" "${steps}" -e "s/^  samples: .*/  samples: ${m}/"
   cfg="${run}/pipeline.pbtxt"
   echo "bench: ${vendors}, M = ${m}, ${seconds} s real time (logs in ${run}/)"
   PIPELINE_LOGS="${run}"

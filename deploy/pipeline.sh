@@ -6,6 +6,8 @@
 #   pipeline_backend VENDORS ROLE      the --backend of ROLE in a vendor
 #                                      configuration (below)
 #   pipeline_role VENDORS NAME ROLE ARGS...  pipeline_start with that --backend
+#   pipeline_long_run DIR STEPS [SED_ARGS...]  case-1 configuration files
+#                                      for a run of STEPS steps (below)
 # Needs PIPELINE_BIN (folder of the sigmaplan-* binaries) and PIPELINE_LOGS.
 
 declare -gA PIPELINE_PIDS=()
@@ -61,4 +63,26 @@ pipeline_role() {
   shift 3
   backend="$(pipeline_backend "${vendors}" "${role}")"
   pipeline_start "${name}" "${role}" --backend "${backend}" "$@"
+}
+
+# pipeline_long_run DIR STEPS [SED_ARGS...]: DIR/scenario.pbtxt, case 1 of
+# the pipeline for STEPS steps with the goal out of reach (at the goal the
+# planner would stop planning), edited further by SED_ARGS (sed -e ...), and
+# DIR/pipeline.pbtxt naming it, all paths absolute. DIR must be absolute;
+# run from the repository root.
+pipeline_long_run() {
+  local dir="$1" steps="$2" root
+  shift 2
+  root="$(pwd)"
+  sed -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
+    -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" "$@" \
+    deploy/config/case1_pipeline.pbtxt > "${dir}/scenario.pbtxt"
+  if ! grep -q "^goal { x: -100000" "${dir}/scenario.pbtxt"; then
+    echo "pipeline_long_run: no goal line to move in case1_pipeline.pbtxt" >&2
+    return 2
+  fi
+  sed -e "s#^scenario: .*#scenario: \"${dir}/scenario.pbtxt\"#" \
+    -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \
+    -e "s/^  steps: .*/  steps: ${steps}/" \
+    deploy/config/pipeline_case1.pbtxt > "${dir}/pipeline.pbtxt"
 }

@@ -28,17 +28,10 @@ case "${out}" in /*) ;; *) out="${root}/${out}" ;; esac
 [ -x "${build_dir}/services/nodes/sigmaplan-sim" ] || deploy/build.sh > /dev/null
 mkdir -p "${out}"
 steps="$(awk -v m="${minutes}" 'BEGIN { printf "%d", m * 60 * 20 + 40 }')"
-sed -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
-  -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" \
-  deploy/config/case1_pipeline.pbtxt > "${out}/scenario.pbtxt"
-grep -q "^goal { x: -100000" "${out}/scenario.pbtxt" || { echo "soak: no goal line to move" >&2; exit 2; }
-sed -e "s#^scenario: .*#scenario: \"${out}/scenario.pbtxt\"#" \
-  -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \
-  deploy/config/pipeline_case1.pbtxt > "${out}/pipeline.pbtxt"
-
 PIPELINE_BIN="${build_dir}/services/nodes"
 PIPELINE_LOGS="${out}"
 source deploy/pipeline.sh
+pipeline_long_run "${out}" "${steps}"
 trap pipeline_stop EXIT
 flags=(--config "${out}/pipeline.pbtxt" --domain "${domain}")
 pipeline_role "${vendors}" estimator estimator "${flags[@]}"
