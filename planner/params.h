@@ -33,6 +33,11 @@ struct PredictionConfig {
   bool diagonal_covariance{false};  ///< reference code: keep only the diagonal
   /// const-velocity: position variance growth per step [m²] (per axis).
   double cv_variance_per_step{0.01};
+  /// ECUT and Monte Carlo: each agent's nominal velocity u_nom is its
+  /// belief's estimated velocity (people walking their own ways; the
+  /// hospital case of the authors' code) instead of the model's one
+  /// u_nominal for everybody.
+  bool nominal_from_belief{false};
 };
 
 enum class RiskForm {

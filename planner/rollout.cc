@@ -138,8 +138,9 @@ RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModel
   goal_field_ = MakeGoalField(params_.cost, obstacles_, params_.cost.goal);
 }
 
-PredictionContext RolloutEvaluator::Context() const {
-  return {&model_, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
+PredictionContext RolloutEvaluator::Context(int agent) const {
+  const AgentModelParams* model = agent_models_.empty() ? &model_ : &agent_models_[agent];
+  return {model, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
 }
 
 namespace {
@@ -187,6 +188,12 @@ void RolloutEvaluator::SetInput(const RolloutInput& input) {
     initial_sigma_.push_back(
         BeliefSigmaPoints(b, weights_, params_.prediction.diagonal_covariance));
   }
+  if (params_.prediction.nominal_from_belief) {
+    agent_models_.resize(input_.agents.size(), model_);
+    for (size_t a = 0; a < input_.agents.size(); ++a) {
+      agent_models_[a].u_nominal = input_.agents[a].velocity;
+    }
+  }
 }
 
 double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, RolloutTrace* trace,
@@ -195,7 +202,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
   const CostParams& cost = params_.cost;
   const int horizon = params_.mppi.horizon;
   const int agents = static_cast<int>(input_.agents.size());
-  const PredictionContext ctx = Context();
+  const double dt = params_.mppi.dt;
   const UtWeights& w = weights_;
   const std::array<double, kSigma2> sigma_weights{w.mean0, w.other, w.other, w.other, w.other};
   const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
@@ -253,16 +260,16 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
                        RngPurpose::kParticleStep,
                        static_cast<std::uint32_t>(a * ParticleIndicesPerAgent(particles))},
                       2 * particles, normals.data());
-          ParticleStep(ctx, p_robot, others, normals.data(), &cloud[a]);
+          ParticleStep(Context(a), p_robot, others, normals.data(), &cloud[a]);
           break;
         case PredictionVariant::kConstVelocity: {
-          mom = ConstVelocityMoments(input_.agents[a], k + 1, ctx.dt, pred);
+          mom = ConstVelocityMoments(input_.agents[a], k + 1, dt, pred);
           sigma[a] = SigmaPoints2(mom.mean, mom.cov, w, stats);
           break;
         }
         default:
-          sigma[a] = EcutStep(ctx, SwitchingOf(pred.variant), sigma[a], p_robot, others, &mom,
-                              nullptr, stats);
+          sigma[a] = EcutStep(Context(a), SwitchingOf(pred.variant), sigma[a], p_robot, others,
+                              &mom, nullptr, stats);
       }
       if (trace != nullptr) {
         if (monte_carlo) {
@@ -275,7 +282,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
       }
     }
     const Eigen::Vector2d u = samples.At(m, k);
-    x = RobotStep(params_.robot.kind, x, u, ctx.dt);
+    x = RobotStep(params_.robot.kind, x, u, dt);
     const Eigen::Vector2d p_next = x.head<2>();
     for (int a = 0; a < agents; ++a) {
       lcbs[a] = monte_carlo

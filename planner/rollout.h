@@ -156,7 +156,9 @@ class RolloutEvaluator {
   const std::vector<Circle>& obstacles() const { return obstacles_; }
 
  private:
-  PredictionContext Context() const;
+  /// Agent a's prediction context: its own nominal velocity with
+  /// prediction.nominal_from_belief.
+  PredictionContext Context(int agent) const;
 
   PlannerParams params_;  ///< params_.cost.goal follows the input's goal
   AgentModelParams model_;
@@ -164,6 +166,9 @@ class RolloutEvaluator {
   UtWeights weights_;
   RolloutInput input_;
   std::vector<Sigma2> initial_sigma_;  ///< per agent, from the beliefs
+  /// Per agent with prediction.nominal_from_belief: model_ with u_nominal
+  /// the belief's velocity.
+  std::vector<AgentModelParams> agent_models_;
   Eigen::Matrix2d noise_inverse_{Eigen::Matrix2d::Identity()};
   std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal
 };

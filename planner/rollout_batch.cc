@@ -88,18 +88,13 @@ inline T NoiseVariance(const AgentModelParams& model, T vx, T vy) {
                                std::max(speed, static_cast<T>(kSpeedFloor)));
 }
 
-/// The clipped nominal velocity and its noise variance in T.
-template <typename T>
-void NominalStep(const AgentModelParams& model, double* vx, double* vy, double* var) {
-  const T u_max = static_cast<T>(model.u_max);
-  const T x = fast::Clamp(static_cast<T>(model.u_nominal.x()), -u_max, u_max);
-  const T y = fast::Clamp(static_cast<T>(model.u_nominal.y()), -u_max, u_max);
-  *vx = x;
-  *vy = y;
-  *var = NoiseVariance(model, x, y);
-}
-
 }  // namespace
+
+template <typename T>
+struct NominalLanes {
+  Lane<T> ux, uy;       ///< nominal velocity u_nom
+  Lane<T> vx, vy, var;  ///< clipped, and its noise variance
+};
 
 template <typename T>
 struct BatchBlock {
@@ -109,6 +104,7 @@ struct BatchBlock {
   /// ECUT, per agent: 0 while every lane follows shared_sigma_, 1 once a
   /// lane's robot came within attention range (then sx, sy hold the lanes').
   std::vector<char> diverged;
+  std::vector<NominalLanes<T>> nominal;  ///< per agent, broadcast
 };
 
 BatchRolloutEvaluator::Workspace::Workspace()
@@ -159,17 +155,31 @@ BatchRolloutEvaluator::BatchRolloutEvaluator(const PlannerParams& params,
   // distances): the test is conservative, never wrong.
   const double margin = single() ? 1e-5 : 1e-9;
   attention_range2_ = range < 0.0 ? -1.0 : std::pow(range * (1.0 + margin) + margin, 2);
-  if (single()) {
-    NominalStep<float>(model_, &nominal_vx_, &nominal_vy_, &nominal_var_);
-  } else {
-    NominalStep<double>(model_, &nominal_vx_, &nominal_vy_, &nominal_var_);
-  }
   const std::vector<Mode>& modes = model_.modes;
   if (modes.size() == 2 && modes[0].attentive && !modes[1].attentive &&
       modes[0].activations.size() == 1 &&
       modes[0].activations[0].kind == Activation::Kind::kSensingRadius) {
     simple_range_ = modes[0].activations[0].range;
   }
+}
+
+template <typename T>
+BatchRolloutEvaluator::Nominal BatchRolloutEvaluator::NominalOf(const AgentModelParams& model,
+                                                                const Eigen::Vector2d& u) {
+  const T u_max = static_cast<T>(model.u_max);
+  const T x = fast::Clamp(static_cast<T>(u.x()), -u_max, u_max);
+  const T y = fast::Clamp(static_cast<T>(u.y()), -u_max, u_max);
+  return {static_cast<T>(u.x()), static_cast<T>(u.y()), x, y, NoiseVariance(model, x, y)};
+}
+
+template <typename T>
+void BatchRolloutEvaluator::BroadcastNominal(int a, NominalLanes<T>* out) const {
+  const Nominal& n = nominal_[a];
+  out->ux = Broadcast(static_cast<T>(n.ux));
+  out->uy = Broadcast(static_cast<T>(n.uy));
+  out->vx = Broadcast(static_cast<T>(n.vx));
+  out->vy = Broadcast(static_cast<T>(n.vy));
+  out->var = Broadcast(static_cast<T>(n.var));
 }
 
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
@@ -179,9 +189,12 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   const PredictionConfig& pred = params_.prediction;
   initial_sigma_.clear();
   belief_factor_.clear();
+  nominal_.clear();
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
+    const Eigen::Vector2d& u = pred.nominal_from_belief ? b.velocity : model_.u_nominal;
+    nominal_.push_back(single() ? NominalOf<float>(model_, u) : NominalOf<double>(model_, u));
   }
   if (single()) {
     ComputeSharedTrajectory<float>();
@@ -230,6 +243,15 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   block.sy.resize(kSigma2);
   for (int a0 = 0; a0 < agents; a0 += N) {
     const int n = std::min(N, agents - a0);
+    NominalLanes<T> nominal;  // lane l: agent a0 + l's
+    for (int l = 0; l < N; ++l) {
+      const Nominal& u = nominal_[a0 + std::min(l, n - 1)];
+      nominal.ux[l] = static_cast<T>(u.ux);
+      nominal.uy[l] = static_cast<T>(u.uy);
+      nominal.vx[l] = static_cast<T>(u.vx);
+      nominal.vy[l] = static_cast<T>(u.vy);
+      nominal.var[l] = static_cast<T>(u.var);
+    }
     for (int i = 0; i < kSigma2; ++i) {
       for (int l = 0; l < N; ++l) {
         const Eigen::Vector2d& p = initial_sigma_[a0 + std::min(l, n - 1)][i];
@@ -241,7 +263,7 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
       if (k > 0) {
         char repaired[N];
         long jittered = 0;
-        EcutAgentStep(&block, 0, far.v, far.v, switching, n, &jittered, repaired);
+        EcutAgentStep(&block, 0, far.v, far.v, nominal, switching, n, &jittered, repaired);
         for (int l = 0; l < n; ++l) shared_repaired_[k - 1][a0 + l] = repaired[l];
       }
       for (int l = 0; l < n; ++l) {
@@ -261,21 +283,20 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
 
 template <typename T>
 void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx, const T* ry,
-                                          bool robot_allowed, T* __restrict vx, T* __restrict vy,
+                                          bool robot_allowed, const NominalLanes<T>& nominal,
+                                          T* __restrict vx, T* __restrict vy,
                                           T* __restrict var) const {
   constexpr int N = Lane<T>::N;
   // Parameters as locals: the compiler need not assume the outputs alias them.
   const T gain = static_cast<T>(model_.gain), radius = static_cast<T>(model_.influence_radius);
   const T u_max = static_cast<T>(model_.u_max);
-  const T nominal_x = static_cast<T>(model_.u_nominal.x());
-  const T nominal_y = static_cast<T>(model_.u_nominal.y());
   const T distance_floor = static_cast<T>(kDistanceFloor);
   const T speed_floor = static_cast<T>(kSpeedFloor);
   // Passive velocity: nominal plus the nearest obstacle's field (the heading).
   T hx[N], hy[N];
   for (int l = 0; l < N; ++l) {
-    hx[l] = nominal_x;
-    hy[l] = nominal_y;
+    hx[l] = nominal.ux[l];
+    hy[l] = nominal.uy[l];
   }
   bool any_field = false;  // whether a lane is within an obstacle's field
   if (!obstacles_.empty()) {
@@ -384,14 +405,12 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
   for (int l = 0; l < N; ++l) on |= d[l] < radius && attentive[l] != T(0) ? 1 : 0;
   const bool any_on = on != 0;
   if (!any_on && !any_field) {
-    // Every lane at the nominal velocity: its clip and noise variance, the
+    // Every lane at its nominal velocity: its clip and noise variance, the
     // same bits as computing them lane by lane.
-    const T nvx = static_cast<T>(nominal_vx_), nvy = static_cast<T>(nominal_vy_);
-    const T nvar = static_cast<T>(nominal_var_);
     for (int l = 0; l < N; ++l) {
-      vx[l] = nvx;
-      vy[l] = nvy;
-      var[l] = nvar;
+      vx[l] = nominal.vx[l];
+      vy[l] = nominal.vy[l];
+      var[l] = nominal.var[l];
     }
     return;
   }
@@ -408,7 +427,8 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
 
 template <typename T>
 void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
-                                          Switching switching, int count, long* jittered,
+                                          const NominalLanes<T>& nominal, Switching switching,
+                                          int count, long* jittered,
                                           char* repaired_lanes) const {
   constexpr int N = Lane<T>::N;
   const T mean0 = static_cast<T>(weights_.mean0), other = static_cast<T>(weights_.other);
@@ -434,7 +454,7 @@ void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, 
         my[l] += other * sy[i][l];
       }
     }
-    AgentVelocity(mx.v, my.v, rx, ry, true, vx.v, vy.v, var.v);
+    AgentVelocity(mx.v, my.v, rx, ry, true, nominal, vx.v, vy.v, var.v);
     for (int i = 0; i < kSigma2; ++i) {
       for (int l = 0; l < N; ++l) {
         fx[i][l] = sx[i][l] + dt * vx[l];
@@ -445,7 +465,8 @@ void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, 
   } else {
     for (int i = 0; i < kSigma2; ++i) {
       Lane<T> vx, vy, var;
-      AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, vx.v, vy.v, var.v);
+      AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, nominal, vx.v,
+                    vy.v, var.v);
       for (int l = 0; l < N; ++l) {
         fx[i][l] = sx[i][l] + dt * vx[l];
         fy[i][l] = sy[i][l] + dt * vy[l];
@@ -521,6 +542,8 @@ void BatchRolloutEvaluator::EvaluateIn(const ControlSamples& samples, int begin,
   block->sy.resize(agents * kSigma2);
   block->lcb.resize(agents);
   block->diverged.resize(agents);
+  block->nominal.resize(agents);
+  for (size_t a = 0; a < agents; ++a) BroadcastNominal(static_cast<int>(a), &block->nominal[a]);
   if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
     block->px.resize(agents * params_.prediction.mc_particles);
     block->py.resize(agents * params_.prediction.mc_particles);
@@ -649,7 +672,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
             b->sy[a * kSigma2 + i] = Broadcast(static_cast<T>(shared_sigma_[k][a][i].y()));
           }
         }
-        EcutAgentStep(b, a, rx.v, ry.v, switching, count, &jittered);
+        EcutAgentStep(b, a, rx.v, ry.v, b->nominal[a], switching, count, &jittered);
       }
     } else if (monte_carlo) {
       for (int a = 0; a < agents; ++a) {
@@ -662,7 +685,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
             LaneT& x = b->px[a * particles + j + q];
             LaneT& y = b->py[a * particles + j + q];
             LaneT vx, vy, var;
-            AgentVelocity(x.v, y.v, rx.v, ry.v, true, vx.v, vy.v, var.v);
+            AgentVelocity(x.v, y.v, rx.v, ry.v, true, b->nominal[a], vx.v, vy.v, var.v);
             for (int l = 0; l < N; ++l) {
               const T sd = std::sqrt(var[l]);
               x[l] += dt * (vx[l] + sd * n[2 * q][l]);

@@ -15,6 +15,8 @@ namespace sigmaplan {
 
 template <typename T>
 struct BatchBlock;  ///< a block's state (rollout_batch.cc)
+template <typename T>
+struct NominalLanes;  ///< the stepped agents' nominal velocities (rollout_batch.cc)
 
 class BatchRolloutEvaluator {
  public:
@@ -64,13 +66,19 @@ class BatchRolloutEvaluator {
                      double* costs, RepairStats* stats) const;
   template <typename T>
   void AgentVelocity(const T* px, const T* py, const T* rx, const T* ry, bool robot_allowed,
-                     T* __restrict vx, T* __restrict vy, T* __restrict var) const;
+                     const NominalLanes<T>& nominal, T* __restrict vx, T* __restrict vy,
+                     T* __restrict var) const;
   /// One ECUT step of agent a's sigma points in b (a block's lanes), with
-  /// the lanes' robot at (rx, ry); counts covariance repairs of lanes < count
-  /// and, if repaired_lanes is not null, flags each lane's (0 or 1).
+  /// the lanes' robot at (rx, ry) and the lanes' nominal velocities; counts
+  /// covariance repairs of lanes < count and, if repaired_lanes is not null,
+  /// flags each lane's (0 or 1).
   template <typename T>
-  void EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry, Switching switching,
-                     int count, long* jittered, char* repaired_lanes = nullptr) const;
+  void EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
+                     const NominalLanes<T>& nominal, Switching switching, int count,
+                     long* jittered, char* repaired_lanes = nullptr) const;
+  /// Agent a's nominal velocity in every lane.
+  template <typename T>
+  void BroadcastNominal(int a, NominalLanes<T>* out) const;
   /// shared_sigma_ and co. for the current input, in T.
   template <typename T>
   void ComputeSharedTrajectory();
@@ -97,9 +105,16 @@ class BatchRolloutEvaluator {
   /// Case 1's modes (attentive within a sensing radius, else not): the mode
   /// test is d <= simple_range_; zero: the general test.
   double simple_range_{0.0};
-  /// An agent's step away from obstacles and an attentive robot: the clipped
-  /// nominal velocity and its noise variance, computed in the precision's T.
-  double nominal_vx_{0.0}, nominal_vy_{0.0}, nominal_var_{0.0};
+  /// Per agent: its nominal velocity (the model's or, with
+  /// prediction.nominal_from_belief, the belief's) and its step away from
+  /// obstacles and an attentive robot: the clipped nominal velocity and its
+  /// noise variance, computed in the precision's T.
+  struct Nominal {
+    double ux{0.0}, uy{0.0}, vx{0.0}, vy{0.0}, var{0.0};
+  };
+  template <typename T>
+  static Nominal NominalOf(const AgentModelParams& model, const Eigen::Vector2d& u);
+  std::vector<Nominal> nominal_;
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
   std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal
 };

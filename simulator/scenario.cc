@@ -16,7 +16,9 @@ Scenario Case1PaperScenario() {
                         Eigen::Vector2d(-1.2, -1.9), Eigen::Vector2d(-0.7, -1.5),
                         Eigen::Vector2d(-0.7, -0.7), Eigen::Vector2d(-0.2, -1.6),
                         Eigen::Vector2d(-0.2, -0.6), Eigen::Vector2d(-0.2, -1.9)}) {
-    s.agents.push_back(AgentStart{p});
+    AgentStart a;
+    a.position = p;
+    s.agents.push_back(a);
   }
   s.planner.cost.goal = {-3.0, -2.0};
   s.predictor_model.noise_alpha = 4.0 / s.dt;
@@ -43,8 +45,19 @@ void ValidateScenario(const Scenario& s) {
             "world.obstacles[" + std::to_string(i) + "].radius", "> 0", c.radius);
   }
   for (size_t i = 0; i < s.agents.size(); ++i) {
-    RequireParam(s.agents[i].position.allFinite(), "agents.start[" + std::to_string(i) + "]", "finite",
-            s.agents[i].position.norm());
+    const AgentStart& a = s.agents[i];
+    const std::string name = "agents[" + std::to_string(i) + "]";
+    RequireParam(a.position.allFinite(), name + ".start", "finite", a.position.norm());
+    RequireParam(a.route.size() <= static_cast<size_t>(kMaxRoutePoints), name + ".route",
+                 "at most kMaxRoutePoints waypoints", static_cast<double>(a.route.size()));
+    for (size_t w = 0; w < a.route.size(); ++w) {
+      RequireParam(a.route[w].allFinite(), name + ".route[" + std::to_string(w) + "]", "finite",
+                   a.route[w].norm());
+    }
+    if (a.loop && a.route.empty()) throw std::invalid_argument(name + ".loop needs a route");
+    if (a.speed) {
+      RequireParam(std::isfinite(*a.speed) && *a.speed >= 0, name + ".speed", ">= 0", *a.speed);
+    }
   }
   RequireParam(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
           s.planner.mppi.dt);

@@ -1,6 +1,7 @@
 // A scenario: world, robot task, agents, planner and ground truth (docs/ALGORITHM.md §5).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,19 @@
 
 namespace sigmaplan {
 
+/// [m] A person within this distance of their next waypoint heads for the one after.
+inline constexpr double kWaypointReached = 0.3;
+/// Most waypoints of one person's route.
+inline constexpr int kMaxRoutePoints = 10000;
+
+/// One ground-truth person: where they start and which way they want to go.
 struct AgentStart {
   Eigen::Vector2d position{Eigen::Vector2d::Zero()};  ///< true start [m]
+  /// Waypoints [m] walked in order; empty: truth.model.u_nominal's direction.
+  std::vector<Eigen::Vector2d> route;
+  bool loop{false};  ///< after the last waypoint the first again; else stop at it
+  /// [m/s] desired walking speed, >= 0; unset: |truth.model.u_nominal|.
+  std::optional<double> speed;
 };
 
 /// Social-force agents (Helbing & Molnar 1995) with circular potentials: a

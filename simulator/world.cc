@@ -12,11 +12,18 @@
 namespace sigmaplan {
 namespace {
 
+double PreferredSpeed(const Scenario& scenario, const AgentStart& a) {
+  return a.speed ? *a.speed : scenario.truth.model.u_nominal.norm();
+}
+
+/// Acceleration towards `desired` under the other people's, the robot's and
+/// the obstacles' repulsion.
 Eigen::Vector2d SocialForce(const Scenario& scenario, const Eigen::Vector2d& p,
-                            const Eigen::Vector2d& v, const Eigen::Vector2d& p_robot,
+                            const Eigen::Vector2d& v, const Eigen::Vector2d& desired,
+                            const Eigen::Vector2d& p_robot,
                             const std::vector<Eigen::Vector2d>& others) {
   const SocialForceParams& f = scenario.truth.force;
-  Eigen::Vector2d a = (scenario.truth.model.u_nominal - v) / f.relaxation_time;
+  Eigen::Vector2d a = (desired - v) / f.relaxation_time;
   auto repel = [&](const Eigen::Vector2d& from, double clearance, double strength, double range) {
     const Eigen::Vector2d away = p - from;
     const double d = away.norm();
@@ -35,18 +42,40 @@ Eigen::Vector2d SocialForce(const Scenario& scenario, const Eigen::Vector2d& p,
 
 }  // namespace
 
+Eigen::Vector2d DesiredVelocity(const Scenario& scenario, const AgentStart& a,
+                                const Eigen::Vector2d& p, int* waypoint) {
+  const double speed = PreferredSpeed(scenario, a);
+  if (a.route.empty()) {
+    const Eigen::Vector2d& u = scenario.truth.model.u_nominal;
+    if (!a.speed) return u;
+    const double norm = u.norm();
+    return norm > 0.0 ? Eigen::Vector2d((speed / norm) * u) : Eigen::Vector2d::Zero();
+  }
+  const int n = static_cast<int>(a.route.size());
+  // At most one lap: a loop of waypoints all within reach ends here.
+  for (int i = 0; i < n && *waypoint < n && (a.route[*waypoint] - p).norm() <= kWaypointReached;
+       ++i) {
+    if (++*waypoint == n && a.loop) *waypoint = 0;
+  }
+  if (*waypoint >= n) return Eigen::Vector2d::Zero();  // the route has ended
+  const Eigen::Vector2d to = a.route[*waypoint] - p;
+  const double d = to.norm();
+  return d > 0.0 ? Eigen::Vector2d((speed / d) * to) : Eigen::Vector2d::Zero();
+}
+
 TruthAgents InitialTruthAgents(const Scenario& scenario) {
   TruthAgents t;
   for (const AgentStart& a : scenario.agents) {
     t.position.push_back(a.position);
-    t.velocity.push_back(scenario.truth.model.u_nominal);
+    t.waypoint.push_back(0);
+    t.velocity.push_back(DesiredVelocity(scenario, a, a.position, &t.waypoint.back()));
   }
   return t;
 }
 
 void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
                      const Eigen::Vector2d& p_robot, TruthAgents* agents) {
-  const AgentModelParams& model = scenario.truth.model;
+  AgentModelParams model = scenario.truth.model;  // u_nominal: each person's desired velocity
   const std::vector<Eigen::Vector2d> now = agents->position;
   std::vector<Eigen::Vector2d> others;
   for (size_t a = 0; a < now.size(); ++a) {
@@ -56,10 +85,13 @@ void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
         if (b != a) others.push_back(now[b]);
       }
     }
+    const AgentStart& person = scenario.agents[a];
+    model.u_nominal = DesiredVelocity(scenario, person, now[a], &agents->waypoint[a]);
     Eigen::Vector2d& v = agents->velocity[a];
     if (scenario.truth.social_force) {
-      v += scenario.dt * SocialForce(scenario, now[a], v, p_robot, others);
-      const double v_max = scenario.truth.force.max_speed_factor * model.u_nominal.norm();
+      v += scenario.dt * SocialForce(scenario, now[a], v, model.u_nominal, p_robot, others);
+      const double v_max =
+          scenario.truth.force.max_speed_factor * PreferredSpeed(scenario, person);
       if (v.norm() > v_max) v *= v_max / v.norm();
     } else {
       v = DeterministicVelocity(model, now[a], p_robot, scenario.obstacles, others, nullptr);

@@ -19,10 +19,18 @@ namespace sigmaplan {
 struct TruthAgents {
   std::vector<Eigen::Vector2d> position;
   std::vector<Eigen::Vector2d> velocity;
+  std::vector<int> waypoint;  ///< index of the next route waypoint (route size: arrived)
 };
 
+/// The velocity person `a` wants at p [m/s]: towards the next waypoint of
+/// their route at their speed, zero once the route has ended; without a route
+/// truth.model.u_nominal, rescaled to their speed if they have one. Advances
+/// *waypoint past every waypoint within kWaypointReached of p.
+Eigen::Vector2d DesiredVelocity(const Scenario& scenario, const AgentStart& a,
+                                const Eigen::Vector2d& p, int* waypoint);
+
 /// The true agents at the start: positions from the scenario, velocities the
-/// desired (nominal) velocity.
+/// desired velocity there.
 TruthAgents InitialTruthAgents(const Scenario& scenario);
 
 /// One ground-truth step of all agents reacting to the actual robot at

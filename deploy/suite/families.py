@@ -6,9 +6,13 @@ Every instance is written as an ordinary scenario file
 (idl/config/scenario.proto), so any one of them can be replayed with
 sigmaplan-episode. The same seed gives the same file.
 
-The robot always goes from START to GOAL (10 m along x); people walk in
-one shared direction per instance (the scenario schema has one nominal
-velocity for everybody), so a "flow" is head-on, crossing or overtaking.
+The robot always goes from START to GOAL (10 m along x). In most families
+people walk in one shared direction per instance (the model's nominal
+velocity), so a "flow" is head-on, crossing or overtaking; in the two-way
+families each person walks a route of their own at a speed of their own
+(scenario.proto Person), and only a planner that takes each person's
+estimated velocity as their nominal one (prediction.nominal_from_belief)
+predicts them in the right direction.
 """
 
 import math
@@ -39,6 +43,7 @@ class Profile:
     barrier_range: float     # cost.barrier_range [m]; 0: barriers of unbounded range
     margin: float            # [m] added to the people's radius in the planner's cost
     linear_goal: bool = False  # cost.linear_goal: Q_c = goal_weight * D
+    nominal_from_belief: bool = False  # prediction.nominal_from_belief
 
 
 PROFILES = {
@@ -89,6 +94,9 @@ class Instance:
     speed_scale: float = 1.0          # multiplies the profile's speed
     field_of_view: bool = False       # attention needs the robot in front
     social_force: bool = False        # social-force truth, noisy sensor, Kalman tracker
+    # Per person (two-way families): a route [(x, y), ...] each; their speeds
+    # are drawn per person from the profile's range.
+    routes: list = None
 
 
 def _scatter(rng, count, box, spacing, avoid=()):
@@ -146,6 +154,21 @@ def _social_force(rng):
     return i
 
 
+def _two_way(rng):
+    # Walking along the robot's line both ways: each person heads for a point
+    # 12 m beyond the arena on their side.
+    people = _scatter(rng, 16, (-4, 4, -2.5, 2.5), 0.8)
+    routes = [[(-12.0 if rng.random() < 0.5 else 12.0, y)] for _, y in people]
+    return Instance(people, (-1.0, 0.0), routes=routes)
+
+
+def _cross_flows(rng):
+    # Two streams across the robot's line, one up and one down, interleaved.
+    people = _scatter(rng, 16, (-3.5, 3.5, -4.5, 4.5), 0.8)
+    routes = [[(x, 12.0 if rng.random() < 0.5 else -12.0)] for x, _ in people]
+    return Instance(people, (0.0, 1.0), routes=routes)
+
+
 FAMILIES = {
     "random": _random,
     "crowd20": _crowd(20, (-3, 3, -2.5, 2.5)),
@@ -155,6 +178,8 @@ FAMILIES = {
     "corridor": _corridor,
     "field_of_view": _field_of_view,
     "social_force": _social_force,
+    "two_way": _two_way,
+    "cross_flows": _cross_flows,
 }
 
 
@@ -185,11 +210,20 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
         options += "\n  linear_goal: true"
     if profile.barrier_range > 0:
         options += f"\n  barrier_range: {profile.barrier_range}"
+    prediction = ("prediction { nominal_from_belief: true }\n" if profile.nominal_from_belief
+                  else "")
     model = _model(profile, velocity, inst.field_of_view)
     obstacles = "\n".join(
         f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
         for x, y, r in inst.obstacles)
-    people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
+    if inst.routes is None:
+        people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
+    else:
+        people = "\n".join(
+            f"  person {{ start {{ x: {x:.4f} y: {y:.4f} }} "
+            + "".join(f"route {{ x: {wx:.4f} y: {wy:.4f} }} " for wx, wy in route)
+            + f"speed: {rng.uniform(*profile.speed) * inst.speed_scale:.4f} }}"
+            for (x, y), route in zip(inst.people, inst.routes))
     perception = ("sensor { position_std: 0.05 }\ntracker { kind: KALMAN measurement_std: 0.05 "
                   "max_agents: 256 }\ntruth_social_force {}" if inst.social_force
                   else "tracker { kind: DIRECT max_agents: 256 }")
@@ -213,7 +247,7 @@ agents {{
   belief_variance: 0.05
 }}
 {perception}
-predictor_model {model}
+{prediction}predictor_model {model}
 truth_model {model}
 mppi {{
   samples: 500 horizon: 40 noise_variance: {profile.mppi_noise}

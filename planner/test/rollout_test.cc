@@ -305,6 +305,59 @@ TEST(BatchRolloutEvaluator, SharedAgentTrajectoriesMatchReference) {
   }
 }
 
+// prediction.nominal_from_belief: each agent walks its own belief velocity.
+// Both paths agree with each other on agents walking every way; with every
+// velocity equal to the model's u_nominal they give the same bits as
+// without the option; a far robot leaves each mean moving by dt v per step.
+TEST(RolloutEvaluator, NominalVelocityFromEachBelief) {
+  for (const RolloutPrecision precision : {RolloutPrecision::kDouble, RolloutPrecision::kFloat}) {
+    for (const char* variant : {"ecut-aware", "ecut-unaware", "mc-4"}) {
+      Case1Problem problem;
+      problem.params.mppi.samples = 96;
+      problem.params.mppi.precision = precision;
+      problem.params.prediction = ParsePredictionVariant(variant);
+      const RolloutInput same = problem.Input(5, 1);
+      const BothEvaluators off = EvaluateBoth(problem, same);
+      problem.params.prediction.nominal_from_belief = true;
+      const BothEvaluators on = EvaluateBoth(problem, same);
+      EXPECT_EQ(off.want, on.want) << variant;
+      EXPECT_EQ(off.got, on.got) << variant;
+
+      RolloutInput own = same;
+      for (size_t a = 0; a < own.agents.size(); ++a) {
+        const double angle = 0.7 * static_cast<double>(a);
+        own.agents[a].velocity = 1.5 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+      }
+      const BothEvaluators e = EvaluateBoth(problem, own);
+      const double tolerance = ToleranceOf(precision);
+      int changed = 0;
+      for (size_t i = 0; i < e.got.size(); ++i) {
+        ASSERT_LE(std::abs(e.got[i] - e.want[i]), tolerance * std::abs(e.want[i]))
+            << variant << " sample " << i;
+        changed += e.want[i] != off.want[i];
+      }
+      EXPECT_GT(changed, 0) << variant;
+      EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered) << variant;
+    }
+  }
+  Case1Problem problem;
+  problem.robot = {30.0, 30.0, 0.0};
+  problem.params.prediction.nominal_from_belief = true;
+  RolloutInput in = problem.Input(5, 1);
+  in.agents.resize(1);  // (-6.7, -1.5): beyond every obstacle's field
+  in.agents[0].velocity = {0.5, -1.0};
+  RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
+  reference.SetInput(in);
+  const ControlSamples samples = MakeSamples(problem.params, in);
+  RolloutTrace trace;
+  reference.EvaluateSample(samples, 0, &trace, nullptr);
+  const double dt = problem.params.mppi.dt;
+  for (int k : {0, 9, 39}) {
+    const Eigen::Vector2d want = in.agents[0].mean + (k + 1) * dt * in.agents[0].velocity;
+    EXPECT_LT((trace.agents[k][0].mean - want).norm(), 1e-12) << "step " << k;
+  }
+}
+
 TEST(BatchRolloutEvaluator, FloatRejectsEcutMean) {
   Case1Problem problem;
   problem.params.mppi.precision = RolloutPrecision::kFloat;

@@ -276,13 +276,33 @@ std::int64_t CheckPositiveInt64(const Node& node, const char* name, std::int64_t
   return value;
 }
 
+AgentStart ReadPerson(const Node& node, const cfg::Person& m) {
+  if (!m.has_start()) node.Fail("start", "must be set");
+  AgentStart person;
+  person.position = ReadVec2(node.Child(m.start(), "start"), m.start(), Rule::kFinite);
+  if (m.route_size() > kMaxRoutePoints) {
+    node.Fail("route", "has " + std::to_string(m.route_size()) + " waypoints, at most " +
+                           std::to_string(kMaxRoutePoints));
+  }
+  for (int i = 0; i < m.route_size(); ++i) {
+    person.route.push_back(ReadVec2(node.Child(m.route(i), "route", i), m.route(i), Rule::kFinite));
+  }
+  SP_BOOL(m, loop, person.loop);
+  if (person.loop && person.route.empty()) node.Fail("loop", "needs a route");
+  if (m.has_speed()) person.speed = CheckDouble(node, "speed", m.speed(), Rule::kNonNegative);
+  return person;
+}
+
 void ReadAgents(const Node& node, const cfg::Agents& a, Scenario* s) {
-  if (a.start_size() > 0) {
+  if (a.start_size() > 0 || a.person_size() > 0) {
     s->agents.clear();
     for (int i = 0; i < a.start_size(); ++i) {
       AgentStart start;
       start.position = ReadVec2(node.Child(a.start(i), "start", i), a.start(i), Rule::kFinite);
       s->agents.push_back(start);
+    }
+    for (int i = 0; i < a.person_size(); ++i) {
+      s->agents.push_back(ReadPerson(node.Child(a.person(i), "person", i), a.person(i)));
     }
   }
   SP_DOUBLE(node, a, belief_variance, Rule::kPositive, s->tracker.belief_variance);
@@ -515,6 +535,7 @@ void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig
   }
   SP_BOOL(p, diagonal_covariance, out->diagonal_covariance);
   SP_DOUBLE(node, p, cv_variance_per_step, Rule::kNonNegative, out->cv_variance_per_step);
+  SP_BOOL(p, nominal_from_belief, out->nominal_from_belief);
 }
 
 Scenario Convert(const Node& root, const cfg::Scenario& m) {

@@ -132,6 +132,69 @@ TEST(World, RefusesABadScenario) {
   }
 }
 
+// A person walks their route at their speed, heads for the next waypoint
+// within kWaypointReached of one, and stops at the end unless it loops.
+TEST(World, PeopleWalkTheirRoutesAtTheirSpeed) {
+  Scenario s;
+  s.truth.model.noise_alpha = 0.0;  // deterministic: positions by hand
+  s.truth.model.gain = 0.0;         // no field: the desired velocity is the velocity
+  s.truth.model.u_max = 10.0;
+  AgentStart a;
+  a.position = {0.0, 0.0};
+  a.route = {{1.0, 0.0}, {1.0, 1.0}};
+  a.speed = 2.0;
+  s.agents = {a};
+  int next = 0;
+  EXPECT_EQ(DesiredVelocity(s, a, {0.0, 0.0}, &next), Eigen::Vector2d(2.0, 0.0));
+  EXPECT_EQ(next, 0);
+  // Within reach of the first waypoint: towards the second.
+  const Eigen::Vector2d v = DesiredVelocity(s, a, {0.8, 0.0}, &next);
+  EXPECT_EQ(next, 1);
+  EXPECT_NEAR(v.norm(), 2.0, 1e-12);
+  EXPECT_NEAR(std::atan2(v.y(), v.x()), std::atan2(1.0, 0.2), 1e-12);
+  // Past the last waypoint: stopped; with a loop: the first again.
+  EXPECT_EQ(DesiredVelocity(s, a, {1.0, 0.9}, &next), Eigen::Vector2d::Zero());
+  EXPECT_EQ(next, 2);
+  a.loop = true;
+  next = 1;
+  const Eigen::Vector2d back = DesiredVelocity(s, a, {1.0, 0.9}, &next);
+  EXPECT_EQ(next, 0);
+  EXPECT_NEAR(back.x(), 0.0, 1e-12);
+  EXPECT_NEAR(back.y(), -2.0, 1e-12);
+  // No route: the model's u_nominal, rescaled to the person's speed if set.
+  AgentStart plain;
+  EXPECT_EQ(DesiredVelocity(s, plain, {5.0, 5.0}, &next), s.truth.model.u_nominal);
+  plain.speed = 1.5;
+  EXPECT_NEAR((DesiredVelocity(s, plain, {5.0, 5.0}, &next) -
+               1.5 * s.truth.model.u_nominal.normalized()).norm(), 0.0, 1e-15);
+
+  // Stepped by the World: 0.1 m per step along x, then up the second leg.
+  s.agents[0].loop = false;
+  s.planner.robot.u_max = {1e-9, 1e-9};
+  World world(s, 1);
+  for (int k = 0; k < 5; ++k) world.Step({0.0, 0.0});
+  EXPECT_NEAR(world.agents().position[0].x(), 0.5, 1e-12);
+  EXPECT_NEAR(world.agents().position[0].y(), 0.0, 1e-12);
+  for (int k = 0; k < 40; ++k) world.Step({0.0, 0.0});
+  EXPECT_EQ(world.agents().waypoint[0], 2);  // arrived and stopped
+  EXPECT_NEAR((world.agents().position[0] - Eigen::Vector2d(1.0, 1.0)).norm(), 0.0,
+              kWaypointReached);
+}
+
+TEST(World, RefusesABadRoute) {
+  Scenario s;
+  AgentStart a;
+  a.loop = true;
+  s.agents = {a};
+  EXPECT_THROW(World(s, 1), std::invalid_argument);  // a loop without a route
+  s.agents[0].loop = false;
+  s.agents[0].route = {{std::nan(""), 0.0}};
+  EXPECT_THROW(World(s, 1), std::invalid_argument);
+  s.agents[0].route.clear();
+  s.agents[0].speed = -1.0;
+  EXPECT_THROW(World(s, 1), std::invalid_argument);
+}
+
 TEST(WorldMetrics, Distances) {
   const Eigen::Vector2d p(0.0, 0.0);
   EXPECT_EQ(MinAgentDistance(p, {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(0.0, -2.0)}), 2.0);

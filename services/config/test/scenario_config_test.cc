@@ -169,6 +169,41 @@ TEST(ScenarioConfig, TrackerFields) {
 
 // --- errors ------------------------------------------------------------------
 
+TEST(ScenarioConfig, PeopleWithRoutesFollowTheStartOnes) {
+  const Scenario s = ParseScenarioText(
+      "agents {\n"
+      "  start { x: 1 y: 2 }\n"
+      "  person { start { x: 3 y: 4 } route { x: 5 y: 6 } route { x: 7 y: 8 } loop: true "
+      "speed: 1.25 }\n"
+      "  person { start { x: -1 y: 0 } }\n"
+      "}\n"
+      "prediction { nominal_from_belief: true }",
+      "t.pbtxt");
+  ASSERT_EQ(s.agents.size(), 3u);
+  EXPECT_EQ(s.agents[0].position, Eigen::Vector2d(1, 2));
+  EXPECT_TRUE(s.agents[0].route.empty());
+  EXPECT_FALSE(s.agents[0].speed.has_value());
+  EXPECT_EQ(s.agents[1].position, Eigen::Vector2d(3, 4));
+  ASSERT_EQ(s.agents[1].route.size(), 2u);
+  EXPECT_EQ(s.agents[1].route[1], Eigen::Vector2d(7, 8));
+  EXPECT_TRUE(s.agents[1].loop);
+  EXPECT_EQ(s.agents[1].speed, 1.25);
+  EXPECT_FALSE(s.agents[2].loop);
+  EXPECT_TRUE(s.planner.prediction.nominal_from_belief);
+  EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.prediction.nominal_from_belief);
+}
+
+TEST(ScenarioConfigErrors, PersonValues) {
+  EXPECT_EQ(ErrorOf("agents { person { speed: 1 } }"),
+            "t.pbtxt:1:10: agents.person[0].start: must be set");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } speed: -1 }\n}"),
+            "t.pbtxt:2:32: agents.person[0].speed: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } loop: true }\n}"),
+            "t.pbtxt:2:32: agents.person[0].loop: needs a route");
+  EXPECT_EQ(ErrorOf("agents { person { start { x: 0 y: 0 } route { x: inf y: 0 } } }"),
+            "t.pbtxt:1:47: agents.person[0].route[0].x: must be finite, got inf");
+}
+
 TEST(ScenarioConfigErrors, SensorValues) {
   EXPECT_EQ(ErrorOf("sensor { position_std: -0.1 }"),
             "t.pbtxt:1:10: sensor.position_std: must be >= 0, got -0.1");
