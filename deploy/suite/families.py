@@ -44,6 +44,9 @@ class Profile:
     margin: float            # [m] added to the people's radius in the planner's cost
     linear_goal: bool = False  # cost.linear_goal: Q_c = goal_weight * D
     nominal_from_belief: bool = False  # prediction.nominal_from_belief
+    # Social-force instances: the predictor's gain fitted to how little
+    # social-force people yield (social_force_gain) instead of `gain`.
+    fit_social_force: bool = False
 
 
 PROFILES = {
@@ -55,13 +58,29 @@ PROFILES = {
     # ends 2 m from its person or obstacle (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
                          1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 20.0, 15.0, True, 2.0, 0.0,
-                         linear_goal=True),
+                         linear_goal=True, fit_social_force=True),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
     "paper": Profile("paper", (3.0, 3.0), "state_dependent { alpha: 80.0 beta: 1.0 }",
                      2.0, 4.0, 4.0, 0.0, 0.3, 4.0, 1.0, 0.0, 2.0, 6.0, False, 0.0, 0.0),
 }
+
+
+def social_force_gain(tau=0.5, strength=2.1, sigma=0.3, near=0.5, far=1.5):
+    """The potential-field gain g that best fits social-force people's
+    reaction to the robot (scenario.proto SocialForce defaults).
+
+    A social-force person near the robot settles at the velocity offset
+    tau * (V0 / sigma) e^(-d / sigma) away from it; the model's attentive
+    person moves g tanh(1 / d) away. The least-squares g over distances
+    [near, far] (contact to well inside the 2 m attention zone) is 0.275:
+    social-force people yield about a quarter as much as g = 1 says, and a
+    planner that expects g = 1 lets them come too close."""
+    ds = [near + (far - near) * i / 200 for i in range(201)]
+    model = [math.tanh(1.0 / d) for d in ds]
+    truth = [tau * strength / sigma * math.exp(-d / sigma) for d in ds]
+    return sum(m * t for m, t in zip(model, truth)) / sum(m * m for m in model)
 
 
 def override(profile, assignments):
@@ -183,12 +202,12 @@ FAMILIES = {
 }
 
 
-def _model(profile, velocity, field_of_view):
+def _model(profile, velocity, field_of_view, gain):
     zone = ("field_of_view { range: 2.0 half_angle_deg: 60 }" if field_of_view
             else "sensing_radius { range: 2.0 }")
     return f"""{{
   u_nominal {{ x: {velocity[0]:.6f} y: {velocity[1]:.6f} }}
-  gain: {profile.gain}
+  gain: {gain:.4f}
   influence_radius: 2.0
   u_max: {profile.agent_u_max}
   noise {{ {profile.noise} }}
@@ -212,7 +231,10 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
         options += f"\n  barrier_range: {profile.barrier_range}"
     prediction = ("prediction { nominal_from_belief: true }\n" if profile.nominal_from_belief
                   else "")
-    model = _model(profile, velocity, inst.field_of_view)
+    model = _model(profile, velocity, inst.field_of_view, profile.gain)
+    predictor = model
+    if inst.social_force and profile.fit_social_force:
+        predictor = _model(profile, velocity, inst.field_of_view, social_force_gain())
     obstacles = "\n".join(
         f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
         for x, y, r in inst.obstacles)
@@ -247,7 +269,7 @@ agents {{
   belief_variance: 0.05
 }}
 {perception}
-{prediction}predictor_model {model}
+{prediction}predictor_model {predictor}
 truth_model {model}
 mppi {{
   samples: 500 horizon: 40 noise_variance: {profile.mppi_noise}
