@@ -25,13 +25,13 @@ const StepMetrics& RecordStep(const World& world, const Eigen::Vector2d& u, doub
   const CostParams& cost = scenario.planner.cost;
   EpisodeSummary& summary = result->summary;
   const Eigen::Vector2d p_robot = world.robot().head<2>();
-  const std::vector<Eigen::Vector2d>& agents = world.agents().position;
   StepMetrics m;
   m.step = world.step() - 1;
   m.time = world.step() * scenario.dt;
   m.robot = world.robot();
   m.command = u;
-  m.agents = agents;
+  m.agents = world.agents().Present(&m.agent_ids);
+  const std::vector<Eigen::Vector2d>& agents = m.agents;
   TrueStageCost(cost, scenario.obstacles, p_robot, agents, &m.stage_cost, &m.stage_qc);
   m.cumulative_cost = summary.cumulative_cost += m.stage_cost;
   m.cumulative_qc = summary.cumulative_qc += m.stage_qc;

@@ -19,7 +19,8 @@ struct StepMetrics {
   double time{0.0};                      ///< [s] after the step
   Eigen::Vector3d robot{Eigen::Vector3d::Zero()};  ///< robot state after the step
   Eigen::Vector2d command{Eigen::Vector2d::Zero()};  ///< applied control
-  std::vector<Eigen::Vector2d> agents;   ///< true agent positions after the step
+  std::vector<Eigen::Vector2d> agents;   ///< true positions of the people present after the step
+  std::vector<std::uint32_t> agent_ids;  ///< their indices in the scenario
   double stage_cost{0.0};   ///< Q_c + Q_h of the true state (agents as points)
   double stage_qc{0.0};     ///< Q_c alone
   double cumulative_cost{0.0};

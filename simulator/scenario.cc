@@ -58,6 +58,17 @@ void ValidateScenario(const Scenario& s) {
     if (a.speed) {
       RequireParam(std::isfinite(*a.speed) && *a.speed >= 0, name + ".speed", ">= 0", *a.speed);
     }
+    RequireParam(std::isfinite(a.enter_time) && a.enter_time >= 0, name + ".enter_time", ">= 0",
+                 a.enter_time);
+    if (a.modes) {
+      AgentModelParams own = s.truth.model;
+      own.modes = *a.modes;
+      try {
+        ValidateAgentModel(own);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(name + ": " + e.what());
+      }
+    }
   }
   RequireParam(std::abs(s.planner.mppi.dt - s.dt) < 1e-12, "mppi.dt", "equal to the scenario dt",
           s.planner.mppi.dt);

@@ -28,6 +28,11 @@ struct AgentStart {
   bool loop{false};  ///< after the last waypoint the first again; else stop at it
   /// [m/s] desired walking speed, >= 0; unset: |truth.model.u_nominal|.
   std::optional<double> speed;
+  /// [s] >= 0: appears at `position` at this time; before it the person is
+  /// not there (not detected, exerts no force, not in the metrics).
+  double enter_time{0.0};
+  /// This person's modes, replacing truth.model.modes (potential-field truth only).
+  std::optional<std::vector<Mode>> modes;
 };
 
 /// Social-force agents (Helbing & Molnar 1995) with circular potentials: a

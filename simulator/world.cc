@@ -63,12 +63,24 @@ Eigen::Vector2d DesiredVelocity(const Scenario& scenario, const AgentStart& a,
   return d > 0.0 ? Eigen::Vector2d((speed / d) * to) : Eigen::Vector2d::Zero();
 }
 
+std::vector<Eigen::Vector2d> TruthAgents::Present(std::vector<std::uint32_t>* ids) const {
+  std::vector<Eigen::Vector2d> out;
+  if (ids != nullptr) ids->clear();
+  for (size_t a = 0; a < position.size(); ++a) {
+    if (!present[a]) continue;
+    out.push_back(position[a]);
+    if (ids != nullptr) ids->push_back(static_cast<std::uint32_t>(a));
+  }
+  return out;
+}
+
 TruthAgents InitialTruthAgents(const Scenario& scenario) {
   TruthAgents t;
   for (const AgentStart& a : scenario.agents) {
     t.position.push_back(a.position);
     t.waypoint.push_back(0);
     t.velocity.push_back(DesiredVelocity(scenario, a, a.position, &t.waypoint.back()));
+    t.present.push_back(a.enter_time <= 0.0 ? 1 : 0);
   }
   return t;
 }
@@ -76,13 +88,15 @@ TruthAgents InitialTruthAgents(const Scenario& scenario) {
 void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
                      const Eigen::Vector2d& p_robot, TruthAgents* agents) {
   AgentModelParams model = scenario.truth.model;  // u_nominal: each person's desired velocity
+  AgentModelParams own;                           // for a person with modes of their own
   const std::vector<Eigen::Vector2d> now = agents->position;
   std::vector<Eigen::Vector2d> others;
   for (size_t a = 0; a < now.size(); ++a) {
+    if (!agents->present[a]) continue;
     others.clear();
     if (model.agent_repulsion || scenario.truth.social_force) {
       for (size_t b = 0; b < now.size(); ++b) {
-        if (b != a) others.push_back(now[b]);
+        if (b != a && agents->present[b]) others.push_back(now[b]);
       }
     }
     const AgentStart& person = scenario.agents[a];
@@ -93,6 +107,10 @@ void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
       const double v_max =
           scenario.truth.force.max_speed_factor * PreferredSpeed(scenario, person);
       if (v.norm() > v_max) v *= v_max / v.norm();
+    } else if (person.modes) {
+      own = model;
+      own.modes = *person.modes;
+      v = DeterministicVelocity(own, now[a], p_robot, scenario.obstacles, others, nullptr);
     } else {
       v = DeterministicVelocity(model, now[a], p_robot, scenario.obstacles, others, nullptr);
     }
@@ -100,6 +118,11 @@ void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
     const auto n = Normals4({seed, static_cast<std::uint32_t>(step), 0, 0, RngPurpose::kTruth,
                              static_cast<std::uint32_t>(a)});
     agents->position[a] = now[a] + scenario.dt * (v + sd * Eigen::Vector2d(n[0], n[1]));
+  }
+  // Who is there at the end of the step: at their start from enter_time on.
+  const double t = (step + 1) * scenario.dt;
+  for (size_t a = 0; a < agents->present.size(); ++a) {
+    agents->present[a] = agents->present[a] || scenario.agents[a].enter_time <= t;
   }
 }
 
@@ -147,9 +170,10 @@ Eigen::Vector2d World::Step(const Eigen::Vector2d& command) {
 
 std::vector<Detection> World::Detections() const {
   const double sd = scenario_.sensor.position_std;
-  std::vector<Detection> out(truth_.position.size());
-  for (size_t a = 0; a < out.size(); ++a) {
-    Detection& d = out[a];
+  std::vector<Detection> out;
+  for (size_t a = 0; a < truth_.position.size(); ++a) {
+    if (!truth_.present[a]) continue;
+    Detection& d = out.emplace_back();
     d.id = static_cast<std::uint32_t>(a);
     d.position = truth_.position[a];
     if (sd > 0.0) {

@@ -20,6 +20,10 @@ struct TruthAgents {
   std::vector<Eigen::Vector2d> position;
   std::vector<Eigen::Vector2d> velocity;
   std::vector<int> waypoint;  ///< index of the next route waypoint (route size: arrived)
+  std::vector<char> present;  ///< 0 until the person's enter_time
+
+  /// Positions of the people present, and (if ids is not null) their indices.
+  std::vector<Eigen::Vector2d> Present(std::vector<std::uint32_t>* ids = nullptr) const;
 };
 
 /// The velocity person `a` wants at p [m/s]: towards the next waypoint of
@@ -34,7 +38,9 @@ Eigen::Vector2d DesiredVelocity(const Scenario& scenario, const AgentStart& a,
 TruthAgents InitialTruthAgents(const Scenario& scenario);
 
 /// One ground-truth step of all agents reacting to the actual robot at
-/// p_robot, with noise keyed by (seed, step, agent).
+/// p_robot, with noise keyed by (seed, step, agent). People not present do
+/// not move and exert no force; one whose enter_time has come by the end of
+/// the step is there then, at their start.
 void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
                      const Eigen::Vector2d& p_robot, TruthAgents* agents);
 
@@ -66,7 +72,8 @@ class World {
   /// the robot by one dt and advances step(). Returns the applied control.
   Eigen::Vector2d Step(const Eigen::Vector2d& command);
 
-  /// What the sensor reports of the current state: ids 0..N-1 in order, the
+  /// What the sensor reports of the current state: the people present in
+  /// order, each with their index as id, the
   /// true positions plus N(0, position_std² I) noise keyed by
   /// (seed, step, RngPurpose::kSensor, agent). has_covariance (with
   /// covariance position_std² I) when position_std > 0; exact and without

@@ -116,6 +116,8 @@ class Instance:
     # Per person (two-way families): a route [(x, y), ...] each; their speeds
     # are drawn per person from the profile's range.
     routes: list = None
+    enter: list = None       # per person: when they appear [s] (0: at the start)
+    distracted: list = None  # per person: True = never attends to the robot
 
 
 def _scatter(rng, count, box, spacing, avoid=()):
@@ -173,19 +175,54 @@ def _social_force(rng):
     return i
 
 
+def _entering(rng, count, seconds, edge):
+    """`count` people entering over `seconds` at a random place of `edge`
+    (a function of the draw, returning (start, route)): their starts,
+    routes and entry times."""
+    starts, routes, times = [], [], []
+    for _ in range(count):
+        start, route = edge(rng)
+        starts.append(start)
+        routes.append(route)
+        times.append(round(rng.uniform(0.5, seconds), 2))
+    return starts, routes, times
+
+
 def _two_way(rng):
     # Walking along the robot's line both ways: each person heads for a point
-    # 12 m beyond the arena on their side.
+    # 12 m beyond the arena on their side; 8 more come in at the ends.
     people = _scatter(rng, 16, (-4, 4, -2.5, 2.5), 0.8)
     routes = [[(-12.0 if rng.random() < 0.5 else 12.0, y)] for _, y in people]
-    return Instance(people, (-1.0, 0.0), routes=routes)
+
+    def edge(r):
+        side, y = r.choice((-1.0, 1.0)), r.uniform(-2.5, 2.5)
+        return (6.5 * side, y), [(-12.0 * side, y)]
+    starts, more, times = _entering(rng, 8, 10.0, edge)
+    return Instance(people + starts, (-1.0, 0.0), routes=routes + more,
+                    enter=[0.0] * len(people) + times)
 
 
 def _cross_flows(rng):
-    # Two streams across the robot's line, one up and one down, interleaved.
+    # Two streams across the robot's line, one up and one down, interleaved;
+    # 8 more come in at the top and the bottom.
     people = _scatter(rng, 16, (-3.5, 3.5, -4.5, 4.5), 0.8)
     routes = [[(x, 12.0 if rng.random() < 0.5 else -12.0)] for x, _ in people]
-    return Instance(people, (0.0, 1.0), routes=routes)
+
+    def edge(r):
+        side, x = r.choice((-1.0, 1.0)), r.uniform(-3.5, 3.5)
+        return (x, 6.0 * side), [(x, -12.0 * side)]
+    starts, more, times = _entering(rng, 8, 10.0, edge)
+    return Instance(people + starts, (0.0, 1.0), routes=routes + more,
+                    enter=[0.0] * len(people) + times)
+
+
+def _distracted(rng):
+    # A head-on crowd in which about a third never notice the robot (on the
+    # phone): the planner does not know who.
+    people = _scatter(rng, 20, (-3, 3, -2.5, 2.5), 0.7)
+    routes = [[(-12.0, y)] for _, y in people]
+    return Instance(people, (-1.0, 0.0), routes=routes,
+                    distracted=[rng.random() < 0.35 for _ in people])
 
 
 FAMILIES = {
@@ -199,6 +236,7 @@ FAMILIES = {
     "social_force": _social_force,
     "two_way": _two_way,
     "cross_flows": _cross_flows,
+    "distracted": _distracted,
 }
 
 
@@ -241,11 +279,15 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
     if inst.routes is None:
         people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
     else:
+        enter = inst.enter or [0.0] * len(inst.people)
+        distracted = inst.distracted or [False] * len(inst.people)
         people = "\n".join(
             f"  person {{ start {{ x: {x:.4f} y: {y:.4f} }} "
             + "".join(f"route {{ x: {wx:.4f} y: {wy:.4f} }} " for wx, wy in route)
-            + f"speed: {rng.uniform(*profile.speed) * inst.speed_scale:.4f} }}"
-            for (x, y), route in zip(inst.people, inst.routes))
+            + f"speed: {rng.uniform(*profile.speed) * inst.speed_scale:.4f}"
+            + (f" enter_time: {t}" if t > 0 else "")
+            + (' modes { name: "distracted" attentive: false }' if away else "") + " }"
+            for (x, y), route, t, away in zip(inst.people, inst.routes, enter, distracted))
     perception = ("sensor { position_std: 0.05 }\ntracker { kind: KALMAN measurement_std: 0.05 "
                   "max_agents: 256 }\ntruth_social_force {}" if inst.social_force
                   else "tracker { kind: DIRECT max_agents: 256 }")

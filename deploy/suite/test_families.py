@@ -26,12 +26,35 @@ class FamiliesTest(unittest.TestCase):
             for seed in SEEDS:
                 inst = draw(random.Random(f"{name}/{seed}"))
                 self.assertGreater(len(inst.people), 0, name)
-                for i, p in enumerate(inst.people):
-                    for q in inst.people[:i]:
+                # Those there from the start (others enter one at a time).
+                first = [p for i, p in enumerate(inst.people)
+                         if not inst.enter or inst.enter[i] == 0.0]
+                for i, p in enumerate(first):
+                    for q in first[:i]:
                         self.assertGreaterEqual(math.dist(p, q), 0.7, (name, seed))
+                for p in inst.people:
                     for x, y, r in inst.obstacles:
                         self.assertGreater(math.dist(p, (x, y)), r, (name, seed))
                 self.assertAlmostEqual(math.hypot(*inst.direction), 1.0, places=12)
+
+    def test_people_of_their_own_way(self):
+        for name in ("two_way", "cross_flows", "distracted"):
+            for seed in SEEDS:
+                inst = families.FAMILIES[name](random.Random(f"{name}/{seed}"))
+                self.assertEqual(len(inst.routes), len(inst.people), name)
+                for route in inst.routes:
+                    self.assertEqual(len(route), 1)
+                    self.assertGreaterEqual(max(abs(route[0][0]), abs(route[0][1])), 12.0)
+        inst = families.FAMILIES["two_way"](random.Random("two_way/1"))
+        self.assertEqual(sum(t > 0 for t in inst.enter), 8)
+        self.assertTrue(all(0.5 <= t <= 10.0 for t in inst.enter if t > 0))
+        away = sum(sum(families.FAMILIES["distracted"](random.Random(f"distracted/{s}")).distracted)
+                   for s in SEEDS)
+        self.assertTrue(0.2 * 20 * len(SEEDS) < away < 0.5 * 20 * len(SEEDS), away)
+        text = families.scenario_text("two_way", families.PROFILES["realistic"], 1)
+        self.assertEqual(text.count("enter_time:"), 8)
+        self.assertIn('modes { name: "distracted" attentive: false }',
+                      families.scenario_text("distracted", families.PROFILES["realistic"], 1))
 
     def test_obstacles_leave_start_and_goal_free(self):
         for seed in SEEDS:

@@ -276,6 +276,9 @@ std::int64_t CheckPositiveInt64(const Node& node, const char* name, std::int64_t
   return value;
 }
 
+void ReadModes(const Node& node, const pb::RepeatedPtrField<cfg::Mode>& m,
+               std::vector<Mode>* modes);
+
 AgentStart ReadPerson(const Node& node, const cfg::Person& m) {
   if (!m.has_start()) node.Fail("start", "must be set");
   AgentStart person;
@@ -290,6 +293,11 @@ AgentStart ReadPerson(const Node& node, const cfg::Person& m) {
   SP_BOOL(m, loop, person.loop);
   if (person.loop && person.route.empty()) node.Fail("loop", "needs a route");
   if (m.has_speed()) person.speed = CheckDouble(node, "speed", m.speed(), Rule::kNonNegative);
+  SP_DOUBLE(node, m, enter_time, Rule::kNonNegative, person.enter_time);
+  if (!m.modes().empty()) {
+    person.modes.emplace();
+    ReadModes(node, m.modes(), &*person.modes);
+  }
   return person;
 }
 
@@ -363,15 +371,16 @@ Activation ReadActivation(const Node& node, const cfg::Activation& a) {
   return out;
 }
 
-void ReadModes(const Node& node, const cfg::AgentModel& m, std::vector<Mode>* modes) {
-  if (m.modes_size() == 0) {
+void ReadModes(const Node& node, const pb::RepeatedPtrField<cfg::Mode>& m,
+               std::vector<Mode>* modes) {
+  if (m.empty()) {
     return;
   }
   std::vector<Mode> out;
   std::set<std::string> names;
-  const int last = m.modes_size() - 1;
+  const int last = m.size() - 1;
   for (int i = 0; i <= last; ++i) {
-    const cfg::Mode& pm = m.modes(i);
+    const cfg::Mode& pm = m.Get(i);
     const Node mn = node.Child(pm, "modes", i);
     Mode mode;
     if (!pm.has_name()) {
@@ -435,7 +444,7 @@ void ReadAgentModel(const Node& node, const cfg::AgentModel& m, AgentModelParams
     }
   }
   SP_BOOL(m, agent_repulsion, out->agent_repulsion);
-  ReadModes(node, m, &out->modes);
+  ReadModes(node, m.modes(), &out->modes);
 }
 
 void ReadSocialForce(const Node& node, const cfg::SocialForce& m, SocialForceParams* out) {

@@ -226,6 +226,7 @@ class SimNode {
     truth.header = {stamp, frame};
     const TruthAgents& agents = world_.agents();
     for (size_t a = 0; a < agents.position.size(); ++a) {
+      if (!agents.present[a]) continue;  // not entered yet
       truth.agents.push_back(
           {static_cast<std::uint32_t>(a), agents.position[a], agents.velocity[a]});
     }

@@ -115,7 +115,10 @@ int Main(int argc, const char* const* argv) {
         EpisodeSlot& slot = slot_of(v, e);
         slot.summary = result.summary;
         slot.steps = std::move(result.steps);
-        for (StepMetrics& m : slot.steps) m.agents = {};
+        for (StepMetrics& m : slot.steps) {
+          m.agents = {};
+          m.agent_ids = {};
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -239,7 +239,7 @@ void WriteAgentsCsv(std::ostream& out, const std::vector<StepMetrics>& steps) {
   out << kAgentsCsvHeader << "\n";
   for (const StepMetrics& m : steps) {
     for (std::size_t a = 0; a < m.agents.size(); ++a) {
-      out << m.step << ',' << a << ',' << CsvNumber(m.agents[a].x()) << ','
+      out << m.step << ',' << m.agent_ids[a] << ',' << CsvNumber(m.agents[a].x()) << ','
           << CsvNumber(m.agents[a].y()) << "\n";
     }
   }

@@ -277,4 +277,45 @@ struct MessageTypeOf;
 SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_TYPE_OF)
 #undef SIGMAPLAN_TYPE_OF
 
+/// The largest serialised sample [bytes] a reader of `type` accepts: a
+/// bigger one is refused before it is deserialised and counted as malformed
+/// (Fast DDS; Cyclone DDS drops samples above the largest of these, see
+/// kMaxAnySampleBytes). Each is the natural bound of the type with room to
+/// spare: a person, belief or detection takes < 100 bytes and a process
+/// takes at most 10 000 of them (tracker.max_agents), a plan 2 x H + 3 x
+/// (H + 1) doubles with H <= 1000, a shard's costs <= 1e6 doubles, a path
+/// ~100 bytes a pose; fixed-size types get a few KiB for the frame id.
+inline std::uint32_t MaxSampleBytes(MessageType type) {
+  constexpr std::uint32_t kKiB = 1024, kMiB = 1024 * 1024;
+  switch (type) {
+    case MessageType::kTwist:
+    case MessageType::kClock:
+      return 4 * kKiB;
+    case MessageType::kPoseStamped:
+    case MessageType::kOdometry:
+      return 64 * kKiB;
+    case MessageType::kPlanMsg:
+    case MessageType::kPlannerStatus:
+    case MessageType::kWorkerStatus:
+    case MessageType::kEstimatorStatus:
+      return 1 * kMiB;
+    case MessageType::kAgentDetections:
+    case MessageType::kAgentBeliefs:
+    case MessageType::kAgentStates:
+      return 2 * kMiB;
+    case MessageType::kRolloutRequest:
+      return 4 * kMiB;
+    case MessageType::kPath:        // ~160 000 poses
+    case MessageType::kRolloutCosts:
+      return 16 * kMiB;
+    case MessageType::kMarkerArray:
+    case MessageType::kAgentForecast:
+      return 64 * kMiB;
+  }
+  return 64 * kMiB;
+}
+
+/// The largest of MaxSampleBytes: Cyclone DDS's per-process limit.
+inline constexpr std::uint32_t kMaxAnySampleBytes = 64 * 1024 * 1024;
+
 }  // namespace sigmaplan::msgs

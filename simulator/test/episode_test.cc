@@ -71,13 +71,13 @@ Scenario NoiselessOpenWorld() {
   Scenario s = Case1PaperScenario();
   s.truth.model.noise_alpha = 0.0;
   s.obstacles.clear();
+  s.agents.resize(1);  // placed by OneAgentAt
   return s;
 }
 
 TruthAgents OneAgentAt(const Scenario& s, const Eigen::Vector2d& p) {
-  TruthAgents t;
+  TruthAgents t = InitialTruthAgents(s);
   t.position = {p};
-  t.velocity = {s.truth.model.u_nominal};
   return t;
 }
 

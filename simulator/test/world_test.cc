@@ -181,6 +181,50 @@ TEST(World, PeopleWalkTheirRoutesAtTheirSpeed) {
               kWaypointReached);
 }
 
+// A person with an enter_time is not there before it: not detected, not in
+// the metrics, not moving; then they appear at their start.
+TEST(World, PeopleEnterAtTheirTime) {
+  Scenario s;
+  s.truth.model.noise_alpha = 0.0;
+  AgentStart early, late;
+  early.position = {-3.0, 0.0};
+  late.position = {3.0, 0.0};
+  late.enter_time = 0.1;  // step 2 at dt 0.05
+  s.agents = {early, late};
+  World world(s, 1);
+  ASSERT_EQ(world.Detections().size(), 1u);
+  EXPECT_EQ(world.Detections()[0].id, 0u);
+  std::vector<std::uint32_t> ids;
+  EXPECT_EQ(world.agents().Present(&ids).size(), 1u);
+  world.Step({0.0, 0.0});
+  world.Step({0.0, 0.0});
+  EXPECT_EQ(world.agents().position[1], late.position);  // not moved while away
+  ASSERT_EQ(world.Detections().size(), 2u);
+  EXPECT_EQ(world.Detections()[1].id, 1u);
+  world.Step({0.0, 0.0});
+  EXPECT_NE(world.agents().position[1], late.position);
+  EXPECT_EQ(world.agents().Present(&ids).size(), 2u);
+  EXPECT_EQ(ids, (std::vector<std::uint32_t>{0, 1}));
+}
+
+// A person's own modes replace the model's: one who never attends walks
+// past the robot at their nominal velocity, one who does is pushed aside.
+TEST(World, PeopleWithModesOfTheirOwn) {
+  Scenario s;
+  s.truth.model.noise_alpha = 0.0;
+  s.robot_start = {0.5, 0.2, 0.0};
+  AgentStart attends, distracted;
+  distracted.modes = std::vector<Mode>{Mode{"inattentive", {}, false}};
+  s.agents = {attends, distracted};
+  World world(s, 1);
+  world.Step({0.0, 0.0});
+  const double dt = s.dt;
+  EXPECT_NEAR((world.agents().position[1] - dt * s.truth.model.u_nominal).norm(), 0.0, 1e-12);
+  EXPECT_GT((world.agents().position[0] - dt * s.truth.model.u_nominal).norm(), 1e-3);
+  s.agents[1].modes = std::vector<Mode>{Mode{"attentive", {Activation{}}, true}};  // last has activations
+  EXPECT_THROW(World(s, 1), std::invalid_argument);
+}
+
 TEST(World, RefusesABadRoute) {
   Scenario s;
   AgentStart a;

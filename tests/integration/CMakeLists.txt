@@ -11,12 +11,15 @@ target_link_libraries(goal_client PRIVATE sigmaplan_node)
 add_executable(inject_plans inject_plans.cc)
 target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_plans PRIVATE sigmaplan_node)
+add_executable(flood flood.cc)
+target_compile_options(flood PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(flood PRIVATE sigmaplan_node)
 add_executable(lying_worker lying_worker.cc)
 target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
 
 set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal
-    lying_worker second_planner)
+    lying_worker second_planner flood)
 set(vendor_configs fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND vendor_configs cyclonedds mixed)
@@ -45,6 +48,6 @@ else()
 endif()
 add_test(NAME pipeline_two_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 119 ${two_hosts_vendors})
+          ${PROJECT_SOURCE_DIR} 129 ${two_hosts_vendors})
 set_tests_properties(pipeline_two_hosts PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)

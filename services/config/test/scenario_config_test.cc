@@ -175,7 +175,7 @@ TEST(ScenarioConfig, PeopleWithRoutesFollowTheStartOnes) {
       "  start { x: 1 y: 2 }\n"
       "  person { start { x: 3 y: 4 } route { x: 5 y: 6 } route { x: 7 y: 8 } loop: true "
       "speed: 1.25 }\n"
-      "  person { start { x: -1 y: 0 } }\n"
+      "  person { start { x: -1 y: 0 } enter_time: 2.5 modes { name: \"away\" } }\n"
       "}\n"
       "prediction { nominal_from_belief: true }",
       "t.pbtxt");
@@ -189,6 +189,11 @@ TEST(ScenarioConfig, PeopleWithRoutesFollowTheStartOnes) {
   EXPECT_TRUE(s.agents[1].loop);
   EXPECT_EQ(s.agents[1].speed, 1.25);
   EXPECT_FALSE(s.agents[2].loop);
+  EXPECT_EQ(s.agents[2].enter_time, 2.5);
+  ASSERT_TRUE(s.agents[2].modes.has_value());
+  ASSERT_EQ(s.agents[2].modes->size(), 1u);
+  EXPECT_EQ((*s.agents[2].modes)[0].name, "away");
+  EXPECT_FALSE(s.agents[1].modes.has_value());
   EXPECT_TRUE(s.planner.prediction.nominal_from_belief);
   EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.prediction.nominal_from_belief);
 }
@@ -200,6 +205,12 @@ TEST(ScenarioConfigErrors, PersonValues) {
             "t.pbtxt:2:32: agents.person[0].speed: must be >= 0, got -1");
   EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } loop: true }\n}"),
             "t.pbtxt:2:32: agents.person[0].loop: needs a route");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } enter_time: -1 }\n}"),
+            "t.pbtxt:2:32: agents.person[0].enter_time: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 }\n    modes { name: \"a\" "
+                    "activations { sensing_radius {} } }\n  }\n}"),
+            "t.pbtxt:3:5: agents.person[0].modes[0]: the last mode (\"a\") must have no "
+            "activations, so that the modes cover every state");
   EXPECT_EQ(ErrorOf("agents { person { start { x: 0 y: 0 } route { x: inf y: 0 } } }"),
             "t.pbtxt:1:47: agents.person[0].route[0].x: must be finite, got inf");
 }

@@ -2,6 +2,7 @@
 
 #include <dds/dds.h>
 
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -72,14 +73,23 @@ class DomainRegistry {
       return;
     }
     entry.config_file = config_file;
-    if (config_file.empty()) return;  // CYCLONEDDS_URI or Cyclone's defaults
-    const std::string uri = "file://" + config_file;
+    // The file (else CYCLONEDDS_URI, else Cyclone's defaults), then the
+    // sample size limit: larger samples are dropped with a warning before
+    // any reader sees them.
+    std::string config;
+    if (!config_file.empty()) {
+      config = "file://" + config_file + ",";
+    } else if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != 0) {
+      config = std::string(uri) + ",";
+    }
+    config += "<Internal><MaxSampleSize>" + std::to_string(msgs::kMaxAnySampleBytes) +
+              "B</MaxSampleSize></Internal>";
     const dds_entity_t domain =
-        dds_create_domain(static_cast<dds_domainid_t>(domain_id), uri.c_str());
+        dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
     if (domain < 0) {
       domains_.erase(domain_id);
       throw std::runtime_error("cannot create Cyclone DDS domain " + std::to_string(domain_id) +
-                               " from " + config_file + ": " + Reason(domain));
+                               " from '" + config + "': " + Reason(domain));
     }
     entry.domain = domain;
   }

@@ -56,10 +56,20 @@ thread_local std::string t_malformed_what;
 /// an unknown encapsulation) and std::bad_alloc; thrown through Fast DDS's
 /// receive thread, any of them ends the process (std::terminate). Here the
 /// sample is refused (the take skips it) and counted.
+/// A sample larger than msgs::MaxSampleBytes of its type is refused before
+/// anything is allocated for it.
 template <class Base>
 class GuardedPubSub final : public Base {
  public:
+  explicit GuardedPubSub(std::uint32_t max_bytes) : max_bytes_(max_bytes) {}
+
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (payload->length > max_bytes_) {
+      t_malformed_what = "oversized sample (" + std::to_string(payload->length) +
+                         " bytes, at most " + std::to_string(max_bytes_) + ")";
+      ++t_malformed;
+      return false;
+    }
     try {
       if (Base::deserialize(payload, data)) return true;
       t_malformed_what = "truncated sample (" + std::to_string(payload->length) + " bytes)";
@@ -71,6 +81,9 @@ class GuardedPubSub final : public Base {
     ++t_malformed;
     return false;
   }
+
+ private:
+  std::uint32_t max_bytes_;
 };
 
 /// Shared by the writers and readers of one participant.
@@ -95,7 +108,8 @@ struct Context {
       }
       return it->second;
     }
-    dds::TypeSupport type(new GuardedPubSub<typename fastdds::Wire<T>::PubSub>());
+    dds::TypeSupport type(new GuardedPubSub<typename fastdds::Wire<T>::PubSub>(
+        msgs::MaxSampleBytes(msgs::MessageTypeOf<T>::kValue)));
     if (participant->find_type(type_name).empty()) {
       if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("cannot register type " + type_name);
