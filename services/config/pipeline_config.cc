@@ -220,6 +220,9 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.planner.worker_backoff_ns = planner.NonNegativeMs("worker_backoff_ms", pl.worker_backoff_ms());
   }
   if (pl.has_verify_seed()) c.planner.verify_seed = pl.verify_seed();
+  if (pl.has_max_stamp_age_ms()) {
+    c.planner.max_stamp_age_ns = planner.NonNegativeMs("max_stamp_age_ms", pl.max_stamp_age_ms());
+  }
 
   const Checker worker(path, p.worker(), nested("worker"), "worker");
   if (p.worker().has_threads()) {

@@ -43,6 +43,9 @@ struct PlannerServiceConfig {
   int verify_samples{32};
   std::int64_t worker_backoff_ns{10'000'000'000};
   std::optional<std::uint64_t> verify_seed;  ///< unset: drawn at start
+  /// Beliefs' detections or odometry stamped longer ago (this host's clock):
+  /// stop. 0: off; not used in lockstep (simulated time).
+  std::int64_t max_stamp_age_ns{300'000'000};
 };
 
 struct WorkerConfig {

@@ -326,11 +326,34 @@ class PlannerNode {
 
   /// Zero command and a status saying why; logged when the cause changes
   /// (`cause`: the reason without its changing numbers).
+  /// Whether the inputs are too old by their stamps (then the robot is
+  /// stopped): received in time, but stamped long ago on this host's clock.
+  bool StoppedOnOldStamps(const msgs::PlannerStatus& status) {
+    const std::int64_t max_age = config_.planner.max_stamp_age_ns;
+    if (max_age <= 0 || config_.simulator.lockstep) return false;
+    const std::int64_t now = WallNs();
+    // Beliefs before any detection (an estimator publishing at a rate) are
+    // judged by arrival only.
+    const std::int64_t beliefs_age =
+        beliefs_->detection_stamp_ns > 0 ? now - beliefs_->detection_stamp_ns : 0;
+    const std::int64_t odom_age = now - odom_->header.stamp_ns;
+    if (beliefs_age <= max_age && odom_age <= max_age) return false;
+    const bool beliefs_old = beliefs_age > max_age;
+    PublishStop(status,
+                std::string(beliefs_old ? "beliefs from detections" : "odometry") +
+                    " stamped " + std::to_string((beliefs_old ? beliefs_age : odom_age) / 1'000'000) +
+                    " ms ago (at most " + std::to_string(max_age / 1'000'000) + " ms)",
+                msgs::PlannerStatus::kStopped,
+                beliefs_old ? "beliefs_old_by_stamp" : "odometry_old_by_stamp");
+    return true;
+  }
+
   void PublishStop(msgs::PlannerStatus status, const std::string& reason, std::uint8_t state,
                    const std::string& cause) {
     status.state = state;
     status.reason = reason;
     if (!stopped_ || cause != stop_cause_) {
+      if (state == msgs::PlannerStatus::kStopped) counters_.Add("stop:" + cause);
       Log(kRole,
           state == msgs::PlannerStatus::kWaiting       ? "waiting"
           : state == msgs::PlannerStatus::kGoalReached ? "goal_reached"
@@ -375,6 +398,7 @@ class PlannerNode {
                   beliefs_stale ? "beliefs_stale" : "odometry_stale");
       return;
     }
+    if (StoppedOnOldStamps(status)) return;
     if (!triggered) return;
     if (config_.simulator.lockstep && odom_->header.stamp_ns != beliefs_->header.stamp_ns) {
       // Lockstep: plan on the odometry of the beliefs' step, which the

@@ -19,7 +19,7 @@ target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
 
 set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal
-    lying_worker second_planner flood)
+    lying_worker second_planner flood estimator_pause)
 set(vendor_configs fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND vendor_configs cyclonedds mixed)

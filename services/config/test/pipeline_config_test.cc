@@ -263,6 +263,18 @@ TEST_F(PipelineConfigFiles, WorkerVerification) {
   EXPECT_EQ(c.planner.verify_seed, std::optional<std::uint64_t>(7));
 }
 
+TEST_F(PipelineConfigFiles, MaxStampAge) {
+  EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { max_stamp_age_ms: -1 }\n")
+                .find("planner.max_stamp_age_ms: must be a duration"),
+            std::string::npos);
+  File("s.pbtxt", Slurp(kScenario));
+  EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\n")).planner.max_stamp_age_ns,
+            300'000'000);
+  EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { max_stamp_age_ms: 0 }\n"))
+                .planner.max_stamp_age_ns,
+            0);
+}
+
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {
   const std::string e = ErrorOf("scenario: \"s.pbtxt\"\nplanner { max_input_age_ms: -1 }\n");
   EXPECT_NE(e.find(dir_ + "/p.pbtxt:2:11: planner.max_input_age_ms: must be a duration in (0, 1e9] ms"),
