@@ -25,6 +25,9 @@ namespace {
 constexpr const char* kRole = "planner";
 /// Goals further out than this [m] on either axis are refused.
 constexpr double kMaxGoalCoordinate = 1e6;
+/// [m] Odometry and beliefs further out (any axis) are refused: no robot or
+/// person is there, and every cost would be meaningless (float rollouts).
+constexpr double kMaxPositionCoordinate = 1e6;
 
 /// sigmaplan/sample_markers: how many sampled trajectories, how often.
 struct SampleMarkerFlags {
@@ -162,6 +165,14 @@ class PlannerNode {
                                            config_.planner.frame_id + "'");
       return;
     }
+    for (const msgs::AgentBeliefMsg& b : m.agents) {
+      if (b.position.cwiseAbs().maxCoeff() > kMaxPositionCoordinate) {
+        Reject("rejected_beliefs_out_of_range",
+               "belief of person " + std::to_string(b.id) + " beyond " +
+                   std::to_string(kMaxPositionCoordinate) + " m");
+        return;
+      }
+    }
     const StampGuard::Verdict verdict = belief_stamps_.Check(m.header.stamp_ns, WallNs());
     if (verdict == StampGuard::Verdict::kInFuture ||
         verdict == StampGuard::Verdict::kNotIncreasing) {
@@ -186,6 +197,12 @@ class PlannerNode {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!std::isfinite(m.pose.x) || !std::isfinite(m.pose.y) || !std::isfinite(m.pose.yaw)) {
       Reject("rejected_odometry_non_finite", "odometry pose is not finite");
+      return;
+    }
+    if (std::max(std::abs(m.pose.x), std::abs(m.pose.y)) > kMaxPositionCoordinate) {
+      Reject("rejected_odometry_out_of_range",
+             "odometry at (" + std::to_string(m.pose.x) + ", " + std::to_string(m.pose.y) +
+                 ") is beyond " + std::to_string(kMaxPositionCoordinate) + " m");
       return;
     }
     // The pose is planned on as it is (no tf): it must be in the planning frame.

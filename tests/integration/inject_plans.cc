@@ -5,7 +5,8 @@
 // (refused by the workers' forecast; before, it read past the plan). Waits
 // until a worker's WorkerStatus counts each. Then floods WorkerStatus with
 // made-up worker ids: the planner's table (and its status) stays bounded and
-// it counts the refusals. Exit 0 when all of it was seen.
+// it counts the refusals. Last, odometry and beliefs 1e7 m out, which the
+// planner refuses and counts. Exit 0 when all of it was seen.
 //   inject_plans --config FILE --domain ID [--backend NAME]
 #include <chrono>
 #include <condition_variable>
@@ -141,6 +142,46 @@ int main(int argc, char** argv) {
             << ", workers in the planner's status: " << known
             << (counted && known <= kMaxKnownWorkers ? "" : "  NOT BOUNDED") << std::endl;
   ok = ok && counted && known <= kMaxKnownWorkers;
+  lock.unlock();
+
+  // Odometry and beliefs 1e7 m out: refused by the planner, which keeps
+  // planning on the simulator's odometry and the estimator's beliefs.
+  auto odom_writer = participant->CreateWriter<msgs::Odometry>(
+      transport::RosTopic(topics::kOdom), transport::kSensorData);
+  auto beliefs_writer = participant->CreateWriter<msgs::AgentBeliefs>(
+      transport::RosTopic(topics::kBeliefs), transport::kRos2Default);
+  const auto matched_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((odom_writer->matched() < 1 || beliefs_writer->matched() < 1) &&
+         std::chrono::steady_clock::now() < matched_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto count_of = [&](const std::string& name) {
+    if (!planner_status) return std::uint64_t{0};
+    for (const msgs::Counter& c : planner_status->counters) {
+      if (c.name == name) return c.count;
+    }
+    return std::uint64_t{0};
+  };
+  for (int i = 0; i < 5; ++i) {
+    msgs::Odometry far;
+    far.header = {WallNs(), args.config.planner.frame_id};
+    far.pose = {1e7, 0.0, 0.0};
+    odom_writer->Write(far);
+    msgs::AgentBeliefs beliefs;
+    beliefs.header = {WallNs(), args.config.planner.frame_id};
+    beliefs.detection_stamp_ns = beliefs.header.stamp_ns;
+    beliefs.agents.push_back({7, Eigen::Vector2d(0.0, -1e7), 0.05 * Eigen::Matrix2d::Identity(),
+                              Eigen::Vector2d::Zero(), beliefs.header.stamp_ns});
+    beliefs_writer->Write(beliefs);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  lock.lock();
+  for (const char* name : {"rejected_odometry_out_of_range", "rejected_beliefs_out_of_range"}) {
+    const bool seen =
+        cv.wait_for(lock, std::chrono::seconds(5), [&] { return count_of(name) > 0; });
+    std::cout << name << ": " << count_of(name) << (seen ? "" : "  NOT COUNTED") << std::endl;
+    ok = ok && seen;
+  }
   lock.unlock();
   return ok ? 0 : 1;
 }
