@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages sigmaplan needs. Idempotent: prints nothing
-# and touches nothing when every package is already installed.
+# Installs the Debian packages sigmaplan needs, and any named as arguments
+# (deploy/fuzz.sh: clang and libFuzzer). Idempotent: prints nothing and
+# touches nothing when every package is already installed.
 set -euo pipefail
 
 PACKAGES=(
@@ -11,6 +12,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   iproute2 clang-format clang-tidy
+  "$@"
 )
 
 missing=()

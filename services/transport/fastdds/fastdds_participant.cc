@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -283,10 +284,60 @@ class FastParticipant final : public Participant {
   Context context_;
 };
 
+template <class T>
+bool Decode(const std::uint8_t* data, std::size_t size, std::string* error) {
+  GuardedPubSub<typename fastdds::Wire<T>::PubSub> pubsub(
+      msgs::MaxSampleBytes(msgs::MessageTypeOf<T>::kValue));
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+  if (size > 0) std::memcpy(payload.data, data, size);
+  payload.length = static_cast<std::uint32_t>(size);
+  typename fastdds::Wire<T>::Type wire;
+  if (!pubsub.deserialize(&payload, &wire)) {
+    *error = t_malformed_what;
+    return false;
+  }
+  T message;
+  return fastdds::FromWire(wire, &message, error);
+}
+
+template <class T>
+std::vector<std::uint8_t> Encode() {
+  typename fastdds::Wire<T>::PubSub pubsub;
+  typename fastdds::Wire<T>::Type wire;
+  fastdds::ToWire(T{}, &wire);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(pubsub.getSerializedSizeProvider(&wire)());
+  if (!pubsub.serialize(&wire, &payload)) throw std::runtime_error("cannot serialise");
+  return {payload.data, payload.data + payload.length};
+}
+
 }  // namespace
 
 std::unique_ptr<Participant> CreateFastDdsParticipant(const ParticipantOptions& options) {
   return std::make_unique<FastParticipant>(options);
+}
+
+bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::size_t size,
+                         std::string* error) {
+  switch (type) {
+#define SIGMAPLAN_CASE(domain, pkg, wire) \
+  case msgs::MessageType::k##domain:      \
+    return Decode<msgs::domain>(data, size, error);
+    SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
+#undef SIGMAPLAN_CASE
+  }
+  *error = "unknown message type";
+  return false;
+}
+
+std::vector<std::uint8_t> EncodeDefaultFastDdsSample(msgs::MessageType type) {
+  switch (type) {
+#define SIGMAPLAN_CASE(domain, pkg, wire) \
+  case msgs::MessageType::k##domain:      \
+    return Encode<msgs::domain>();
+    SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
+#undef SIGMAPLAN_CASE
+  }
+  throw std::logic_error("unknown message type");
 }
 
 }  // namespace sigmaplan::transport
