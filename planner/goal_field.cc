@@ -82,7 +82,8 @@ double GoalField::Nodes(const Eigen::Vector2d& goal, const std::vector<Circle>& 
 
 GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
                      const GoalFieldParams& params)
-    : goal_(goal), h_(params.resolution) {
+    : goal_(goal) {
+  const double h = params.resolution;
   Require(goal.allFinite(), "the goal is not finite");
   Require(std::isfinite(params.resolution) && params.resolution > 0.0,
           "resolution must be > 0, got " + std::to_string(params.resolution));
@@ -95,32 +96,32 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
 
   Eigen::Vector2d lo, hi;
   GridBox(goal, obstacles, params, &lo, &hi);
-  const double cells_x = std::ceil((hi.x() - lo.x()) / h_);
-  const double cells_y = std::ceil((hi.y() - lo.y()) / h_);
+  const double cells_x = std::ceil((hi.x() - lo.x()) / h);
+  const double cells_y = std::ceil((hi.y() - lo.y()) / h);
   Require(std::isfinite(cells_x) && std::isfinite(cells_y) &&
               (cells_x + 1.0) * (cells_y + 1.0) <= static_cast<double>(kMaxGoalFieldNodes),
           "a grid of " + std::to_string(cells_x + 1.0) + " x " + std::to_string(cells_y + 1.0) +
               " nodes is beyond " + std::to_string(kMaxGoalFieldNodes) +
               " (resolution too fine for the obstacles' extent?)");
-  nx_ = static_cast<int>(cells_x) + 1;
-  ny_ = static_cast<int>(cells_y) + 1;
-  x0_ = lo.x();
-  y0_ = lo.y();
-  const auto nodes = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  const int nx = static_cast<int>(cells_x) + 1;
+  const int ny = static_cast<int>(cells_y) + 1;
+  const double x0 = lo.x();
+  const double y0 = lo.y();
+  const auto nodes = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
 
   // Slowness of every node: 1 in free space, obstacle_slowness inside an
   // inflated obstacle (only the nodes of its bounding box are visited).
   std::vector<double> slowness(nodes, 1.0);
   for (const Circle& c : obstacles) {
     const double r = c.radius + params.inflation;
-    const int i0 = std::max(0, static_cast<int>(std::floor((c.center.x() - r - x0_) / h_)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::ceil((c.center.x() + r - x0_) / h_)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((c.center.y() - r - y0_) / h_)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::ceil((c.center.y() + r - y0_) / h_)));
+    const int i0 = std::max(0, static_cast<int>(std::floor((c.center.x() - r - x0) / h)));
+    const int i1 = std::min(nx - 1, static_cast<int>(std::ceil((c.center.x() + r - x0) / h)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((c.center.y() - r - y0) / h)));
+    const int j1 = std::min(ny - 1, static_cast<int>(std::ceil((c.center.y() + r - y0) / h)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        const double dx = x0_ + i * h_ - c.center.x(), dy = y0_ + j * h_ - c.center.y();
-        if (dx * dx + dy * dy < r * r) slowness[j * nx_ + i] = params.obstacle_slowness;
+        const double dx = x0 + i * h - c.center.x(), dy = y0 + j * h - c.center.y();
+        if (dx * dx + dy * dy < r * r) slowness[j * nx + i] = params.obstacle_slowness;
       }
     }
   }
@@ -129,45 +130,45 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
   // (straight) distance: the upwind scheme is least accurate next to a point
   // source.
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  value_.assign(nodes, kInf);
+  std::vector<double> value(nodes, kInf);
   std::vector<char> accepted(nodes, 0);
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> trial;
-  const int gi = static_cast<int>(std::lround((goal.x() - x0_) / h_));
-  const int gj = static_cast<int>(std::lround((goal.y() - y0_) / h_));
-  for (int j = std::max(0, gj - 2); j <= std::min(ny_ - 1, gj + 2); ++j) {
-    for (int i = std::max(0, gi - 2); i <= std::min(nx_ - 1, gi + 2); ++i) {
-      const std::size_t n = static_cast<std::size_t>(j) * nx_ + i;
-      const Eigen::Vector2d p(x0_ + i * h_, y0_ + j * h_);
-      value_[n] = (p - goal).norm() * slowness[n];
-      trial.push({value_[n], n});
+  const int gi = static_cast<int>(std::lround((goal.x() - x0) / h));
+  const int gj = static_cast<int>(std::lround((goal.y() - y0) / h));
+  for (int j = std::max(0, gj - 2); j <= std::min(ny - 1, gj + 2); ++j) {
+    for (int i = std::max(0, gi - 2); i <= std::min(nx - 1, gi + 2); ++i) {
+      const std::size_t n = static_cast<std::size_t>(j) * nx + i;
+      const Eigen::Vector2d p(x0 + i * h, y0 + j * h);
+      value[n] = (p - goal).norm() * slowness[n];
+      trial.push({value[n], n});
     }
   }
   auto value_at = [&](int i, int j) {
-    if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return kInf;
-    const std::size_t n = static_cast<std::size_t>(j) * nx_ + i;
-    return accepted[n] ? value_[n] : kInf;
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return kInf;
+    const std::size_t n = static_cast<std::size_t>(j) * nx + i;
+    return accepted[n] ? value[n] : kInf;
   };
   while (!trial.empty()) {
     const auto [t, n] = trial.top();
     trial.pop();
-    if (accepted[n] || t > value_[n]) continue;  // stale entry
+    if (accepted[n] || t > value[n]) continue;  // stale entry
     accepted[n] = 1;
-    const int i = static_cast<int>(n % nx_), j = static_cast<int>(n / nx_);
+    const int i = static_cast<int>(n % nx), j = static_cast<int>(n / nx);
     const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
     for (int d = 0; d < 4; ++d) {
       const int ni = i + di[d], nj = j + dj[d];
-      if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_) continue;
-      const std::size_t m = static_cast<std::size_t>(nj) * nx_ + ni;
+      if (ni < 0 || nj < 0 || ni >= nx || nj >= ny) continue;
+      const std::size_t m = static_cast<std::size_t>(nj) * nx + ni;
       if (accepted[m]) continue;
-      const double candidate = Update(value_at, ni, nj, slowness[m], h_);
-      if (candidate < value_[m]) {
-        value_[m] = candidate;
+      const double candidate = Update(value_at, ni, nj, slowness[m], h);
+      if (candidate < value[m]) {
+        value[m] = candidate;
         trial.push({candidate, m});
       }
     }
   }
-  value_f_.assign(value_.begin(), value_.end());
+  grid_ = NodeGrid(x0, y0, h, nx, ny, std::move(value));
 }
 
 }  // namespace sigmaplan

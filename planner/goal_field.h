@@ -17,13 +17,11 @@
 // every process that evaluates rollouts computes the same bits.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "planner/node_grid.h"
 #include "predictor/agent_model.h"  // Circle
 
 namespace sigmaplan {
@@ -53,46 +51,19 @@ class GoalField {
   /// Geodesic distance from p to the goal [m].
   double Distance(const Eigen::Vector2d& p) const { return Lookup<double>(p.x(), p.y()); }
 
-  /// The same in T (float lanes read a float copy of the grid). Inline: it
-  /// runs in the rollouts' innermost loop.
+  /// The same in T (float lanes read a float copy of the grid).
   template <typename T>
   T Lookup(T x, T y) const {
-    const T h = static_cast<T>(h_);
-    const T x0 = static_cast<T>(x0_), y0 = static_cast<T>(y0_);
-    const T x1 = x0 + h * static_cast<T>(nx_ - 1), y1 = y0 + h * static_cast<T>(ny_ - 1);
-    // fmin/fmax rather than clamp: a NaN coordinate lands on the grid's edge
-    // and the straight part keeps the NaN.
-    const T cx = std::fmin(std::fmax(x, x0), x1), cy = std::fmin(std::fmax(y, y0), y1);
-    const T outside = std::sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
-    const T fx = (cx - x0) / h, fy = (cy - y0) / h;
-    const int i = std::min(static_cast<int>(fx), nx_ - 2);
-    const int j = std::min(static_cast<int>(fy), ny_ - 2);
-    const T tx = fx - static_cast<T>(i), ty = fy - static_cast<T>(j);
-    const T* v = Values<T>() + static_cast<std::size_t>(j) * nx_ + i;
-    const T bottom = v[0] + tx * (v[1] - v[0]);
-    const T top = v[nx_] + tx * (v[nx_ + 1] - v[nx_]);
-    return bottom + ty * (top - bottom) + outside;
+    return grid_.Lookup<T>(x, y);
   }
 
   const Eigen::Vector2d& goal() const { return goal_; }
-  int nx() const { return nx_; }
-  int ny() const { return ny_; }
+  int nx() const { return grid_.nx(); }
+  int ny() const { return grid_.ny(); }
 
  private:
-  template <typename T>
-  const T* Values() const {
-    if constexpr (std::is_same_v<T, float>) {
-      return value_f_.data();
-    } else {
-      return value_.data();
-    }
-  }
-
   Eigen::Vector2d goal_;
-  double x0_{0.0}, y0_{0.0}, h_{0.1};
-  int nx_{0}, ny_{0};
-  std::vector<double> value_;   ///< node (i, j) at value_[j * nx_ + i]
-  std::vector<float> value_f_;  ///< the same, rounded to float
+  NodeGrid grid_;  ///< the distance at every node
 };
 
 }  // namespace sigmaplan
