@@ -57,9 +57,14 @@ double Update(const ValueAt& value, int i, int j, double s, double h) {
 
 // The grid's box: the goal and the inflated obstacles, plus the margin.
 void GridBox(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
-             const GoalFieldParams& params, Eigen::Vector2d* lo, Eigen::Vector2d* hi) {
+             const GoalFieldParams& params, const DistanceField* map, Eigen::Vector2d* lo,
+             Eigen::Vector2d* hi) {
   *lo = goal;
   *hi = goal;
+  if (map != nullptr) {
+    *lo = lo->cwiseMin(map->lo());
+    *hi = hi->cwiseMax(map->hi());
+  }
   for (const Circle& c : obstacles) {
     const double r = c.radius + params.inflation;
     *lo = lo->cwiseMin(c.center - Eigen::Vector2d::Constant(r));
@@ -72,16 +77,16 @@ void GridBox(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
 }  // namespace
 
 double GoalField::Nodes(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
-                        const GoalFieldParams& params) {
+                        const GoalFieldParams& params, const DistanceField* map) {
   Eigen::Vector2d lo, hi;
-  GridBox(goal, obstacles, params, &lo, &hi);
+  GridBox(goal, obstacles, params, map, &lo, &hi);
   const double nodes = (std::ceil((hi.x() - lo.x()) / params.resolution) + 1.0) *
                        (std::ceil((hi.y() - lo.y()) / params.resolution) + 1.0);
   return std::isfinite(nodes) ? nodes : std::numeric_limits<double>::infinity();
 }
 
 GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
-                     const GoalFieldParams& params)
+                     const GoalFieldParams& params, const DistanceField* map)
     : goal_(goal) {
   const double h = params.resolution;
   Require(goal.allFinite(), "the goal is not finite");
@@ -95,7 +100,7 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
           "obstacle_slowness must be >= 1, got " + std::to_string(params.obstacle_slowness));
 
   Eigen::Vector2d lo, hi;
-  GridBox(goal, obstacles, params, &lo, &hi);
+  GridBox(goal, obstacles, params, map, &lo, &hi);
   const double cells_x = std::ceil((hi.x() - lo.x()) / h);
   const double cells_y = std::ceil((hi.y() - lo.y()) / h);
   Require(std::isfinite(cells_x) && std::isfinite(cells_y) &&
@@ -122,6 +127,16 @@ GoalField::GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obs
       for (int i = i0; i <= i1; ++i) {
         const double dx = x0 + i * h - c.center.x(), dy = y0 + j * h - c.center.y();
         if (dx * dx + dy * dy < r * r) slowness[j * nx + i] = params.obstacle_slowness;
+      }
+    }
+  }
+
+  if (map != nullptr) {  // the map's walls, inflated alike
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        if (map->Distance({x0 + i * h, y0 + j * h}) < params.inflation) {
+          slowness[static_cast<std::size_t>(j) * nx + i] = params.obstacle_slowness;
+        }
       }
     }
   }

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "planner/distance_field.h"
 #include "planner/node_grid.h"
 #include "predictor/agent_model.h"  // Circle
 
@@ -40,13 +41,15 @@ class GoalField {
  public:
   /// Throws std::invalid_argument on invalid parameters or a grid beyond
   /// kMaxGoalFieldNodes.
+  /// `map` (may be null): its walls, inflated the same, are obstacles too,
+  /// and the grid covers it.
   GoalField(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
-            const GoalFieldParams& params);
+            const GoalFieldParams& params, const DistanceField* map = nullptr);
 
   /// The nodes the grid for these would have (may exceed kMaxGoalFieldNodes;
   /// +inf for non-finite input).
   static double Nodes(const Eigen::Vector2d& goal, const std::vector<Circle>& obstacles,
-                      const GoalFieldParams& params);
+                      const GoalFieldParams& params, const DistanceField* map = nullptr);
 
   /// Geodesic distance from p to the goal [m].
   double Distance(const Eigen::Vector2d& p) const { return Lookup<double>(p.x(), p.y()); }

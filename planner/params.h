@@ -3,9 +3,12 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
+
+#include "planner/distance_field.h"
 
 #include "predictor/unscented.h"  // UtParams
 
@@ -77,6 +80,10 @@ struct CostParams {
   /// [m] >= 0: obstacles are grown by robot_radius + this for the field (a
   /// gap narrower than twice that is no way through).
   double geodesic_clearance{0.1};
+  /// Walls from an occupancy map (null: none): the robot's obstacle
+  /// clearance is also map->Distance(p) - robot_radius, and the geodesic goal
+  /// goes around them. Shared: every copy of the parameters reads one field.
+  std::shared_ptr<const DistanceField> map;
 };
 
 enum class RobotKind { kSingleIntegrator, kUnicycle };

@@ -96,6 +96,7 @@ double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obst
     const double dc = (p - c.center).norm();
     best = std::min(best, (cost.obstacle_center_distance ? dc : dc - c.radius) - cost.robot_radius);
   }
+  if (cost.map) best = std::min(best, cost.map->Distance(p) - cost.robot_radius);
   return best;
 }
 
@@ -158,13 +159,13 @@ std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
                                                const std::vector<Circle>& obstacles,
                                                const Eigen::Vector2d& goal) {
   if (!cost.geodesic_goal) return nullptr;
-  return std::make_shared<const GoalField>(goal, obstacles, FieldParams(cost));
+  return std::make_shared<const GoalField>(goal, obstacles, FieldParams(cost), cost.map.get());
 }
 
 bool GoalFieldFits(const CostParams& cost, const std::vector<Circle>& obstacles,
                    const Eigen::Vector2d& goal) {
   return !cost.geodesic_goal ||
-         GoalField::Nodes(goal, obstacles, FieldParams(cost)) <= kMaxGoalFieldNodes;
+         GoalField::Nodes(goal, obstacles, FieldParams(cost), cost.map.get()) <= kMaxGoalFieldNodes;
 }
 
 std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,

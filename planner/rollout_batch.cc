@@ -786,9 +786,12 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         }
       }
     }
-    if (!obstacles_.empty()) {
+    if (!obstacles_.empty() || cost.map) {
       LaneT clear = Broadcast(std::numeric_limits<T>::infinity());
       const T robot_radius = static_cast<T>(cost.robot_radius);
+      if (cost.map) {
+        for (int l = 0; l < N; ++l) clear[l] = cost.map->Lookup<T>(rx[l], ry[l]) - robot_radius;
+      }
       for (const Circle& c : obstacles_) {
         const T sub = cost.obstacle_center_distance ? T(0) : static_cast<T>(c.radius);
         const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());

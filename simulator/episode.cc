@@ -36,7 +36,7 @@ const StepMetrics& RecordStep(const World& world, const Eigen::Vector2d& u, doub
   m.cumulative_cost = summary.cumulative_cost += m.stage_cost;
   m.cumulative_qc = summary.cumulative_qc += m.stage_qc;
   m.min_agent_distance = MinAgentDistance(p_robot, agents);
-  m.min_obstacle_distance = MinObstacleDistance(p_robot, scenario.obstacles);
+  m.min_obstacle_distance = MinObstacleDistance(p_robot, scenario.obstacles, cost.map.get());
   m.planner_ms = planner_ms;
   m.predicted_min_lcb = predicted_min_lcb;
 

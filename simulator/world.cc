@@ -148,9 +148,11 @@ double MinAgentDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vecto
   return best;
 }
 
-double MinObstacleDistance(const Eigen::Vector2d& p, const std::vector<Circle>& obstacles) {
+double MinObstacleDistance(const Eigen::Vector2d& p, const std::vector<Circle>& obstacles,
+                           const DistanceField* map) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& c : obstacles) best = std::min(best, (p - c.center).norm() - c.radius);
+  if (map != nullptr) best = std::min(best, map->Distance(p));
   return best;
 }
 

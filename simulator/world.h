@@ -56,9 +56,10 @@ void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
 /// Smallest centre-to-centre distance [m] from p to an agent (inf if none).
 double MinAgentDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& agents);
 
-/// Smallest distance [m] from p to an obstacle boundary, negative inside
-/// (inf if none).
-double MinObstacleDistance(const Eigen::Vector2d& p, const std::vector<Circle>& obstacles);
+/// Smallest distance [m] from p to an obstacle boundary or a wall of `map`
+/// (may be null), negative inside (inf if none).
+double MinObstacleDistance(const Eigen::Vector2d& p, const std::vector<Circle>& obstacles,
+                           const DistanceField* map = nullptr);
 
 /// Robot, people and sensor of one episode. Step order (as RunEpisode has
 /// always done): the people react to the robot's position before it moves,

@@ -125,5 +125,28 @@ TEST(GoalField, RefusesBadParameters) {
   EXPECT_THROW(GoalField({0, 0}, {}, slow), std::invalid_argument);
 }
 
+// A wall on a map is an obstacle like a circle: the distance from behind
+// it goes around its end.
+TEST(GoalField, GoesAroundTheWallsOfAMap) {
+  OccupancyGrid g;
+  g.resolution = 0.05;
+  g.origin = {-5.0, -5.0};
+  g.width = 200;
+  g.height = 200;
+  g.cells.assign(200 * 200, 0);
+  for (int j = 0; j < 140; ++j) g.cells[j * 200 + 100] = 100;  // x in [0, 0.05), y < 2
+  const DistanceField map(g);
+  GoalFieldParams params;
+  params.inflation = 0.2;
+  const GoalField field({2.0, 0.0}, {}, params, &map);
+  const GoalField open({2.0, 0.0}, {}, params);
+  const Eigen::Vector2d behind(-2.0, 0.0);
+  EXPECT_NEAR(open.Distance(behind), 4.0, 0.05);
+  // Around the wall's end (0.025, 2.0) inflated by 0.2: at least the two legs.
+  const double around = (Eigen::Vector2d(0.0, 2.2) - behind).norm() * 2.0;
+  EXPECT_GT(field.Distance(behind), around - 0.1);
+  EXPECT_LT(field.Distance(behind), around + 0.3);
+}
+
 }  // namespace
 }  // namespace sigmaplan

@@ -185,6 +185,23 @@ void RangedSum(PlannerParams* p, AgentModelParams* m) {
   ReferenceProfile(p, m);
   p->cost.barrier_range = 2.0;
 }
+// A wall map: a 6 m wall along x = 1.8 from y = -2 to 4 (between the
+// robot's start and the goal), with the geodesic goal around it.
+std::shared_ptr<const DistanceField> WallMap() {
+  OccupancyGrid g;
+  g.resolution = 0.1;
+  g.origin = {-8.0, -6.0};
+  g.width = 140;
+  g.height = 120;
+  g.cells.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  for (int j = 40; j < 100; ++j) g.cells[static_cast<std::size_t>(j) * g.width + 98] = 100;
+  return std::make_shared<const DistanceField>(g);
+}
+void Walls(PlannerParams* p, AgentModelParams*) {
+  p->cost.map = WallMap();
+  p->cost.geodesic_goal = true;
+  p->cost.robot_radius = 0.2;
+}
 void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.kind = RobotKind::kUnicycle;
   p->robot.u_max = {1.5, 2.0};
@@ -269,6 +286,7 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"aware_ranged_sum", "ecut-aware", RangedSum},
                           BatchCase{"aware_linear_goal", "ecut-aware", LinearGoal},
                           BatchCase{"aware_linear_geodesic", "ecut-aware", LinearGeodesic},
+                          BatchCase{"aware_walls", "ecut-aware", Walls},
                           BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {

@@ -13,6 +13,7 @@
 
 #include "idl/config/pipeline.pb.h"
 #include "idl/config/scenario.pb.h"
+#include "services/config/map_file.h"
 #include "services/config/text_format_errors.h"
 
 namespace sigmaplan {
@@ -109,6 +110,16 @@ std::uint64_t ScenarioHash(const std::string& path) {
     pb::io::CodedOutputStream coded(&stream);
     coded.SetSerializationDeterministic(true);
     s.SerializeToCodedStream(&coded);
+  }
+  if (s.world().has_map()) {  // the map's cells, not its file name
+    std::filesystem::path map = s.world().map();
+    if (map.is_relative()) map = std::filesystem::path(path).parent_path() / map;
+    const OccupancyGrid grid = LoadMapFile(map.string());
+    bytes.append(reinterpret_cast<const char*>(grid.cells.data()), grid.cells.size());
+    for (const double v : {grid.resolution, grid.origin.x(), grid.origin.y()}) {
+      bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    }
+    bytes += std::to_string(grid.width) + "x" + std::to_string(grid.height);
   }
   return Fnv1a(bytes);
 }

@@ -12,8 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <limits>
 #include <iomanip>
+#include <limits>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "idl/config/scenario.pb.h"
+#include "services/config/map_file.h"
 #include "services/config/text_format_errors.h"
 
 namespace sigmaplan {
@@ -226,10 +228,22 @@ bool ParseVariantName(const std::string& name, PredictionConfig* out) {
 
 // --- sections ---------------------------------------------------------------
 
-void ReadWorld(const Node& node, const cfg::World& w, std::vector<Circle>* obstacles) {
+void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_name,
+               Scenario* s) {
+  if (w.has_map()) {
+    if (w.map().empty()) node.Fail("map", "must name a map_server YAML file");
+    std::filesystem::path path = w.map();
+    if (path.is_relative()) path = std::filesystem::path(source_name).parent_path() / path;
+    try {
+      s->planner.cost.map = std::make_shared<const DistanceField>(LoadMapFile(path.string()));
+    } catch (const std::invalid_argument& e) {
+      node.Fail("map", e.what());
+    }
+  }
   if (w.obstacles_size() == 0) {
     return;
   }
+  std::vector<Circle>* obstacles = &s->obstacles;
   obstacles->clear();
   for (int i = 0; i < w.obstacles_size(); ++i) {
     const cfg::Circle& c = w.obstacles(i);
@@ -547,7 +561,7 @@ void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig
   SP_BOOL(p, nominal_from_belief, out->nominal_from_belief);
 }
 
-Scenario Convert(const Node& root, const cfg::Scenario& m) {
+Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& source_name) {
   Scenario s;
   if (m.has_name()) {
     s.name = m.name();
@@ -564,7 +578,7 @@ Scenario Convert(const Node& root, const cfg::Scenario& m) {
     root.Fail("goal_yaw_tolerance", "must be <= pi, got " + Show(s.goal_checker.yaw_tolerance));
   }
   if (m.has_world()) {
-    ReadWorld(root.Child(m.world(), "world"), m.world(), &s.obstacles);
+    ReadWorld(root.Child(m.world(), "world"), m.world(), source_name, &s);
   }
   if (m.has_robot()) {
     ReadRobot(root.Child(m.robot(), "robot"), m.robot(), &s);
@@ -620,7 +634,7 @@ Scenario ParseScenarioText(const std::string& text, const std::string& source_na
     throw ConfigError(errors.empty() ? source_name + ": cannot parse scenario" : errors.Joined());
   }
   const Node root(&source_name, &message, &tree, "", ParseLocation(0, 0));
-  return Convert(root, message);
+  return Convert(root, message, source_name);
 }
 
 Scenario LoadScenarioFile(const std::string& path) {

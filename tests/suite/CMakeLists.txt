@@ -14,3 +14,9 @@ add_test(NAME suite_smoke
           --variants ecut-aware,ecut-unaware --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
 set_tests_properties(suite_metrics suite_families PROPERTIES LABELS suite TIMEOUT 60)
 set_tests_properties(suite_smoke PROPERTIES LABELS suite TIMEOUT 300 PROCESSORS 2)
+# The committed hospital scenario is what its generator writes.
+add_test(NAME hospital_scenario_generated
+  COMMAND bash -c "diff <(\"$0\" \"$1\") \"$2\""
+          ${suite_python} ${PROJECT_SOURCE_DIR}/deploy/config/hospital/make_scenario.py
+          ${PROJECT_SOURCE_DIR}/deploy/config/hospital.pbtxt)
+set_tests_properties(hospital_scenario_generated PROPERTIES LABELS suite TIMEOUT 60)

@@ -102,3 +102,37 @@ TEST(HospitalMap, LoadsWithItsCorridors) {
 
 }  // namespace
 }  // namespace sigmaplan
+
+namespace sigmaplan {
+namespace {
+
+// The hospital scenario names the map relative to itself; its people walk
+// their routes in loops; the generator and the committed file agree.
+TEST(HospitalScenario, LoadsTheMapAndTheRoutes) {
+  const Scenario s = LoadScenarioFile(kDeployDir + "/hospital.pbtxt");
+  ASSERT_NE(s.planner.cost.map, nullptr);
+  EXPECT_FALSE(s.planner.cost.map->Occupied(s.robot_start.head<2>()));
+  EXPECT_FALSE(s.planner.cost.map->Occupied(s.planner.cost.goal));
+  ASSERT_EQ(s.agents.size(), 9u);
+  for (const AgentStart& a : s.agents) {
+    EXPECT_TRUE(a.loop);
+    EXPECT_FALSE(a.route.empty());
+    EXPECT_EQ(a.speed, 1.0);
+  }
+  EXPECT_TRUE(s.planner.prediction.nominal_from_belief);
+  EXPECT_EQ(s.planner.robot.kind, RobotKind::kUnicycle);
+}
+
+TEST(HospitalScenario, AMissingMapIsAConfigError) {
+  try {
+    ParseScenarioText("world { map: \"no_such_map.yaml\" }", kDeployDir + "/x.pbtxt");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_map.yaml: cannot open the map file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sigmaplan
