@@ -21,8 +21,8 @@
 
 #include <Eigen/Core>
 
-#include "planner/distance_field.h"
-#include "planner/node_grid.h"
+#include "predictor/distance_field.h"
+#include "predictor/node_grid.h"
 #include "predictor/agent_model.h"  // Circle
 
 namespace sigmaplan {

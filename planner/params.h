@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "planner/distance_field.h"
+#include "predictor/distance_field.h"
 
 #include "predictor/unscented.h"  // UtParams
 

@@ -141,7 +141,8 @@ RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModel
 
 PredictionContext RolloutEvaluator::Context(int agent) const {
   const AgentModelParams* model = agent_models_.empty() ? &model_ : &agent_models_[agent];
-  return {model, &obstacles_, weights_, params_.mppi.dt, params_.prediction.diagonal_covariance};
+  return {model, &obstacles_, params_.cost.map.get(), weights_, params_.mppi.dt,
+          params_.prediction.diagonal_covariance};
 }
 
 namespace {

@@ -299,7 +299,43 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
     hy[l] = nominal.uy[l];
   }
   bool any_field = false;  // whether a lane is within an obstacle's field
-  if (!obstacles_.empty()) {
+  if (const DistanceField* map = params_.cost.map.get()) {
+    // With walls: lane by lane, the nearest circle by centre distance or the
+    // walls where they are closer (ObstacleField's choice).
+    const T distance_floor_map = static_cast<T>(kDistanceFloor);
+    for (int l = 0; l < N; ++l) {
+      T best2 = std::numeric_limits<T>::infinity(), ox = 0, oy = 0, orad = 0;
+      for (const Circle& c : obstacles_) {
+        const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
+        const T dx = px[l] - cx, dy = py[l] - cy;
+        const T d2 = dx * dx + dy * dy;
+        if (d2 < best2) {
+          best2 = d2;
+          ox = cx;
+          oy = cy;
+          orad = static_cast<T>(c.radius);
+        }
+      }
+      const T best = std::sqrt(best2);
+      const bool circle = best < radius;
+      T h, gx, gy;
+      map->Away<T>(px[l], py[l], &h, &gx, &gy);
+      const T g = std::sqrt(gx * gx + gy * gy);
+      if (h < radius && (!circle || h < best - orad) && g > T(0)) {
+        const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor_map));
+        hx[l] += t * (gx / g);
+        hy[l] += t * (gy / g);
+        any_field = true;
+      } else if (circle) {
+        const T clearance = std::max(best - orad, distance_floor_map);
+        const T t = gain * fast::TanhNonNegative(T(1) / clearance);
+        const T inv = T(1) / std::max(best, distance_floor_map);
+        hx[l] += t * (px[l] - ox) * inv;
+        hy[l] += t * (py[l] - oy) * inv;
+        any_field = true;
+      }
+    }
+  } else if (!obstacles_.empty()) {
     // Squared distance to the nearest obstacle (sqrt is monotonic): the
     // minimum over obstacles, with no per-lane bookkeeping of which one.
     const Circle& first = obstacles_.front();

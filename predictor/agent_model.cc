@@ -81,7 +81,7 @@ Eigen::Vector2d RobotField(const AgentModelParams& params, const Eigen::Vector2d
 }
 
 Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
-                              const std::vector<Circle>& obstacles) {
+                              const std::vector<Circle>& obstacles, const DistanceField* map) {
   const Circle* nearest = nullptr;
   double best = std::numeric_limits<double>::infinity();
   for (const Circle& c : obstacles) {
@@ -91,7 +91,17 @@ Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vecto
       nearest = &c;
     }
   }
-  if (nearest == nullptr || best >= params.influence_radius) return Eigen::Vector2d::Zero();
+  const bool circle = nearest != nullptr && best < params.influence_radius;
+  if (map != nullptr) {
+    double h, gx, gy;
+    map->Away(p_agent.x(), p_agent.y(), &h, &gx, &gy);
+    const double g = std::sqrt(gx * gx + gy * gy);
+    if (h < params.influence_radius && (!circle || h < best - nearest->radius) && g > 0.0) {
+      return params.gain * std::tanh(1.0 / std::max(h, kDistanceFloor)) *
+             Eigen::Vector2d(gx / g, gy / g);
+    }
+  }
+  if (!circle) return Eigen::Vector2d::Zero();
   const double clearance = std::max(best - nearest->radius, kDistanceFloor);
   return params.gain * std::tanh(1.0 / clearance) * (p_agent - nearest->center) /
          std::max(best, kDistanceFloor);
@@ -99,8 +109,9 @@ Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vecto
 
 Eigen::Vector2d PassiveVelocity(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
                                 const std::vector<Circle>& obstacles,
-                                const std::vector<Eigen::Vector2d>& others) {
-  Eigen::Vector2d v = params.u_nominal + ObstacleField(params, p_agent, obstacles);
+                                const std::vector<Eigen::Vector2d>& others,
+                                const DistanceField* map) {
+  Eigen::Vector2d v = params.u_nominal + ObstacleField(params, p_agent, obstacles, map);
   if (params.agent_repulsion) {
     for (const Eigen::Vector2d& o : others) {
       // Same field as the robot's; the agent's own entry contributes nothing.
@@ -114,8 +125,9 @@ Eigen::Vector2d DeterministicVelocity(const AgentModelParams& params,
                                       const Eigen::Vector2d& p_agent,
                                       const Eigen::Vector2d& p_robot,
                                       const std::vector<Circle>& obstacles,
-                                      const std::vector<Eigen::Vector2d>& others, int* mode) {
-  Eigen::Vector2d v = PassiveVelocity(params, p_agent, obstacles, others);
+                                      const std::vector<Eigen::Vector2d>& others, int* mode,
+                                      const DistanceField* map) {
+  Eigen::Vector2d v = PassiveVelocity(params, p_agent, obstacles, others, map);
   const int j = ActiveMode(params, p_agent, v, p_robot);
   if (mode != nullptr) *mode = j;
   if (params.modes[j].attentive) v += RobotField(params, p_agent, p_robot);

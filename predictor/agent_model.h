@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "predictor/distance_field.h"
+
 namespace sigmaplan {
 
 /// Floors of the potential fields and the noise model (docs/ALGORITHM.md §1: max(d, 0.01)).
@@ -79,16 +81,21 @@ int ActiveMode(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
 Eigen::Vector2d RobotField(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
                            const Eigen::Vector2d& p_robot);
 
-/// Potential field of the nearest obstacle by centre distance (zero beyond d_s).
+/// Potential field of the nearest obstacle by centre distance (zero beyond
+/// d_s), or of the walls of `map` (may be null) where they are closer than
+/// that obstacle's boundary and within d_s: g tanh(1/h) away from the wall,
+/// h its distance.
 Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
-                              const std::vector<Circle>& obstacles);
+                              const std::vector<Circle>& obstacles,
+                              const DistanceField* map = nullptr);
 
 /// Velocity of an agent ignoring the robot: u_nom + PF_obstacle (+ agent
 /// repulsion from `others` if enabled), not clipped. Its direction is the
 /// agent's heading for field-of-view activations.
 Eigen::Vector2d PassiveVelocity(const AgentModelParams& params, const Eigen::Vector2d& p_agent,
                                 const std::vector<Circle>& obstacles,
-                                const std::vector<Eigen::Vector2d>& others);
+                                const std::vector<Eigen::Vector2d>& others,
+                                const DistanceField* map = nullptr);
 
 /// Each axis clipped to +-u_max.
 inline Eigen::Vector2d ClipVelocity(const AgentModelParams& params, const Eigen::Vector2d& v) {
@@ -102,7 +109,8 @@ Eigen::Vector2d DeterministicVelocity(const AgentModelParams& params,
                                       const Eigen::Vector2d& p_agent,
                                       const Eigen::Vector2d& p_robot,
                                       const std::vector<Circle>& obstacles,
-                                      const std::vector<Eigen::Vector2d>& others, int* mode);
+                                      const std::vector<Eigen::Vector2d>& others, int* mode,
+                                      const DistanceField* map = nullptr);
 
 /// Variance [m²/s²] of each velocity axis of the noise at deterministic velocity v.
 double VelocityNoiseVariance(const AgentModelParams& params, const Eigen::Vector2d& v);

@@ -66,7 +66,8 @@ Sigma2 EcutStep(const PredictionContext& ctx, Switching switching, const Sigma2&
   if (switching == Switching::kMean) {
     int mode = 0;
     const Eigen::Vector2d v =
-        DeterministicVelocity(model, SigmaMean2(s, w), p_robot, *ctx.obstacles, others, &mode);
+        DeterministicVelocity(model, SigmaMean2(s, w), p_robot, *ctx.obstacles, others, &mode,
+                              ctx.map);
     attentive = model.modes[mode].attentive ? kSigma2 : 0;
     const double var = ctx.dt * ctx.dt * VelocityNoiseVariance(model, v);
     for (int i = 0; i < kSigma2; ++i) {
@@ -77,10 +78,10 @@ Sigma2 EcutStep(const PredictionContext& ctx, Switching switching, const Sigma2&
     for (int i = 0; i < kSigma2; ++i) {
       Eigen::Vector2d v;
       if (switching == Switching::kNever) {
-        v = ClipVelocity(model, PassiveVelocity(model, s[i], *ctx.obstacles, others));
+        v = ClipVelocity(model, PassiveVelocity(model, s[i], *ctx.obstacles, others, ctx.map));
       } else {
         int mode = 0;
-        v = DeterministicVelocity(model, s[i], p_robot, *ctx.obstacles, others, &mode);
+        v = DeterministicVelocity(model, s[i], p_robot, *ctx.obstacles, others, &mode, ctx.map);
         attentive += model.modes[mode].attentive ? 1 : 0;
       }
       f[i] = s[i] + ctx.dt * v;
@@ -111,7 +112,7 @@ void ParticleStep(const PredictionContext& ctx, const Eigen::Vector2d& p_robot,
   for (size_t k = 0; k < particles->size(); ++k) {
     Eigen::Vector2d& p = (*particles)[k];
     const Eigen::Vector2d v = DeterministicVelocity(model, p, p_robot, *ctx.obstacles, others,
-                                                    nullptr);
+                                                    nullptr, ctx.map);
     const double sd = std::sqrt(VelocityNoiseVariance(model, v));
     p += ctx.dt * (v + sd * Eigen::Vector2d(normals[2 * k], normals[2 * k + 1]));
   }

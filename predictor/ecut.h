@@ -52,6 +52,7 @@ struct AgentMoments {
 struct PredictionContext {
   const AgentModelParams* model{nullptr};
   const std::vector<Circle>* obstacles{nullptr};
+  const DistanceField* map{nullptr};  ///< walls (may be null)
   UtWeights weights{};
   double dt{0.05};
   bool diagonal_covariance{false};  ///< reference code: drop the off-diagonal

@@ -37,6 +37,15 @@ Eigen::Vector2d SocialForce(const Scenario& scenario, const Eigen::Vector2d& p,
     repel(c.center, std::max((p - c.center).norm() - c.radius, 0.0), f.obstacle_strength,
           f.obstacle_range);
   }
+  if (const DistanceField* map = scenario.planner.cost.map.get()) {  // the nearest wall
+    double h, gx, gy;
+    map->Away(p.x(), p.y(), &h, &gx, &gy);
+    const double g = std::hypot(gx, gy);
+    if (g > 0.0) {
+      a += (f.obstacle_strength / f.obstacle_range) * std::exp(-std::max(h, 0.0) / f.obstacle_range) *
+           Eigen::Vector2d(gx / g, gy / g);
+    }
+  }
   return a;
 }
 
@@ -110,9 +119,11 @@ void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
     } else if (person.modes) {
       own = model;
       own.modes = *person.modes;
-      v = DeterministicVelocity(own, now[a], p_robot, scenario.obstacles, others, nullptr);
+      v = DeterministicVelocity(own, now[a], p_robot, scenario.obstacles, others, nullptr,
+                                scenario.planner.cost.map.get());
     } else {
-      v = DeterministicVelocity(model, now[a], p_robot, scenario.obstacles, others, nullptr);
+      v = DeterministicVelocity(model, now[a], p_robot, scenario.obstacles, others, nullptr,
+                                scenario.planner.cost.map.get());
     }
     const double sd = std::sqrt(VelocityNoiseVariance(model, v));
     const auto n = Normals4({seed, static_cast<std::uint32_t>(step), 0, 0, RngPurpose::kTruth,

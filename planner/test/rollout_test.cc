@@ -287,6 +287,8 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"aware_linear_goal", "ecut-aware", LinearGoal},
                           BatchCase{"aware_linear_geodesic", "ecut-aware", LinearGeodesic},
                           BatchCase{"aware_walls", "ecut-aware", Walls},
+                          BatchCase{"unaware_walls", "ecut-unaware", Walls},
+                          BatchCase{"mc_walls", "mc-4", Walls},
                           BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {

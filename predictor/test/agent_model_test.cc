@@ -362,5 +362,27 @@ TEST(ValidateAgentModel, EachBadValueNamesItsField) {
   ExpectRejected(p, "agent_model.modes");
 }
 
+// The walls of a map push like an obstacle: g tanh(1/h) straight away from
+// the nearest wall within d_s, nothing beyond; a closer circle wins.
+TEST(ObstacleField, WallsOfAMap) {
+  OccupancyGrid g;
+  g.resolution = 0.05;
+  g.origin = {-5.0, -5.0};
+  g.width = 200;
+  g.height = 200;
+  g.cells.assign(200 * 200, 0);
+  for (int i = 0; i < 200; ++i) g.cells[100 * 200 + i] = 100;  // y in [0, 0.05)
+  const DistanceField map(g);
+  AgentModelParams params;
+  const Eigen::Vector2d above(0.3, 0.55);  // 0.5 m above the wall
+  const Eigen::Vector2d f = ObstacleField(params, above, {}, &map);
+  EXPECT_NEAR(f.x(), 0.0, 1e-9);
+  EXPECT_NEAR(f.y(), params.gain * std::tanh(1.0 / 0.5), 1e-9);
+  EXPECT_EQ(ObstacleField(params, {0.3, 3.0}, {}, &map), Eigen::Vector2d::Zero());  // beyond d_s
+  // A circle whose boundary is closer (0.2 m) than the wall: the circle's field.
+  const std::vector<Circle> circle{Circle{{0.3, 1.05}, 0.3}};
+  EXPECT_EQ(ObstacleField(params, above, circle, &map), ObstacleField(params, above, circle));
+}
+
 }  // namespace
 }  // namespace sigmaplan

@@ -261,7 +261,8 @@ TEST(EcutVsMonteCarlo, MomentsAgreeWithTheHybridModelAlongACrossingPath) {
   const AgentModelParams model = CaseOneModel();
   const AgentModelParams unaware = UnawareModel();
   const std::vector<Circle> no_obstacles;
-  const PredictionContext ctx{&model, &no_obstacles, ComputeUtWeights(2, UtParams{}), kDt, false};
+  const PredictionContext ctx{&model, &no_obstacles, nullptr, ComputeUtWeights(2, UtParams{}), kDt,
+                              false};
 
   // The agent walks along +x at ~3 m/s from the origin; the robot drives
   // along y = 0.8 towards it at 1 m/s. Distance from the robot to the mean:
@@ -469,7 +470,8 @@ TEST(ParticleStep, ZeroNoiseEqualsDeterministicVelocitySteps) {
   std::mt19937_64 rng(kSeed);
   const AgentModelParams model = CaseOneModel();
   const std::vector<Circle> obstacles = {Circle{Eigen::Vector2d(1.5, 1.0), 1.0}};
-  const PredictionContext ctx{&model, &obstacles, ComputeUtWeights(2, UtParams{}), kDt, false};
+  const PredictionContext ctx{&model, &obstacles, nullptr, ComputeUtWeights(2, UtParams{}), kDt,
+                              false};
   const Eigen::Vector2d robot(0.5, 0.0);
   constexpr int kParticles = 50;
   constexpr int kSteps = 10;
@@ -489,7 +491,8 @@ TEST(ParticleStep, ZeroNoiseEqualsDeterministicVelocitySteps) {
 TEST(ParticleStep, NoiseIsScaledByTheVelocityStandardDeviation) {
   const AgentModelParams model = CaseOneModel();
   const std::vector<Circle> no_obstacles;
-  const PredictionContext ctx{&model, &no_obstacles, ComputeUtWeights(2, UtParams{}), kDt, false};
+  const PredictionContext ctx{&model, &no_obstacles, nullptr, ComputeUtWeights(2, UtParams{}), kDt,
+                              false};
   const Eigen::Vector2d robot(1.0, 0.0);
   std::vector<Eigen::Vector2d> particles = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.0, 3.0)};
   const std::vector<double> normals = {1.0, -2.0, 0.5, 0.25};  // (x, y) per particle

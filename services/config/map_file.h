@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "planner/distance_field.h"
+#include "predictor/distance_field.h"
 
 namespace sigmaplan {
 

@@ -1,4 +1,4 @@
-#include "planner/distance_field.h"
+#include "predictor/distance_field.h"
 
 #include <cmath>
 #include <limits>

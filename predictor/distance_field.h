@@ -1,5 +1,6 @@
 // The distance to the nearest occupied cell of an occupancy grid (a map of
-// walls), for the robot's obstacle cost and the geodesic goal on a map.
+// walls), for the robot's obstacle cost, the people's obstacle field and the
+// geodesic goal on a map.
 // Computed once per map by the exact Euclidean distance transform of
 // Felzenszwalb and Huttenlocher (2012) and looked up with bilinear
 // interpolation at the cells' centres (NodeGrid).
@@ -10,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "planner/node_grid.h"
+#include "predictor/node_grid.h"
 
 namespace sigmaplan {
 
@@ -45,6 +46,17 @@ class DistanceField {
   template <typename T>
   T Lookup(T x, T y) const {
     return grid_.Lookup<T>(x, y);
+  }
+
+  /// The distance at (x, y) and the direction away from the nearest wall
+  /// (central differences half a cell either side; not normalised, zero
+  /// where the field is flat), in T: the people's obstacle field.
+  template <typename T>
+  void Away(T x, T y, T* distance, T* gx, T* gy) const {
+    const T e = static_cast<T>(0.5 * resolution_);
+    *distance = Lookup<T>(x, y);
+    *gx = Lookup<T>(x + e, y) - Lookup<T>(x - e, y);
+    *gy = Lookup<T>(x, y + e) - Lookup<T>(x, y - e);
   }
 
   /// Whether the cell holding p is an obstacle (false outside the grid).
