@@ -302,7 +302,6 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
   if (const DistanceField* map = params_.cost.map.get()) {
     // With walls: lane by lane, the nearest circle by centre distance or the
     // walls where they are closer (ObstacleField's choice).
-    const T distance_floor_map = static_cast<T>(kDistanceFloor);
     for (int l = 0; l < N; ++l) {
       T best2 = std::numeric_limits<T>::infinity(), ox = 0, oy = 0, orad = 0;
       for (const Circle& c : obstacles_) {
@@ -322,14 +321,14 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
       map->Away<T>(px[l], py[l], &h, &gx, &gy);
       const T g = std::sqrt(gx * gx + gy * gy);
       if (h < radius && (!circle || h < best - orad) && g > T(0)) {
-        const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor_map));
+        const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor));
         hx[l] += t * (gx / g);
         hy[l] += t * (gy / g);
         any_field = true;
       } else if (circle) {
-        const T clearance = std::max(best - orad, distance_floor_map);
+        const T clearance = std::max(best - orad, distance_floor);
         const T t = gain * fast::TanhNonNegative(T(1) / clearance);
-        const T inv = T(1) / std::max(best, distance_floor_map);
+        const T inv = T(1) / std::max(best, distance_floor);
         hx[l] += t * (px[l] - ox) * inv;
         hy[l] += t * (py[l] - oy) * inv;
         any_field = true;

@@ -42,8 +42,7 @@ void SquaredDistance1d(const double* f, int n, double* d) {
 
 DistanceField::DistanceField(const OccupancyGrid& grid, int occupied_threshold,
                              bool unknown_is_occupied)
-    : origin_(grid.origin), resolution_(grid.resolution), width_(grid.width),
-      height_(grid.height) {
+    : origin_(grid.origin), resolution_(grid.resolution), width_(grid.width), height_(grid.height) {
   if (!(std::isfinite(grid.resolution) && grid.resolution > 0.0) || !grid.origin.allFinite()) {
     throw std::invalid_argument("map: resolution must be > 0 and the origin finite");
   }
@@ -55,8 +54,8 @@ DistanceField::DistanceField(const OccupancyGrid& grid, int occupied_threshold,
   }
   const auto cells = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   if (grid.cells.size() != cells) {
-    throw std::invalid_argument("map: " + std::to_string(grid.cells.size()) +
-                                " cell values for " + std::to_string(cells) + " cells");
+    throw std::invalid_argument("map: " + std::to_string(grid.cells.size()) + " cell values for " +
+                                std::to_string(cells) + " cells");
   }
   constexpr double kInf = std::numeric_limits<double>::infinity();
   obstacle_.resize(cells);

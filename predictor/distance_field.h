@@ -6,10 +6,9 @@
 // interpolation at the cells' centres (NodeGrid).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "predictor/node_grid.h"
 

@@ -18,7 +18,12 @@ class NodeGrid {
   /// nx, ny >= 2 nodes spaced h > 0 from (x0, y0); value of node (i, j) at
   /// values[j * nx + i].
   NodeGrid(double x0, double y0, double h, int nx, int ny, std::vector<double> values)
-      : x0_(x0), y0_(y0), h_(h), nx_(nx), ny_(ny), value_(std::move(values)),
+      : x0_(x0),
+        y0_(y0),
+        h_(h),
+        nx_(nx),
+        ny_(ny),
+        value_(std::move(values)),
         value_f_(value_.begin(), value_.end()) {}
 
   /// Bilinear inside the grid; outside, the value at the nearest point of

@@ -42,8 +42,9 @@ Eigen::Vector2d SocialForce(const Scenario& scenario, const Eigen::Vector2d& p,
     map->Away(p.x(), p.y(), &h, &gx, &gy);
     const double g = std::hypot(gx, gy);
     if (g > 0.0) {
-      a += (f.obstacle_strength / f.obstacle_range) * std::exp(-std::max(h, 0.0) / f.obstacle_range) *
-           Eigen::Vector2d(gx / g, gy / g);
+      const double push = (f.obstacle_strength / f.obstacle_range) *
+                          std::exp(-std::max(h, 0.0) / f.obstacle_range);
+      a += push * Eigen::Vector2d(gx / g, gy / g);
     }
   }
   return a;

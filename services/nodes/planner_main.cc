@@ -341,8 +341,6 @@ class PlannerNode {
     }
   }
 
-  /// Zero command and a status saying why; logged when the cause changes
-  /// (`cause`: the reason without its changing numbers).
   /// Whether the inputs are too old by their stamps (then the robot is
   /// stopped): received in time, but stamped long ago on this host's clock.
   bool StoppedOnOldStamps(const msgs::PlannerStatus& status) {
@@ -356,15 +354,18 @@ class PlannerNode {
     const std::int64_t odom_age = now - odom_->header.stamp_ns;
     if (beliefs_age <= max_age && odom_age <= max_age) return false;
     const bool beliefs_old = beliefs_age > max_age;
+    const std::int64_t age_ms = (beliefs_old ? beliefs_age : odom_age) / 1'000'000;
     PublishStop(status,
-                std::string(beliefs_old ? "beliefs from detections" : "odometry") +
-                    " stamped " + std::to_string((beliefs_old ? beliefs_age : odom_age) / 1'000'000) +
-                    " ms ago (at most " + std::to_string(max_age / 1'000'000) + " ms)",
+                std::string(beliefs_old ? "beliefs from detections" : "odometry") + " stamped " +
+                    std::to_string(age_ms) + " ms ago (at most " +
+                    std::to_string(max_age / 1'000'000) + " ms)",
                 msgs::PlannerStatus::kStopped,
                 beliefs_old ? "beliefs_old_by_stamp" : "odometry_old_by_stamp");
     return true;
   }
 
+  /// Zero command and a status saying why; logged and counted (stop:<cause>)
+  /// when the cause changes (`cause`: the reason without its changing numbers).
   void PublishStop(msgs::PlannerStatus status, const std::string& reason, std::uint8_t state,
                    const std::string& cause) {
     status.state = state;

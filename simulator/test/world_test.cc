@@ -221,7 +221,8 @@ TEST(World, PeopleWithModesOfTheirOwn) {
   const double dt = s.dt;
   EXPECT_NEAR((world.agents().position[1] - dt * s.truth.model.u_nominal).norm(), 0.0, 1e-12);
   EXPECT_GT((world.agents().position[0] - dt * s.truth.model.u_nominal).norm(), 1e-3);
-  s.agents[1].modes = std::vector<Mode>{Mode{"attentive", {Activation{}}, true}};  // last has activations
+  // The last mode has activations: the modes do not cover every state.
+  s.agents[1].modes = std::vector<Mode>{Mode{"attentive", {Activation{}}, true}};
   EXPECT_THROW(World(s, 1), std::invalid_argument);
 }
 

@@ -18,8 +18,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = [] {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() /
-                         ("sigmaplan_fuzz_pipeline_" + std::to_string(getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("sigmaplan_fuzz_pipeline_" + std::to_string(getpid()));
     fs::create_directories(dir);
     fs::copy_file(SIGMAPLAN_FUZZ_SCENARIO, dir / "case1_pipeline.pbtxt",
                   fs::copy_options::overwrite_existing);

@@ -12,7 +12,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const auto type = static_cast<sigmaplan::msgs::MessageType>(data[0] % sigmaplan::fuzz::kWireTypes);
+  const auto type =
+      static_cast<sigmaplan::msgs::MessageType>(data[0] % sigmaplan::fuzz::kWireTypes);
   std::string error;
   sigmaplan::transport::DecodeFastDdsSample(type, data + 1, size - 1, &error);
   return 0;

@@ -19,19 +19,19 @@ using namespace sigmaplan;
 using namespace sigmaplan::nodes;
 
 int main(int argc, char** argv) {
-  NodeArgs args = ParseNodeArgs(
-      argc, argv, "flood", "Test tool: samples far larger than any real one.",
-      {{"seconds", "S", "how long to flood", "10"},
-       {"poses", "N", "poses of each global plan (0: none)", "300000"},
-       {"detections", "N", "people of each detections batch (0: none)", "100000"},
-       {"period-ms", "MS", "between two rounds", "500"}});
+  NodeArgs args =
+      ParseNodeArgs(argc, argv, "flood", "Test tool: samples far larger than any real one.",
+                    {{"seconds", "S", "how long to flood", "10"},
+                     {"poses", "N", "poses of each global plan (0: none)", "300000"},
+                     {"detections", "N", "people of each detections batch (0: none)", "100000"},
+                     {"period-ms", "MS", "between two rounds", "500"}});
   const double seconds = std::stod(args.flags.Get("seconds", "10"));
   const long poses = std::stol(args.flags.Get("poses", "300000"));
   const long people = std::stol(args.flags.Get("detections", "100000"));
   const long period_ms = std::stol(args.flags.Get("period-ms", "500"));
   auto participant = MakeParticipant(args.config, "flood");
-  auto path_writer = participant->CreateWriter<msgs::Path>(
-      transport::RosTopic(topics::kGlobalPlan), transport::kRos2Default);
+  auto path_writer = participant->CreateWriter<msgs::Path>(transport::RosTopic(topics::kGlobalPlan),
+                                                           transport::kRos2Default);
   auto detections_writer = participant->CreateWriter<msgs::AgentDetections>(
       transport::RosTopic(topics::kDetections), transport::kSensorData);
   std::mutex mutex;

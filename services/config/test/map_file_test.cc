@@ -16,9 +16,10 @@ const std::string kDeployDir = SIGMAPLAN_DEPLOY_CONFIG_DIR;
 class MapFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("sigmaplan_map_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("sigmaplan_map_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -41,9 +42,10 @@ class MapFileTest : public ::testing::Test {
 // A 3 x 2 P2 image: the top row (image row 0) becomes grid row 1.
 TEST_F(MapFileTest, TrinaryThresholdsAndRowOrder) {
   Write("m.pgm", "P2\n# a comment\n3 2\n255\n0 254 205\n255 100 60\n");
-  const OccupancyGrid g = LoadMapFile(
-      Write("m.yaml", "image: m.pgm\nmode: trinary\nresolution: 0.5\norigin: [-1.0, 2.0, 0]\n"
-                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"));
+  const OccupancyGrid g =
+      LoadMapFile(Write("m.yaml",
+                        "image: m.pgm\nmode: trinary\nresolution: 0.5\norigin: [-1.0, 2.0, 0]\n"
+                        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"));
   EXPECT_EQ(g.width, 3);
   EXPECT_EQ(g.height, 2);
   EXPECT_EQ(g.resolution, 0.5);
@@ -53,8 +55,8 @@ TEST_F(MapFileTest, TrinaryThresholdsAndRowOrder) {
   const std::vector<std::int8_t> want{0, -1, 100, 100, 0, 0};
   EXPECT_EQ(g.cells, want);
   // Negated: p = v / 255.
-  const OccupancyGrid n = LoadMapFile(
-      Write("n.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n"));
+  const OccupancyGrid n =
+      LoadMapFile(Write("n.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n"));
   EXPECT_EQ(n.cells[3], 0);    // top-left pixel 0 -> p 0: free
   EXPECT_EQ(n.cells[4], 100);  // its neighbour 254 -> 0.996: occupied
 }
@@ -93,7 +95,7 @@ TEST(HospitalMap, LoadsWithItsCorridors) {
   EXPECT_EQ(g.origin, Eigen::Vector2d(-12.5, -33.6));
   const DistanceField field(g);
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.0, 2.2), Eigen::Vector2d(5.0, -10.0),
-                                  Eigen::Vector2d(5.0, -20.0), Eigen::Vector2d(0.0, 11.0)}) {
+                                   Eigen::Vector2d(5.0, -20.0), Eigen::Vector2d(0.0, 11.0)}) {
     EXPECT_FALSE(field.Occupied(p)) << p.transpose();
     EXPECT_GT(field.Distance(p), 0.3) << p.transpose();
     EXPECT_LT(field.Distance(p), 4.0) << p.transpose();
