@@ -239,7 +239,9 @@ void WriteAgentsCsv(std::ostream& out, const std::vector<StepMetrics>& steps) {
   out << kAgentsCsvHeader << "\n";
   for (const StepMetrics& m : steps) {
     for (std::size_t a = 0; a < m.agents.size(); ++a) {
-      out << m.step << ',' << m.agent_ids[a] << ',' << CsvNumber(m.agents[a].x()) << ','
+      // Without ids (a hand-made step) the people are numbered in order.
+      const std::size_t id = a < m.agent_ids.size() ? m.agent_ids[a] : a;
+      out << m.step << ',' << id << ',' << CsvNumber(m.agents[a].x()) << ','
           << CsvNumber(m.agents[a].y()) << "\n";
     }
   }

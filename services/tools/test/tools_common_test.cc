@@ -274,6 +274,11 @@ TEST(FormatTest, CsvRows) {
   EXPECT_EQ(steps.str().substr(0, steps.str().find('\n')), kStepsCsvHeader);
   EXPECT_EQ(agents.str(), std::string(kAgentsCsvHeader) + "\n4,0,3,4\n4,1,5,6\n");
   EXPECT_EQ(eval.str(), "ecut-aware,2,9,4,0.25,1.5,0,0,0,0,1,2\n");
+  // People present by their scenario indices (the others not entered yet).
+  m.agent_ids = {2, 7};
+  std::ostringstream present;
+  WriteAgentsCsv(present, {m});
+  EXPECT_EQ(present.str(), std::string(kAgentsCsvHeader) + "\n4,2,3,4\n4,7,5,6\n");
 }
 
 TEST(OneLineTest, JoinsLines) {
