@@ -37,7 +37,7 @@ pipeline_role "${vendors}" estimator estimator --config "${config}" "${domain[@]
 pipeline_role "${vendors}" w1 predictor --config "${config}" --id w1 "${domain[@]}"
 pipeline_role "${vendors}" w2 predictor --config "${config}" --id w2 "${domain[@]}"
 pipeline_role "${vendors}" planner planner --config "${config}" "${domain[@]}"
-echo "demo: simulator running case 1 in real time"
+echo "demo: simulator running $(basename "${config}") in real time"
 "${PIPELINE_BIN}/sigmaplan-sim" --config "${config}" "${domain[@]}" --out-dir "${out_dir}" \
   --backend "$(pipeline_backend "${vendors}" sim)" 2> "${PIPELINE_LOGS}/sim.log"
 pipeline_stop
