@@ -99,6 +99,7 @@ void ValidatePlannerParams(const PlannerParams& p) {
                "in [1, 2^20)", pr.mc_particles);
   RequireParam(NonNegative(pr.cv_variance_per_step), "prediction.cv_variance_per_step", ">= 0",
                pr.cv_variance_per_step);
+  RequireParam(pr.max_predicted >= 0, "prediction.max_predicted", ">= 0", pr.max_predicted);
   RequireParam(Positive(pr.ut.alpha), "prediction.ut.alpha", "> 0", pr.ut.alpha);
   RequireParam(std::isfinite(pr.ut.beta), "prediction.ut.beta", "finite", pr.ut.beta);
   RequireParam(std::isfinite(pr.ut.kappa), "prediction.ut.kappa", "finite", pr.ut.kappa);

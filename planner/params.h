@@ -41,6 +41,11 @@ struct PredictionConfig {
   /// hospital case of the authors' code) instead of the model's one
   /// u_nominal for everybody.
   bool nominal_from_belief{false};
+  /// > 0: only the K people nearest the robot (re-chosen every iteration)
+  /// are predicted; the others stay where their beliefs are, as static
+  /// obstacles with their covariance (the hospital case: the paper's 4, the
+  /// code's 3). 0: everybody.
+  int max_predicted{0};
 };
 
 enum class RiskForm {

@@ -128,6 +128,23 @@ double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, doubl
   return q;
 }
 
+std::vector<char> PredictedAgents(const RolloutInput& input, int max_predicted) {
+  const std::size_t n = input.agents.size();
+  if (max_predicted <= 0 || n <= static_cast<std::size_t>(max_predicted)) {
+    return std::vector<char>(n, 1);
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t a = 0; a < n; ++a) order[a] = a;
+  const Eigen::Vector2d robot = input.robot.head<2>();
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return (input.agents[a].mean - robot).squaredNorm() <
+           (input.agents[b].mean - robot).squaredNorm();
+  });
+  std::vector<char> predicted(n, 0);
+  for (int k = 0; k < max_predicted; ++k) predicted[order[k]] = 1;
+  return predicted;
+}
+
 RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModelParams& model,
                                    std::vector<Circle> obstacles)
     : params_(params), model_(model), obstacles_(std::move(obstacles)) {
@@ -190,6 +207,7 @@ void RolloutEvaluator::SetInput(const RolloutInput& input) {
     initial_sigma_.push_back(
         BeliefSigmaPoints(b, weights_, params_.prediction.diagonal_covariance));
   }
+  predicted_ = PredictedAgents(input_, params_.prediction.max_predicted);
   if (params_.prediction.nominal_from_belief) {
     agent_models_.resize(input_.agents.size(), model_);
     for (size_t a = 0; a < input_.agents.size(); ++a) {
@@ -249,6 +267,10 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
     }
     std::vector<AgentMoments> moments(trace != nullptr ? agents : 0);
     for (int a = 0; a < agents; ++a) {
+      if (!predicted_[a]) {  // a static obstacle: its belief as it is
+        if (trace != nullptr) moments[a] = {input_.agents[a].mean, input_.agents[a].cov};
+        continue;
+      }
       others.clear();
       if (model_.agent_repulsion) {
         for (int b = 0; b < agents; ++b) {

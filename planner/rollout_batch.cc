@@ -190,6 +190,7 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   initial_sigma_.clear();
   belief_factor_.clear();
   nominal_.clear();
+  predicted_ = PredictedAgents(input_, pred.max_predicted);
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
@@ -208,7 +209,8 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
       cv_sigma_[k].resize(input_.agents.size());
       for (size_t a = 0; a < input_.agents.size(); ++a) {
         const AgentMoments m = ConstVelocityMoments(input_.agents[a], k + 1, params_.mppi.dt, pred);
-        cv_sigma_[k][a] = SigmaPoints2(m.mean, m.cov, weights_, nullptr);
+        cv_sigma_[k][a] =
+            predicted_[a] ? SigmaPoints2(m.mean, m.cov, weights_, nullptr) : initial_sigma_[a];
       }
     }
   }
@@ -271,6 +273,14 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
           shared_sigma_[k][a0 + l][i] = {block.sx[i][l], block.sy[i][l]};
         }
       }
+    }
+  }
+  // Agents not predicted stay where their beliefs are.
+  for (int a = 0; a < agents; ++a) {
+    if (predicted_[a]) continue;
+    for (int k = 0; k <= horizon; ++k) {
+      shared_sigma_[k][a] = initial_sigma_[a];
+      if (k < horizon) shared_repaired_[k][a] = 0;
     }
   }
   if (switching == Switching::kMean) {  // mean-based switching tests the mean
@@ -677,6 +687,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     // Agents step with the robot where it is now.
     if (ecut) {
       for (int a = 0; a < agents; ++a) {
+        if (!predicted_[a]) continue;  // on its (static) shared trajectory
         if (!b->diverged[a]) {
           // Every lane's agent is on the shared trajectory (robot far away)
           // until a lane's robot comes within attention range of a point
@@ -711,6 +722,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       }
     } else if (monte_carlo) {
       for (int a = 0; a < agents; ++a) {
+        if (!predicted_[a]) continue;  // its particles stay where they were drawn
         for (int j = 0; j < particles; j += 2) {
           LaneT n[4];
           NormalsLanes({input_.seed, input_.iteration, sample0, static_cast<std::uint32_t>(k + 1),

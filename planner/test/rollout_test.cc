@@ -202,6 +202,7 @@ void Walls(PlannerParams* p, AgentModelParams*) {
   p->cost.geodesic_goal = true;
   p->cost.robot_radius = 0.2;
 }
+void NearestThree(PlannerParams* p, AgentModelParams*) { p->prediction.max_predicted = 3; }
 void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.kind = RobotKind::kUnicycle;
   p->robot.u_max = {1.5, 2.0};
@@ -289,6 +290,11 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"aware_walls", "ecut-aware", Walls},
                           BatchCase{"unaware_walls", "ecut-unaware", Walls},
                           BatchCase{"mc_walls", "mc-4", Walls},
+                          BatchCase{"aware_nearest3", "ecut-aware", NearestThree},
+                          BatchCase{"mean_nearest3", "ecut-mean", NearestThree},
+                          BatchCase{"unaware_nearest3", "ecut-unaware", NearestThree},
+                          BatchCase{"mc_nearest3", "mc-4", NearestThree},
+                          BatchCase{"cv_nearest3", "const-velocity", NearestThree},
                           BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {
@@ -375,6 +381,36 @@ TEST(RolloutEvaluator, NominalVelocityFromEachBelief) {
   for (int k : {0, 9, 39}) {
     const Eigen::Vector2d want = in.agents[0].mean + (k + 1) * dt * in.agents[0].velocity;
     EXPECT_LT((trace.agents[k][0].mean - want).norm(), 1e-12) << "step " << k;
+  }
+}
+
+// The K people nearest the robot are predicted, ties by index; the others
+// keep their beliefs at every step.
+TEST(RolloutEvaluator, PredictsOnlyTheNearest) {
+  RolloutInput in;
+  in.robot = {0.0, 0.0, 0.0};
+  for (const double x : {5.0, -1.0, 3.0, 1.0, -3.0}) {
+    AgentBelief b;
+    b.mean = {x, 0.0};
+    b.cov = 0.05 * Eigen::Matrix2d::Identity();
+    in.agents.push_back(b);
+  }
+  EXPECT_EQ(PredictedAgents(in, 2), (std::vector<char>{0, 1, 0, 1, 0}));  // |x| = 1, 1
+  EXPECT_EQ(PredictedAgents(in, 3), (std::vector<char>{0, 1, 1, 1, 0}));  // then 3 (index 2)
+  EXPECT_EQ(PredictedAgents(in, 0), std::vector<char>(5, 1));
+  EXPECT_EQ(PredictedAgents(in, 9), std::vector<char>(5, 1));
+
+  Case1Problem problem;
+  problem.params.prediction.max_predicted = 1;
+  const RolloutInput input = problem.Input(5, 1);
+  RolloutEvaluator reference(problem.params, problem.model, problem.obstacles);
+  reference.SetInput(input);
+  RolloutTrace trace;
+  reference.EvaluateSample(MakeSamples(problem.params, input), 0, &trace, nullptr);
+  const std::vector<char> predicted = PredictedAgents(input, 1);
+  for (size_t a = 0; a < input.agents.size(); ++a) {
+    const bool moved = (trace.agents.back()[a].mean - input.agents[a].mean).norm() > 1e-9;
+    EXPECT_EQ(moved, predicted[a] != 0) << "agent " << a;
   }
 }
 

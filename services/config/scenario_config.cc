@@ -559,6 +559,7 @@ void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig
   SP_BOOL(p, diagonal_covariance, out->diagonal_covariance);
   SP_DOUBLE(node, p, cv_variance_per_step, Rule::kNonNegative, out->cv_variance_per_step);
   SP_BOOL(p, nominal_from_belief, out->nominal_from_belief);
+  SP_INT_RANGE(node, p, max_predicted, 0, kMaxTrackedAgents, out->max_predicted);
 }
 
 Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& source_name) {

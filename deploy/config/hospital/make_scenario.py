@@ -84,12 +84,12 @@ agents {{
 {people}
 }}
 # People walk their routes as social-force agents at 1 m/s (at most 1.5x);
-# the planner predicts the paper's model with each person's estimated
-# velocity as their nominal one.
+# the planner predicts the nearest four with the paper's model and each
+# person's estimated velocity as their nominal one.
 truth_social_force {{}}
 sensor {{ position_std: 0.05 }}
 tracker {{ kind: KALMAN measurement_std: 0.05 }}
-prediction {{ nominal_from_belief: true }}
+prediction {{ nominal_from_belief: true max_predicted: 4 }}  # the nearest 4, as the paper
 predictor_model {{
   gain: 0.8 influence_radius: 2.0 u_max: 1.5
   noise {{ state_dependent {{ alpha: 0.1 beta: 1.0 }} }}
