@@ -128,21 +128,22 @@ double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, doubl
   return q;
 }
 
-std::vector<char> PredictedAgents(const RolloutInput& input, int max_predicted) {
+void PredictedAgents(const RolloutInput& input, int max_predicted,
+                     std::vector<std::size_t>* order, std::vector<char>* predicted) {
   const std::size_t n = input.agents.size();
   if (max_predicted <= 0 || n <= static_cast<std::size_t>(max_predicted)) {
-    return std::vector<char>(n, 1);
+    predicted->assign(n, 1);
+    return;
   }
-  std::vector<std::size_t> order(n);
-  for (std::size_t a = 0; a < n; ++a) order[a] = a;
+  order->resize(n);
+  for (std::size_t a = 0; a < n; ++a) (*order)[a] = a;
   const Eigen::Vector2d robot = input.robot.head<2>();
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+  std::stable_sort(order->begin(), order->end(), [&](std::size_t a, std::size_t b) {
     return (input.agents[a].mean - robot).squaredNorm() <
            (input.agents[b].mean - robot).squaredNorm();
   });
-  std::vector<char> predicted(n, 0);
-  for (int k = 0; k < max_predicted; ++k) predicted[order[k]] = 1;
-  return predicted;
+  predicted->assign(n, 0);
+  for (int k = 0; k < max_predicted; ++k) (*predicted)[(*order)[k]] = 1;
 }
 
 RolloutEvaluator::RolloutEvaluator(const PlannerParams& params, const AgentModelParams& model,
@@ -207,7 +208,7 @@ void RolloutEvaluator::SetInput(const RolloutInput& input) {
     initial_sigma_.push_back(
         BeliefSigmaPoints(b, weights_, params_.prediction.diagonal_covariance));
   }
-  predicted_ = PredictedAgents(input_, params_.prediction.max_predicted);
+  PredictedAgents(input_, params_.prediction.max_predicted, &order_, &predicted_);
   if (params_.prediction.nominal_from_belief) {
     agent_models_.resize(input_.agents.size(), model_);
     for (size_t a = 0; a < input_.agents.size(); ++a) {

@@ -129,10 +129,11 @@ struct RolloutInput {
   std::uint32_t iteration{0};
 };
 
-/// Per agent of `input`: 1 if it is predicted, 0 if it stays where its
-/// belief is (prediction.max_predicted > 0: all but the K nearest the
-/// robot, ties by index).
-std::vector<char> PredictedAgents(const RolloutInput& input, int max_predicted);
+/// Per agent of `input` into *predicted: 1 if it is predicted, 0 if it
+/// stays where its belief is (max_predicted > 0: all but the K nearest the
+/// robot, ties by index). *order is scratch; neither allocates once sized.
+void PredictedAgents(const RolloutInput& input, int max_predicted,
+                     std::vector<std::size_t>* order, std::vector<char>* predicted);
 
 /// Reference evaluator: one sample at a time, double precision.
 class RolloutEvaluator {
@@ -172,6 +173,7 @@ class RolloutEvaluator {
   RolloutInput input_;
   std::vector<Sigma2> initial_sigma_;  ///< per agent, from the beliefs
   std::vector<char> predicted_;        ///< per agent (PredictedAgents)
+  std::vector<std::size_t> order_;     ///< its scratch
   /// Per agent with prediction.nominal_from_belief: model_ with u_nominal
   /// the belief's velocity.
   std::vector<AgentModelParams> agent_models_;

@@ -190,7 +190,7 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   initial_sigma_.clear();
   belief_factor_.clear();
   nominal_.clear();
-  predicted_ = PredictedAgents(input_, pred.max_predicted);
+  PredictedAgents(input_, pred.max_predicted, &order_, &predicted_);
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));

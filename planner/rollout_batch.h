@@ -91,6 +91,7 @@ class BatchRolloutEvaluator {
   RolloutInput input_;
   std::vector<Sigma2> initial_sigma_;           ///< per agent
   std::vector<char> predicted_;                 ///< per agent (PredictedAgents)
+  std::vector<std::size_t> order_;              ///< its scratch
   std::vector<std::vector<Sigma2>> cv_sigma_;   ///< [step][agent], const-velocity
   std::vector<Eigen::Matrix2d> belief_factor_;  ///< Cholesky factors, Monte Carlo
   // ECUT agents whose points no lane's robot has come near follow the

@@ -395,10 +395,16 @@ TEST(RolloutEvaluator, PredictsOnlyTheNearest) {
     b.cov = 0.05 * Eigen::Matrix2d::Identity();
     in.agents.push_back(b);
   }
-  EXPECT_EQ(PredictedAgents(in, 2), (std::vector<char>{0, 1, 0, 1, 0}));  // |x| = 1, 1
-  EXPECT_EQ(PredictedAgents(in, 3), (std::vector<char>{0, 1, 1, 1, 0}));  // then 3 (index 2)
-  EXPECT_EQ(PredictedAgents(in, 0), std::vector<char>(5, 1));
-  EXPECT_EQ(PredictedAgents(in, 9), std::vector<char>(5, 1));
+  auto predicted = [&](int k) {
+    std::vector<std::size_t> order;
+    std::vector<char> out;
+    PredictedAgents(in, k, &order, &out);
+    return out;
+  };
+  EXPECT_EQ(predicted(2), (std::vector<char>{0, 1, 0, 1, 0}));  // |x| = 1, 1
+  EXPECT_EQ(predicted(3), (std::vector<char>{0, 1, 1, 1, 0}));  // then 3 (index 2)
+  EXPECT_EQ(predicted(0), std::vector<char>(5, 1));
+  EXPECT_EQ(predicted(9), std::vector<char>(5, 1));
 
   Case1Problem problem;
   problem.params.prediction.max_predicted = 1;
@@ -407,10 +413,12 @@ TEST(RolloutEvaluator, PredictsOnlyTheNearest) {
   reference.SetInput(input);
   RolloutTrace trace;
   reference.EvaluateSample(MakeSamples(problem.params, input), 0, &trace, nullptr);
-  const std::vector<char> predicted = PredictedAgents(input, 1);
+  std::vector<std::size_t> order;
+  std::vector<char> nearest;
+  PredictedAgents(input, 1, &order, &nearest);
   for (size_t a = 0; a < input.agents.size(); ++a) {
     const bool moved = (trace.agents.back()[a].mean - input.agents[a].mean).norm() > 1e-9;
-    EXPECT_EQ(moved, predicted[a] != 0) << "agent " << a;
+    EXPECT_EQ(moved, nearest[a] != 0) << "agent " << a;
   }
 }
 
