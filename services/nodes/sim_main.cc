@@ -203,7 +203,11 @@ class SimNode {
     }
     lock.unlock();
     // Beliefs (estimator -> planner) match on their own: give it a moment.
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Across vendors that can take over 0.5 s (a lockstep test lost its
+    // first beliefs 1 time in 4 with Cyclone DDS to Fast DDS), and in
+    // lockstep a lost step costs a 2 s timeout: 1.5 s there.
+    const int settle_ms = config_.simulator.lockstep ? 1500 : 500;
+    std::this_thread::sleep_for(std::chrono::milliseconds(settle_ms));
     Log(kRole, "pipeline_ready");
     return !g_stop.load();
   }
