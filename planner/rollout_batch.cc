@@ -173,13 +173,12 @@ BatchRolloutEvaluator::Nominal BatchRolloutEvaluator::NominalOf(const AgentModel
 }
 
 template <typename T>
-void BatchRolloutEvaluator::BroadcastNominal(int a, NominalLanes<T>* out) const {
-  const Nominal& n = nominal_[a];
-  out->ux = Broadcast(static_cast<T>(n.ux));
-  out->uy = Broadcast(static_cast<T>(n.uy));
-  out->vx = Broadcast(static_cast<T>(n.vx));
-  out->vy = Broadcast(static_cast<T>(n.vy));
-  out->var = Broadcast(static_cast<T>(n.var));
+void BatchRolloutEvaluator::SetNominalLane(int l, const Nominal& n, NominalLanes<T>* out) {
+  out->ux[l] = static_cast<T>(n.ux);
+  out->uy[l] = static_cast<T>(n.uy);
+  out->vx[l] = static_cast<T>(n.vx);
+  out->vy[l] = static_cast<T>(n.vy);
+  out->var[l] = static_cast<T>(n.var);
 }
 
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
@@ -246,14 +245,7 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   for (int a0 = 0; a0 < agents; a0 += N) {
     const int n = std::min(N, agents - a0);
     NominalLanes<T> nominal;  // lane l: agent a0 + l's
-    for (int l = 0; l < N; ++l) {
-      const Nominal& u = nominal_[a0 + std::min(l, n - 1)];
-      nominal.ux[l] = static_cast<T>(u.ux);
-      nominal.uy[l] = static_cast<T>(u.uy);
-      nominal.vx[l] = static_cast<T>(u.vx);
-      nominal.vy[l] = static_cast<T>(u.vy);
-      nominal.var[l] = static_cast<T>(u.var);
-    }
+    for (int l = 0; l < N; ++l) SetNominalLane(l, nominal_[a0 + std::min(l, n - 1)], &nominal);
     for (int i = 0; i < kSigma2; ++i) {
       for (int l = 0; l < N; ++l) {
         const Eigen::Vector2d& p = initial_sigma_[a0 + std::min(l, n - 1)][i];
@@ -588,7 +580,9 @@ void BatchRolloutEvaluator::EvaluateIn(const ControlSamples& samples, int begin,
   block->lcb.resize(agents);
   block->diverged.resize(agents);
   block->nominal.resize(agents);
-  for (size_t a = 0; a < agents; ++a) BroadcastNominal(static_cast<int>(a), &block->nominal[a]);
+  for (size_t a = 0; a < agents; ++a) {  // agent a's nominal velocity in every lane
+    for (int l = 0; l < Lane<T>::N; ++l) SetNominalLane(l, nominal_[a], &block->nominal[a]);
+  }
   if (params_.prediction.variant == PredictionVariant::kMonteCarlo) {
     block->px.resize(agents * params_.prediction.mc_particles);
     block->py.resize(agents * params_.prediction.mc_particles);

@@ -76,9 +76,7 @@ class BatchRolloutEvaluator {
   void EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
                      const NominalLanes<T>& nominal, Switching switching, int count,
                      long* jittered, char* repaired_lanes = nullptr) const;
-  /// Agent a's nominal velocity in every lane.
-  template <typename T>
-  void BroadcastNominal(int a, NominalLanes<T>* out) const;
+
   /// shared_sigma_ and co. for the current input, in T.
   template <typename T>
   void ComputeSharedTrajectory();
@@ -116,6 +114,9 @@ class BatchRolloutEvaluator {
   };
   template <typename T>
   static Nominal NominalOf(const AgentModelParams& model, const Eigen::Vector2d& u);
+  /// Lane l of *out: n in T.
+  template <typename T>
+  static void SetNominalLane(int l, const Nominal& n, NominalLanes<T>* out);
   std::vector<Nominal> nominal_;
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
   std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "predictor/test/test_maps.h"
+
 namespace sigmaplan {
 namespace {
 
@@ -128,12 +130,7 @@ TEST(GoalField, RefusesBadParameters) {
 // A wall on a map is an obstacle like a circle: the distance from behind
 // it goes around its end.
 TEST(GoalField, GoesAroundTheWallsOfAMap) {
-  OccupancyGrid g;
-  g.resolution = 0.05;
-  g.origin = {-5.0, -5.0};
-  g.width = 200;
-  g.height = 200;
-  g.cells.assign(200 * 200, 0);
+  OccupancyGrid g = testing::FreeGrid(0.05, {-5.0, -5.0}, 200, 200);
   for (int j = 0; j < 140; ++j) g.cells[j * 200 + 100] = 100;  // x in [0, 0.05), y < 2
   const DistanceField map(g);
   GoalFieldParams params;

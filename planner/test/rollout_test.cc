@@ -10,6 +10,7 @@
 
 #include "planner/rollout_batch.h"
 #include "planner/test/test_problems.h"
+#include "predictor/test/test_maps.h"
 
 namespace sigmaplan {
 namespace {
@@ -188,12 +189,7 @@ void RangedSum(PlannerParams* p, AgentModelParams* m) {
 // A wall map: a 6 m wall along x = 1.8 from y = -2 to 4 (between the
 // robot's start and the goal), with the geodesic goal around it.
 std::shared_ptr<const DistanceField> WallMap() {
-  OccupancyGrid g;
-  g.resolution = 0.1;
-  g.origin = {-8.0, -6.0};
-  g.width = 140;
-  g.height = 120;
-  g.cells.assign(static_cast<std::size_t>(g.width) * g.height, 0);
+  OccupancyGrid g = testing::FreeGrid(0.1, {-8.0, -6.0}, 140, 120);
   for (int j = 40; j < 100; ++j) g.cells[static_cast<std::size_t>(j) * g.width + 98] = 100;
   return std::make_shared<const DistanceField>(g);
 }

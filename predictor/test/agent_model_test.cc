@@ -5,6 +5,7 @@
 // (Abramowitz & Stegun table 4.21; also Python's math.tanh). The geometry is
 // chosen so that every unit vector is (0.6, 0.8), a 3-4-5 triangle.
 #include "predictor/agent_model.h"
+#include "predictor/test/test_maps.h"
 
 #include <cmath>
 #include <limits>
@@ -365,12 +366,7 @@ TEST(ValidateAgentModel, EachBadValueNamesItsField) {
 // The walls of a map push like an obstacle: g tanh(1/h) straight away from
 // the nearest wall within d_s, nothing beyond; a closer circle wins.
 TEST(ObstacleField, WallsOfAMap) {
-  OccupancyGrid g;
-  g.resolution = 0.05;
-  g.origin = {-5.0, -5.0};
-  g.width = 200;
-  g.height = 200;
-  g.cells.assign(200 * 200, 0);
+  OccupancyGrid g = testing::FreeGrid(0.05, {-5.0, -5.0}, 200, 200);
   for (int i = 0; i < 200; ++i) g.cells[100 * 200 + i] = 100;  // y in [0, 0.05)
   const DistanceField map(g);
   AgentModelParams params;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "predictor/test/test_maps.h"
+
 namespace sigmaplan {
 namespace {
 
@@ -46,12 +48,7 @@ TEST(DistanceField, ExactAgainstBruteForce) {
 // A wall along x = 0: the distance grows linearly away from it, is 0 on its
 // boundary, negative inside; unknown cells count as obstacles unless told.
 TEST(DistanceField, WallBoundaryAndUnknownCells) {
-  OccupancyGrid g;
-  g.resolution = 0.05;
-  g.origin = {-1.0, -1.0};
-  g.width = 40;
-  g.height = 40;
-  g.cells.assign(40 * 40, 0);
+  OccupancyGrid g = testing::FreeGrid(0.05, {-1.0, -1.0}, 40, 40);
   for (int j = 0; j < 40; ++j) g.cells[j * 40 + 20] = 100;  // cells covering x in [0, 0.05)
   const DistanceField field(g);
   EXPECT_NEAR(field.Distance({0.55, 0.3}), 0.5, 1e-12);  // the wall ends at x = 0.05

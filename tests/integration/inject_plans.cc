@@ -49,11 +49,16 @@ int main(int argc, char** argv) {
         iteration = r.iteration;
         cv.notify_all();
       });
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while ((writer->matched() < 1 || status->matched() < 1 || requests->matched() < 1) &&
-         std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  // Until `matched()` holds or `seconds` have passed.
+  auto wait_for_match = [](int seconds, const std::function<bool()>& matched) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    while (!matched() && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  wait_for_match(20, [&] {
+    return writer->matched() > 0 && status->matched() > 0 && requests->matched() > 0;
+  });
   auto plan = [&](int controls) {
     msgs::PlanMsg p;
     p.header = {WallNs(), args.config.planner.frame_id};
@@ -115,11 +120,7 @@ int main(int argc, char** argv) {
       });
   auto fake = participant->CreateWriter<msgs::WorkerStatus>(
       transport::RosTopic(topics::kWorkerStatus), transport::kRos2Default);
-  const auto match_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((fake->matched() < 1 || planner_reader->matched() < 1) &&
-         std::chrono::steady_clock::now() < match_by) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_for_match(10, [&] { return fake->matched() > 0 && planner_reader->matched() > 0; });
   for (int i = 0; i < kFakeWorkers; ++i) {
     msgs::WorkerStatus w;
     w.header = {WallNs(), args.config.planner.frame_id};
@@ -129,13 +130,15 @@ int main(int argc, char** argv) {
     if (i % 20 == 19) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   lock.lock();
-  auto refused = [&] {
+  // A counter of the planner's latest status (0 when it has none).
+  auto count_of = [&](const std::string& name) {
     if (!planner_status) return std::uint64_t{0};
     for (const msgs::Counter& c : planner_status->counters) {
-      if (c.name == "rejected_worker_table_full") return c.count;
+      if (c.name == name) return c.count;
     }
     return std::uint64_t{0};
   };
+  auto refused = [&] { return count_of("rejected_worker_table_full"); };
   const bool counted = cv.wait_for(lock, std::chrono::seconds(5), [&] { return refused() > 0; });
   const std::size_t known = planner_status ? planner_status->workers.size() : 0;
   std::cout << "rejected_worker_table_full: " << refused()
@@ -150,18 +153,8 @@ int main(int argc, char** argv) {
       transport::RosTopic(topics::kOdom), transport::kSensorData);
   auto beliefs_writer = participant->CreateWriter<msgs::AgentBeliefs>(
       transport::RosTopic(topics::kBeliefs), transport::kRos2Default);
-  const auto matched_by = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((odom_writer->matched() < 1 || beliefs_writer->matched() < 1) &&
-         std::chrono::steady_clock::now() < matched_by) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  auto count_of = [&](const std::string& name) {
-    if (!planner_status) return std::uint64_t{0};
-    for (const msgs::Counter& c : planner_status->counters) {
-      if (c.name == name) return c.count;
-    }
-    return std::uint64_t{0};
-  };
+  wait_for_match(10,
+                 [&] { return odom_writer->matched() > 0 && beliefs_writer->matched() > 0; });
   for (int i = 0; i < 5; ++i) {
     msgs::Odometry far;
     far.header = {WallNs(), args.config.planner.frame_id};

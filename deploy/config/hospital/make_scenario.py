@@ -19,10 +19,14 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def read_routes(path):
-    """{name: [(x, y), ...]} of a file of 'name:' lines followed by
-    '  - [x, y]' lines (the format of humans_waypoints.yaml)."""
-    routes, name = {}, None
+POINT = r"\[\s*([-+\d.eE]+)\s*,\s*([-+\d.eE]+)\s*\]"
+
+
+def read_points(path, item, what):
+    """{name: [(x, y), ...]} of a file of 'name:' lines, each followed by
+    lines matching `item` (a regex around POINT); `what` names the item
+    lines in the error."""
+    points, name = {}, None
     with open(path) as f:
         for n, line in enumerate(f, 1):
             line = line.split("#", 1)[0].rstrip()
@@ -30,34 +34,27 @@ def read_routes(path):
                 continue
             if re.fullmatch(r"[A-Za-z_][\w]*:", line):
                 name = line[:-1]
-                routes[name] = []
+                points[name] = []
                 continue
-            m = re.fullmatch(r"\s+-\s*\[\s*([-+\d.eE]+)\s*,\s*([-+\d.eE]+)\s*\]", line)
+            m = re.fullmatch(item, line)
             if m is None or name is None:
-                sys.exit(f"{path}:{n}: expected 'name:' or '  - [x, y]', got {line!r}")
-            routes[name].append((float(m.group(1)), float(m.group(2))))
-    for name, route in routes.items():
-        if not route:
-            sys.exit(f"{path}: {name} has no waypoints")
-    return routes
+                sys.exit(f"{path}:{n}: expected 'name:' or {what!r}, got {line!r}")
+            points[name].append((float(m.group(1)), float(m.group(2))))
+    for name, found in points.items():
+        if not found:
+            sys.exit(f"{path}: {name} has no {what!r} line")
+    return points
+
+
+def read_routes(path):
+    """{name: [(x, y), ...]} of humans_waypoints.yaml ('name:', then '  - [x, y]' lines)."""
+    return read_points(path, r"\s+-\s*" + POINT, "  - [x, y]")
 
 
 def read_starts(path):
     """{robot: (x, y)} of robots.yaml ('robotN:' then '  start: [x, y]')."""
-    starts, name = {}, None
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
-            line = line.split("#", 1)[0].rstrip()
-            if not line.strip():
-                continue
-            if re.fullmatch(r"[A-Za-z_][\w]*:", line):
-                name = line[:-1]
-                continue
-            m = re.fullmatch(r"\s+start:\s*\[\s*([-+\d.eE]+)\s*,\s*([-+\d.eE]+)\s*\]", line)
-            if m is None or name is None:
-                sys.exit(f"{path}:{n}: expected 'robotN:' or '  start: [x, y]', got {line!r}")
-            starts[name] = (float(m.group(1)), float(m.group(2)))
-    return starts
+    return {name: p[0] for name, p in
+            read_points(path, r"\s+start:\s*" + POINT, "  start: [x, y]").items()}
 
 
 def scenario(routes, start, goal):
