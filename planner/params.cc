@@ -71,6 +71,9 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(Positive(m.noise_variance), "mppi.noise_variance", "> 0", m.noise_variance);
   RequireParam(Positive(m.noise_clip), "mppi.noise_clip", "> 0", m.noise_clip);
   RequireParam(Positive(m.lambda), "mppi.lambda", "> 0", m.lambda);
+  RequireParam(std::isfinite(m.noise_correlation) && m.noise_correlation >= 0.0 &&
+                   m.noise_correlation < 1.0,
+               "mppi.noise_correlation", "in [0, 1) (0: white noise)", m.noise_correlation);
   RequireParam(std::isfinite(m.target_ess) && m.target_ess >= 0.0 && m.target_ess < 1.0,
                "mppi.target_ess", "in [0, 1) (0: off)", m.target_ess);
   RequireParam(m.initial_control.allFinite(), "mppi.initial_control", "finite",

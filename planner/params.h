@@ -94,8 +94,9 @@ struct CostParams {
 enum class RobotKind { kSingleIntegrator, kUnicycle };
 
 /// Arithmetic of the batched rollouts. kFloat: twice the samples per
-/// instruction, costs within 1e-4 relative of the reference (README,
-/// "Rollout precision"); not with ecut-mean. kDouble: within 1e-9.
+/// instruction, costs within 1e-4 relative of the reference
+/// (docs/PERFORMANCE.md, "Rollout precision"); not with ecut-mean. kDouble:
+/// within 1e-9.
 enum class RolloutPrecision { kDouble, kFloat };
 
 struct RobotParams {
@@ -110,6 +111,12 @@ struct MppiParams {
   double noise_variance{4.0};     ///< Sigma_eps = noise_variance * I
   bool clip_noise{false};         ///< reference code: clip each draw
   double noise_clip{1.0};         ///< bound of the clipped draw
+  /// rho in [0, 1): each sample's noise is the AR(1) process
+  /// e_k = rho e_{k-1} + sqrt(1 - rho^2) n_k (e_0 = n_0; n_k the white draws
+  /// of variance noise_variance): the same variance per step, correlated
+  /// over the horizon, so samples reach detours a white draw averages away.
+  /// 0: white noise, the paper's sampler.
+  double noise_correlation{0.0};
   double lambda{0.03};            ///< temperature (with target_ess > 0: unused)
   /// > 0: the temperature of every iteration is chosen so that the weights'
   /// effective sample size is target_ess * M (raw costs, not normalised);

@@ -48,21 +48,26 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
   const double sd = std::sqrt(mppi.noise_variance);
   const double clip = mppi.clip_noise ? mppi.noise_clip : std::numeric_limits<double>::infinity();
   const double max_x = params.robot.u_max.x(), max_y = params.robot.u_max.y();
+  const double rho = mppi.noise_correlation;
+  const double innovation = std::sqrt(1.0 - rho * rho);  // 1 for white noise
   // Lanes of consecutive samples (the words of Normals4, draws 0 and 1).
   constexpr int kN = kSampleLanes;
-  for (int k = 0; k < mppi.horizon; ++k) {
-    const double nx = nominal(0, k), ny = nominal(1, k);
-    for (int m0 = begin; m0 < end; m0 += kN) {
+  for (int m0 = begin; m0 < end; m0 += kN) {
+    const int count = std::min(kN, end - m0);
+    double ex[kN] = {}, ey[kN] = {};  // each lane's noise of the step before
+    for (int k = 0; k < mppi.horizon; ++k) {
+      const double nx = nominal(0, k), ny = nominal(1, k);
+      const double scale = k == 0 ? sd : sd * innovation;
       double n0[kN], n1[kN];
       NormalPairLanes<kN>({seed, iteration, static_cast<std::uint32_t>(m0),
                            static_cast<std::uint32_t>(k), RngPurpose::kControl, 0},
                           n0, n1);
-      const int count = std::min(kN, end - m0);
       for (int l = 0; l < count; ++l) {
-        const double ex = fast::Clamp(sd * n0[l], -clip, clip);
-        const double ey = fast::Clamp(sd * n1[l], -clip, clip);
-        out->ux(m0 + l, k) = fast::Clamp(nx + ex, -max_x, max_x);
-        out->uy(m0 + l, k) = fast::Clamp(ny + ey, -max_y, max_y);
+        // With rho = 0 this is the white draw sd * n itself (0 * e + x == x).
+        ex[l] = fast::Clamp(rho * ex[l] + scale * n0[l], -clip, clip);
+        ey[l] = fast::Clamp(rho * ey[l] + scale * n1[l], -clip, clip);
+        out->ux(m0 + l, k) = fast::Clamp(nx + ex[l], -max_x, max_x);
+        out->uy(m0 + l, k) = fast::Clamp(ny + ey[l], -max_y, max_y);
       }
     }
   }

@@ -47,7 +47,9 @@ struct ControlSamples {
 inline constexpr int kSampleLanes = 32;
 
 /// Draws u^m_k = clip(v_k + eps^m_k) for samples [begin, end) into `out`
-/// (which must be M x H). Key of each draw: (seed, iteration, m, k).
+/// (which must be M x H). Key of each white draw n^m_k: (seed, iteration,
+/// m, k); eps^m_k is n^m_k itself or, with mppi.noise_correlation > 0, the
+/// AR(1) process over k of sample m's draws (MppiParams::noise_correlation).
 void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
                     ControlSamples* out);

@@ -44,6 +44,7 @@ class Profile:
     margin: float            # [m] added to the people's radius in the planner's cost
     linear_goal: bool = False  # cost.linear_goal: Q_c = goal_weight * D
     nominal_from_belief: bool = False  # prediction.nominal_from_belief
+    noise_correlation: float = 0.0     # mppi.noise_correlation (0: white noise)
     # Social-force instances: the predictor's gain fitted to how little
     # social-force people yield (social_force_gain) instead of `gain`.
     fit_social_force: bool = False
@@ -54,11 +55,12 @@ PROFILES = {
     # gently (g = 1 m/s), bodies of 0.3 m; the robot is as fast as a person.
     # Planner: the risk of horizon step k weighs 0.8^k, the temperature
     # keeps 5 % of the samples effective, the goal cost is linear in the
-    # distance around the obstacles (weight 20 per metre), and every barrier
-    # ends 2 m from its person or obstacle (docs/PLANNING.md).
+    # distance around the obstacles (weight 20 per metre), every barrier
+    # ends 2 m from its person or obstacle, and the sampling noise is
+    # correlated over the horizon (rho = 0.95) (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
                          1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 20.0, 15.0, True, 2.0, 0.0,
-                         linear_goal=True, fit_social_force=True),
+                         linear_goal=True, fit_social_force=True, noise_correlation=0.95),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
@@ -269,6 +271,8 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
         options += f"\n  barrier_range: {profile.barrier_range}"
     prediction = ("prediction { nominal_from_belief: true }\n" if profile.nominal_from_belief
                   else "")
+    sampler = (f" noise_correlation: {profile.noise_correlation}"
+               if profile.noise_correlation > 0 else "")
     model = _model(profile, velocity, inst.field_of_view, profile.gain)
     predictor = model
     if inst.social_force and profile.fit_social_force:
@@ -316,7 +320,7 @@ truth_model {model}
 mppi {{
   samples: 500 horizon: 40 noise_variance: {profile.mppi_noise}
   lambda: 0.03 normalize_costs: true target_ess: {profile.target_ess}
-  initial_control {{ x: 1.0 y: 0.0 }} seed: 1 threads: 1 precision: {precision}
+  initial_control {{ x: 1.0 y: 0.0 }} seed: 1 threads: 1 precision: {precision}{sampler}
 }}
 cost {{
   goal_weight: {profile.goal_weight} agent_weight: 10 obstacle_weight: 10

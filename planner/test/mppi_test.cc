@@ -385,6 +385,11 @@ TEST(MppiPlanner, RejectsBadParameters) {
   p = PlannerParams{};
   p.mppi.lambda = std::nan("");
   EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument);
+  for (const double rho : {-0.1, 1.0, std::nan("")}) {
+    p = PlannerParams{};
+    p.mppi.noise_correlation = rho;
+    EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument) << rho;
+  }
   // Sizes beyond what a process should try to allocate.
   p = PlannerParams{};
   p.mppi.samples = 1'000'000;

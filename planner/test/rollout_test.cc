@@ -142,6 +142,57 @@ TEST(SampleControls, DeterministicSplitInvariantAndBounded) {
   EXPECT_GT(all.ux.abs().maxCoeff(), 3.0);  // noise variance 4: draws reach the bound
 }
 
+// Correlated sampling noise (MppiParams::noise_correlation): the AR(1)
+// process keeps the per-step variance and has lag-1 correlation rho. With M
+// independent samples the estimates' standard errors are sigma^2 sqrt(2/M)
+// for the variance and (1 - rho^2)/sqrt(M) for the correlation (normal
+// theory); each is checked within kStandardErrors of them.
+TEST(SampleControls, CorrelatedNoiseKeepsItsVarianceAndCorrelation) {
+  constexpr double kStandardErrors = 5.0;
+  constexpr std::uint64_t kSeed = 23;
+  std::cout << "seed " << kSeed << "\n";
+  PlannerParams params;
+  params.mppi.samples = 8192;
+  params.mppi.horizon = 30;
+  params.mppi.noise_variance = 0.5;
+  params.robot.u_max = {1e6, 1e6};  // no clipping
+  const Eigen::Matrix2Xd nominal = Eigen::Matrix2Xd::Zero(2, params.mppi.horizon);
+  const double m = params.mppi.samples;
+  for (const double rho : {0.0, 0.6, 0.9}) {
+    SCOPED_TRACE("rho " + std::to_string(rho));
+    params.mppi.noise_correlation = rho;
+    ControlSamples s;
+    s.ux.resize(params.mppi.samples, params.mppi.horizon);
+    s.uy.resize(params.mppi.samples, params.mppi.horizon);
+    SampleControls(params, nominal, kSeed, 0, 0, params.mppi.samples, &s);
+    ControlSamples halves = s;
+    SampleControls(params, nominal, kSeed, 0, 64, params.mppi.samples, &halves);
+    SampleControls(params, nominal, kSeed, 0, 0, 64, &halves);
+    EXPECT_TRUE((halves.ux == s.ux).all() && (halves.uy == s.uy).all());
+    for (const Eigen::ArrayXXd* u : {&s.ux, &s.uy}) {
+      for (const int k : {0, params.mppi.horizon - 1}) {
+        const double var = u->col(k).square().mean();
+        EXPECT_NEAR(var, 0.5, kStandardErrors * 0.5 * std::sqrt(2.0 / m)) << "step " << k;
+      }
+      const int k = params.mppi.horizon / 2;
+      const double corr = (u->col(k) * u->col(k + 1)).mean() /
+                          std::sqrt(u->col(k).square().mean() * u->col(k + 1).square().mean());
+      EXPECT_NEAR(corr, rho, kStandardErrors * (1.0 - rho * rho) / std::sqrt(m));
+    }
+  }
+}
+
+TEST(SampleControls, CorrelatedNoiseStartsFromTheWhiteDraw) {
+  Case1Problem problem;
+  const RolloutInput in = problem.Input(5, 2);
+  const ControlSamples white = MakeSamples(problem.params, in);
+  problem.params.mppi.noise_correlation = 0.5;
+  const ControlSamples correlated = MakeSamples(problem.params, in);
+  // Step 0 has no past: the same draws; later steps differ.
+  EXPECT_TRUE((white.ux.col(0) == correlated.ux.col(0)).all());
+  EXPECT_FALSE((white.ux.col(1) == correlated.ux.col(1)).all());
+}
+
 // The batched evaluator equals the reference on every sample of a fixed
 // problem, for every variant and the options that change its code path.
 struct BatchCase {
@@ -227,7 +278,7 @@ BothEvaluators EvaluateBoth(const Case1Problem& problem, const RolloutInput& in)
 // fast_math differs from libm by < 1e-14 relative, which through 40 steps of
 // ECUT and the barrier costs stays far below 1e-9; float rounds at 6e-8 and
 // its elementary functions within 1e-6 (FastMath.FloatAccuracyAgainstLibm),
-// bounded by the issue at 1e-4 on every sample (measured: README, "Rollout
+// bounded at 1e-4 on every sample (measured: docs/PERFORMANCE.md, "Rollout
 // precision").
 constexpr double kDoubleTolerance = 1e-9;
 constexpr double kFloatTolerance = 1e-4;

@@ -498,6 +498,12 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
     out->seed = m.seed();
   }
   SP_INT_RANGE(node, m, threads, 0, kMaxThreads, out->threads);
+  SP_DOUBLE(node, m, noise_correlation, Rule::kNonNegative, out->noise_correlation);
+  if (out->noise_correlation >= 1.0) {
+    node.Fail("noise_correlation",
+              "must be < 1 (1 would never change a sample's noise), got " +
+                  Show(out->noise_correlation));
+  }
   if (m.has_precision()) {
     out->precision = MapEnum(node, "precision", m.precision(),
                              {std::pair{cfg::Mppi::DOUBLE, RolloutPrecision::kDouble},

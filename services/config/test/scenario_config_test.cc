@@ -256,6 +256,18 @@ TEST(ScenarioConfigErrors, NegativeSamples) {
             "t.pbtxt:4:5: mppi.samples: must be > 0, got -3");
 }
 
+TEST(ScenarioConfig, NoiseCorrelation) {
+  EXPECT_EQ(ParseScenarioText("", "t.pbtxt").planner.mppi.noise_correlation, 0.0);
+  EXPECT_EQ(ParseScenarioText("mppi { noise_correlation: 0.9 }", "t.pbtxt")
+                .planner.mppi.noise_correlation,
+            0.9);
+  EXPECT_EQ(ErrorOf("mppi {\n  noise_correlation: 1\n}"),
+            "t.pbtxt:2:3: mppi.noise_correlation: must be < 1 (1 would never change a "
+            "sample's noise), got 1");
+  EXPECT_EQ(ErrorOf("mppi { noise_correlation: -0.5 }"),
+            "t.pbtxt:1:8: mppi.noise_correlation: must be >= 0, got -0.5");
+}
+
 TEST(ScenarioConfigErrors, NanAndInfinity) {
   EXPECT_EQ(ErrorOf("cost { agent_weight: nan }"),
             "t.pbtxt:1:8: cost.agent_weight: must be finite, got nan");
