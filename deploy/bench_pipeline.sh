@@ -8,10 +8,14 @@
 # shard, all measured in the same run (planner's "timings" log line).
 # Then the same scenario in one process (sigmaplan-episode) for comparison.
 # Each M runs once per vendor configuration (deploy/pipeline.sh: fastdds,
-# cyclonedds, mixed), one after the other in the same invocation.
+# cyclonedds, mixed) and security setting, one after the other in the same
+# invocation; CPU is the user + system time of the estimator, the workers
+# and the planner over the run.
 # Usage: deploy/bench_pipeline.sh [M...]   (default: 500 2000)
 # Env: OUT (default out/bench_pipeline), SECONDS_PER_RUN (default 60),
 #      VENDOR_CONFIGS (default "fastdds"; e.g. "fastdds cyclonedds mixed"),
+#      SECURITY (default "off"; "off on" also runs every process with DDS
+#      Security: a keystore in OUT/keystore, deploy/security/),
 #      SIGMAPLAN_BUILD_DIR, SIGMAPLAN_DOMAIN (default 43).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -22,6 +26,7 @@ case "${out}" in /*) ;; *) out="${root}/${out}" ;; esac
 seconds="${SECONDS_PER_RUN:-60}"
 domain="${SIGMAPLAN_DOMAIN:-43}"
 read -r -a vendor_configs <<< "${VENDOR_CONFIGS:-fastdds}"
+read -r -a security_settings <<< "${SECURITY:-off}"
 samples=("$@")
 [ ${#samples[@]} -eq 0 ] && samples=(500 2000)
 steps=$((seconds * 20))
@@ -33,27 +38,60 @@ PIPELINE_LOGS="${out}"
 source deploy/pipeline.sh
 trap pipeline_stop EXIT
 
+if [[ " ${security_settings[*]} " == *" on "* ]]; then
+  rm -rf "${out}/keystore"
+  deploy/security/make_keystore.sh "${out}/keystore" --domain "${domain}" --workers w1,w2 \
+    > "${out}/keystore.log"
+fi
+# cpu_seconds PID...: their user + system time so far [s].
+cpu_seconds() {
+  local ticks=0 pid stat
+  for pid in "$@"; do
+    stat="$(cat "/proc/${pid}/stat" 2> /dev/null)" || continue
+    stat="${stat##*) }"  # the fields after the command name
+    read -r -a f <<< "${stat}"
+    ticks=$((ticks + f[11] + f[12]))  # utime, stime: fields 14 and 15
+  done
+  awk -v t="${ticks}" -v hz="$(getconf CLK_TCK)" 'BEGIN { printf "%.1f", t / hz }'
+}
+
 table="${out}/summary.md"
 {
-  echo "| vendors | M | latency p50 / p99 [ms] | missed periods | control rate | iteration p50 / p99 [ms] | shard round trip p50 [ms] | transport p50 / p99 [ms] | worker / local [us per sample] | in-process iteration [ms] |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "| vendors | security | M | CPU [s] | latency p50 / p99 [ms] | missed periods | control rate | iteration p50 / p99 [ms] | shard round trip p50 [ms] | transport p50 / p99 [ms] | worker / local [us per sample] | in-process iteration [ms] |"
+  echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 } > "${table}"
+for security in "${security_settings[@]}"; do
+case "${security}" in
+  on) export ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE="${out}/keystore" ;;
+  off) unset ROS_SECURITY_ENABLE ROS_SECURITY_KEYSTORE ;;
+  *) echo "bench: SECURITY: 'on' or 'off', not '${security}'" >&2; exit 2 ;;
+esac
 for vendors in "${vendor_configs[@]}"; do
 for m in "${samples[@]}"; do
   run="${out}/${vendors}_m${m}"
+  [ "${security}" = on ] && run="${out}/${vendors}_secure_m${m}"
   mkdir -p "${run}"
   pipeline_long_run "${run}" "${steps}" -e "s/^  samples: .*/  samples: ${m}/"
   cfg="${run}/pipeline.pbtxt"
-  echo "bench: ${vendors}, M = ${m}, ${seconds} s real time (logs in ${run}/)"
+  echo "bench: ${vendors}, security ${security}, M = ${m}, ${seconds} s real time (logs in ${run}/)"
   PIPELINE_LOGS="${run}"
   flags=(--config "${cfg}" --domain "${domain}")
   pipeline_role "${vendors}" estimator estimator "${flags[@]}"
   pipeline_role "${vendors}" w1 predictor "${flags[@]}" --id w1
   pipeline_role "${vendors}" w2 predictor "${flags[@]}" --id w2
   pipeline_role "${vendors}" planner planner "${flags[@]}"
+  sim_status=0
   "${PIPELINE_BIN}/sigmaplan-sim" "${flags[@]}" --backend "$(pipeline_backend "${vendors}" sim)" \
     --out-dir "${run}" \
-    2> "${run}/sim.log" > "${run}/summary.txt"
+    2> "${run}/sim.log" > "${run}/summary.txt" || sim_status=$?
+  [ "${sim_status}" -eq 0 ] || sleep 1
+  if ! pipeline_report_exited "bench: " || [ "${sim_status}" -ne 0 ]; then
+    [ "${sim_status}" -eq 0 ] ||
+      echo "bench: the simulator failed (status ${sim_status}): $(tail -n 1 "${run}/sim.log")" >&2
+    echo "bench: failed; logs in ${run}/" >&2
+    exit 1
+  fi
+  cpu="$(cpu_seconds "${PIPELINE_PIDS[@]}")"
   pipeline_stop
   cat "${run}/summary.txt"
   timings="$(grep -h " timings " "${run}/planner.log")"
@@ -69,7 +107,8 @@ for m in "${samples[@]}"; do
   missed="$(grep -m1 "^missed periods" "${run}/summary.txt" | sed 's/.*: *//; s/ .*//')"
   rate="$(grep -m1 "^control rate" "${run}/summary.txt" | sed 's/.*: *//; s/ (.*//')"
   rt="$(get shard_round_trip_ms | cut -d/ -f1)"
-  echo "| ${vendors} | ${m} | ${lat} | ${missed} of ${steps} | ${rate} | $(get iteration_ms | sed 's#/# / #') | ${rt} | $(get transport_ms | sed 's#/# / #') | $(get worker_us_per_sample | cut -d/ -f1) / $(get local_us_per_sample | cut -d/ -f1) | ${inproc} |" >> "${table}"
+  echo "| ${vendors} | ${security} | ${m} | ${cpu} | ${lat} | ${missed} of ${steps} | ${rate} | $(get iteration_ms | sed 's#/# / #') | ${rt} | $(get transport_ms | sed 's#/# / #') | $(get worker_us_per_sample | cut -d/ -f1) / $(get local_us_per_sample | cut -d/ -f1) | ${inproc} |" >> "${table}"
+done
 done
 done
 trap - EXIT

@@ -180,6 +180,19 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   if (p.transport().has_cyclonedds_config()) {
     c.transport.cyclonedds_config = Resolve(path, p.transport().cyclonedds_config());
   }
+  if (p.transport().has_security_keystore()) {
+    if (p.transport().security_keystore().empty()) {
+      transport.Fail("security_keystore", "is empty (leave it out for no security)");
+    }
+    c.security_keystore =
+        std::filesystem::absolute(Resolve(path, p.transport().security_keystore())).string();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(c.security_keystore + "/enclaves", ec)) {
+      transport.Fail("security_keystore", "\"" + c.security_keystore +
+                                              "\" is not a keystore (no enclaves/ in it; make "
+                                              "one with deploy/security/make_keystore.sh)");
+    }
+  }
 
   const Checker estimator(path, p.estimator(), nested("estimator"), "estimator");
   c.estimator.publish_rate_hz = p.estimator().publish_rate_hz();

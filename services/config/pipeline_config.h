@@ -65,6 +65,9 @@ struct PipelineConfig {
   std::string source;  ///< the file it came from
   Scenario scenario;
   transport::ParticipantOptions transport;
+  /// DDS Security: the SROS2 keystore, absolute; empty: none. Each role's
+  /// participant takes its enclave from it (nodes::MakeParticipant).
+  std::string security_keystore;
   EstimatorConfig estimator;
   PlannerServiceConfig planner;
   WorkerConfig worker;

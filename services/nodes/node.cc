@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 
 namespace sigmaplan::nodes {
@@ -171,13 +172,36 @@ int RunRole(const std::string& role, const std::function<int()>& body) {
   }
 }
 
+std::string SecurityKeystore(const PipelineConfig& config) {
+  const char* enable = std::getenv("ROS_SECURITY_ENABLE");
+  const char* keystore = std::getenv("ROS_SECURITY_KEYSTORE");
+  if (enable != nullptr && std::string(enable) == "true" && keystore != nullptr && *keystore != 0) {
+    return std::filesystem::absolute(keystore).string();
+  }
+  return config.security_keystore;
+}
+
+std::string EnclaveName(const std::string& role) {
+  if (role == "sim") return "/sigmaplan/simulator";
+  const std::string predictor = "predictor_";
+  if (role.rfind(predictor, 0) == 0) return "/sigmaplan/worker_" + role.substr(predictor.size());
+  return "/sigmaplan/" + role;
+}
+
 std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& config,
                                                         const std::string& role) {
   transport::ParticipantOptions options = config.transport;
   options.name = "sigmaplan_" + role;
+  const std::string keystore = SecurityKeystore(config);
+  if (!keystore.empty()) {
+    options.enclave_name = EnclaveName(role);
+    options.security_enclave = keystore + "/enclaves" + options.enclave_name;
+  }
   auto participant = transport::CreateParticipant(options);
   Log(role, "participant",
-      "backend=" + options.backend + " domain=" + std::to_string(options.domain_id));
+      "backend=" + options.backend + " domain=" + std::to_string(options.domain_id) +
+          (keystore.empty() ? std::string(" security=off")
+                            : " security=on enclave=" + options.security_enclave));
   return participant;
 }
 

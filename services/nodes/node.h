@@ -124,7 +124,18 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
 /// `body`; an exception is logged as "fatal" and gives exit status 1.
 int RunRole(const std::string& role, const std::function<int()>& body);
 
-/// The participant of a role, named "sigmaplan_<role>".
+/// The DDS Security keystore of this process: ROS_SECURITY_KEYSTORE when
+/// ROS_SECURITY_ENABLE is "true" (as for ROS 2 nodes), else the pipeline
+/// file's transport.security_keystore; empty: no security.
+std::string SecurityKeystore(const PipelineConfig& config);
+
+/// The SROS2 enclave of a role: "/sigmaplan/simulator" for "sim",
+/// "/sigmaplan/worker_<id>" for "predictor_<id>", else "/sigmaplan/<role>"
+/// (deploy/security/make_keystore.sh makes them).
+std::string EnclaveName(const std::string& role);
+
+/// The participant of a role, named "sigmaplan_<role>"; with a keystore
+/// (SecurityKeystore), authenticated as the role's enclave in it.
 std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& config,
                                                         const std::string& role);
 

@@ -48,6 +48,13 @@ struct ParticipantOptions {
   /// Cyclone DDS XML configuration file; empty: CYCLONEDDS_URI or the
   /// library defaults.
   std::string cyclonedds_config;
+  /// DDS Security: the enclave directory of this participant's identity
+  /// (cert.pem, key.pem, identity_ca.cert.pem, permissions_ca.cert.pem,
+  /// governance.p7s, permissions.p7s, as SROS2 lays them out); empty: no
+  /// security. Writers and readers its permissions do not grant are refused.
+  std::string security_enclave;
+  /// The ROS 2 enclave name announced in USER_DATA ("enclave=<name>;").
+  std::string enclave_name{"/"};
 };
 
 /// The backends this build has, e.g. {"fastdds", "cyclonedds"}.

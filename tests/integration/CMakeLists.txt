@@ -14,6 +14,9 @@ target_link_libraries(inject_plans PRIVATE sigmaplan_node)
 add_executable(flood flood.cc)
 target_compile_options(flood PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(flood PRIVATE sigmaplan_node)
+add_executable(security_probe security_probe.cc)
+target_compile_options(security_probe PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(security_probe PRIVATE sigmaplan_node)
 add_executable(lying_worker lying_worker.cc)
 target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
@@ -37,6 +40,19 @@ foreach(vendors ${vendor_configs})
       TIMEOUT 300 PROCESSORS 2 LABELS integration)
     math(EXPR domain "${domain} + 1")
   endforeach()
+endforeach()
+# DDS Security (deploy/security/): a secured pipeline per vendor (mixed
+# vendors are not supported secured: docs/FAULTS.md).
+set(domain 121)
+foreach(vendors ${vendor_configs})
+  if(NOT vendors STREQUAL "mixed")
+    add_test(NAME pipeline_${vendors}_security
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh ${PROJECT_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+    set_tests_properties(pipeline_${vendors}_security PROPERTIES
+      TIMEOUT 300 PROCESSORS 2 LABELS "integration;security")
+    math(EXPR domain "${domain} + 1")
+  endif()
 endforeach()
 # Two hosts as network namespaces (Fast DDS: fixed peers and a discovery
 # server; with Cyclone DDS also mixed vendors); skipped (77) where

@@ -3,9 +3,11 @@
 #include <dds/dds.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include "services/transport/backend.h"
 #include "services/transport/cyclonedds/cyclonedds_convert.h"
@@ -240,7 +242,29 @@ class CycloneParticipant final : public Participant {
     DomainRegistry::Get().Acquire(domain_id_, options.cyclonedds_config);
     QosHandle qos;
     dds_qset_entity_name(qos.qos, options.name.c_str());
-    const std::string enclave = "enclave=/;";  // what a ROS 2 node announces
+    if (!options.security_enclave.empty()) {
+      // Debian's libddsc finds its security plugins by these names.
+      const EnclaveFiles files = ReadEnclave(options.security_enclave);
+      for (const auto& [name, value] : std::initializer_list<std::pair<const char*, std::string>>{
+               {"dds.sec.auth.library.path", "dds_security_auth"},
+               {"dds.sec.auth.library.init", "init_authentication"},
+               {"dds.sec.auth.library.finalize", "finalize_authentication"},
+               {"dds.sec.auth.identity_ca", files.identity_ca},
+               {"dds.sec.auth.identity_certificate", files.certificate},
+               {"dds.sec.auth.private_key", files.private_key},
+               {"dds.sec.access.library.path", "dds_security_ac"},
+               {"dds.sec.access.library.init", "init_access_control"},
+               {"dds.sec.access.library.finalize", "finalize_access_control"},
+               {"dds.sec.access.permissions_ca", files.permissions_ca},
+               {"dds.sec.access.governance", files.governance},
+               {"dds.sec.access.permissions", files.permissions},
+               {"dds.sec.crypto.library.path", "dds_security_crypto"},
+               {"dds.sec.crypto.library.init", "init_crypto"},
+               {"dds.sec.crypto.library.finalize", "finalize_crypto"}}) {
+        dds_qset_prop(qos.qos, name, value.c_str());
+      }
+    }
+    const std::string enclave = "enclave=" + options.enclave_name + ";";  // as ROS 2 nodes do
     dds_qset_userdata(qos.qos, enclave.data(), enclave.size());
     context_.participant =
         dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.qos, nullptr);

@@ -11,9 +11,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include "services/transport/backend.h"
 #include "services/transport/fastdds/fastdds_convert.h"
@@ -245,13 +247,36 @@ class FastParticipant final : public Participant {
       factory->get_default_participant_qos(qos);
     }
     qos.name(options.name);
-    const std::string enclave = "enclave=/;";  // what a ROS 2 node announces
+    if (!options.security_enclave.empty()) {
+      const EnclaveFiles files = ReadEnclave(options.security_enclave);
+      auto& properties = qos.properties().properties();
+      const std::string pki = "dds.sec.auth.builtin.PKI-DH.";
+      const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+      for (const auto& [name, value] : std::initializer_list<std::pair<std::string, std::string>>{
+               {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+               {pki + "identity_ca", files.identity_ca},
+               {pki + "identity_certificate", files.certificate},
+               {pki + "private_key", files.private_key},
+               {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+               {access + "permissions_ca", files.permissions_ca},
+               {access + "governance", files.governance},
+               {access + "permissions", files.permissions},
+               {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}}) {
+        properties.emplace_back(name, value);
+      }
+    }
+    const std::string enclave = "enclave=" + options.enclave_name + ";";  // as ROS 2 nodes do
     qos.user_data().data_vec(
         std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
     context_.participant = factory->create_participant(options.domain_id, qos);
     if (context_.participant == nullptr) {
-      throw std::runtime_error("cannot create a Fast DDS participant on domain " +
-                               std::to_string(options.domain_id));
+      throw std::runtime_error(
+          "cannot create a Fast DDS participant on domain " + std::to_string(options.domain_id) +
+          (options.security_enclave.empty()
+               ? std::string()
+               : " with the security enclave " + options.security_enclave +
+                     " (a certificate, permissions or governance that does not verify, or a "
+                     "domain its permissions do not grant: see the log above)"));
     }
     context_.publisher = context_.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     context_.subscriber = context_.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
