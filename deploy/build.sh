@@ -9,6 +9,10 @@
 #                            rollouts vectorise with AVX2 and run about 1.6x
 #                            faster again with AVX-512 (README, "Building");
 #                            results are the same bits either way.
+# Two builds of one build directory at once wait for each other (a lock in
+# it); cmake configures again only when its arguments, or the installed
+# packages, changed since the last configure (the build step itself re-runs
+# it when a CMakeLists.txt changed).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -25,6 +29,19 @@ if [ -z "${SIGMAPLAN_MARCH+set}" ]; then
     fi
   fi
 fi
-cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release \
-  -DSIGMAPLAN_MARCH="${SIGMAPLAN_MARCH}" "$@"
+mkdir -p "${build_dir}"
+exec 9> "${build_dir}/.build.lock"
+if ! flock -n 9; then
+  echo "build.sh: waiting for another build of ${build_dir}" >&2
+  flock 9
+fi
+configure=(cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release
+  -DSIGMAPLAN_MARCH="${SIGMAPLAN_MARCH}" "$@")
+stamp="${build_dir}/.configured_with"
+if [ ! -f "${build_dir}/CMakeCache.txt" ] || [ ! -f "${stamp}" ] ||
+  [ "$(cat "${stamp}")" != "${configure[*]}" ] || [ /var/lib/dpkg/status -nt "${stamp}" ]; then
+  rm -f "${stamp}"
+  "${configure[@]}"
+  echo "${configure[*]}" > "${stamp}"
+fi
 cmake --build "${build_dir}" -j"${SIGMAPLAN_JOBS:-2}"

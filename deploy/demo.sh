@@ -8,7 +8,9 @@
 #      SIGMAPLAN_DOMAIN (default: the config's, 42), CONFIG (default:
 #      deploy/config/pipeline_case1.pbtxt), VENDORS (fastdds (default),
 #      cyclonedds, or mixed: sim and estimator on Cyclone DDS, the rest on
-#      Fast DDS).
+#      Fast DDS), SECURE=1 (DDS Security: a fresh keystore in OUT/keystore,
+#      every process authenticated as its role with its own permissions,
+#      discovery and data encrypted; fastdds or cyclonedds, not mixed).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -30,6 +32,15 @@ fi
 PIPELINE_BIN="${build_dir}/services/nodes"
 PIPELINE_LOGS="${out_dir}/logs"
 source deploy/pipeline.sh
+if [ "${SECURE:-0}" = 1 ]; then
+  [ "${vendors}" != mixed ] || { echo "demo: SECURE=1 needs VENDORS=fastdds or cyclonedds" >&2; exit 2; }
+  rm -rf "${out_dir}/keystore"
+  config_domain="$(sed -n 's/^ *domain_id: *\([0-9]*\).*/\1/p' "${config}" | head -1)"
+  deploy/security/make_keystore.sh "${out_dir}/keystore" --workers w1,w2 \
+    --domain "${SIGMAPLAN_DOMAIN:-${config_domain:-0}}" > "${out_dir}/keystore.log"
+  export ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE="${out_dir}/keystore"
+  echo "demo: DDS Security on (keystore: ${out_dir}/keystore)"
+fi
 trap pipeline_stop EXIT
 pipeline_backend "${vendors}" sim > /dev/null  # an unknown VENDORS fails here, before anything starts
 echo "demo: starting estimator, predictor workers w1 and w2, planner on ${vendors} (logs: ${PIPELINE_LOGS}/)"
@@ -38,10 +49,22 @@ pipeline_role "${vendors}" w1 predictor --config "${config}" --id w1 "${domain[@
 pipeline_role "${vendors}" w2 predictor --config "${config}" --id w2 "${domain[@]}"
 pipeline_role "${vendors}" planner planner --config "${config}" "${domain[@]}"
 echo "demo: simulator running $(basename "${config}") in real time"
+sim_status=0
 "${PIPELINE_BIN}/sigmaplan-sim" --config "${config}" "${domain[@]}" --out-dir "${out_dir}" \
-  --backend "$(pipeline_backend "${vendors}" sim)" 2> "${PIPELINE_LOGS}/sim.log"
+  --backend "$(pipeline_backend "${vendors}" sim)" 2> "${PIPELINE_LOGS}/sim.log" || sim_status=$?
+failed=0
+[ "${sim_status}" -eq 0 ] || sleep 1  # roles that fail as the simulator did: let them end first
+pipeline_report_exited "demo: " || failed=1
+if [ "${sim_status}" -ne 0 ]; then
+  echo "demo: the simulator failed (status ${sim_status}): $(tail -n 1 "${PIPELINE_LOGS}/sim.log")" >&2
+  failed=1
+fi
 pipeline_stop
 trap - EXIT
+if [ "${failed}" -ne 0 ]; then
+  echo "demo: failed; every process's log is in ${PIPELINE_LOGS}/" >&2
+  exit 1
+fi
 grep -h " timings " "${PIPELINE_LOGS}/planner.log" | sed 's/^/demo: planner /' || true
 
 /usr/bin/python3 deploy/plots/plot_episode.py "${out_dir}" > /dev/null

@@ -8,6 +8,8 @@
 #   pipeline_role VENDORS NAME ROLE ARGS...  pipeline_start with that --backend
 #   pipeline_long_run DIR STEPS [SED_ARGS...]  case-1 configuration files
 #                                      for a run of STEPS steps (below)
+#   pipeline_report_exited PREFIX      roles that are no longer running: their
+#                                      exit status and last log line (stderr)
 # Needs PIPELINE_BIN (folder of the sigmaplan-* binaries) and PIPELINE_LOGS.
 
 declare -gA PIPELINE_PIDS=()
@@ -17,6 +19,19 @@ pipeline_start() {
   shift 2
   "${PIPELINE_BIN}/sigmaplan-${role}" "$@" > "${PIPELINE_LOGS}/${name}.log" 2>&1 &
   PIPELINE_PIDS["${name}"]=$!
+}
+
+pipeline_report_exited() {
+  local prefix="$1" name pid status rc=0
+  for name in "${!PIPELINE_PIDS[@]}"; do
+    pid="${PIPELINE_PIDS[${name}]}"
+    kill -0 "${pid}" 2> /dev/null && continue
+    status=0
+    wait "${pid}" 2> /dev/null || status=$?
+    echo "${prefix}${name} exited early (status ${status}): $(tail -n 1 "${PIPELINE_LOGS}/${name}.log")" >&2
+    rc=1
+  done
+  return "${rc}"
 }
 
 pipeline_kill() {

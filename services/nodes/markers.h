@@ -1,6 +1,7 @@
 // RViz markers of the planner and the predictor workers: the sampled robot
 // trajectories of an MPPI iteration coloured by cost, the chosen plan, and
-// the forecast ellipses with their sigma points (docs/ROS2.md, "Markers").
+// the forecast ellipses with their sigma points (docs/ROS2.md, "Topics,
+// types and QoS").
 // Pure functions of the planner's data, so the maths is unit-tested here and
 // the processes only publish.
 #pragma once

@@ -1,13 +1,6 @@
 # IDL / .msg consistency checks (python3 standard library only; nothing to build).
 #   idl_msg_mirror:          idl/dds is in the ROS 2 wire form and idl/ros2/sigmaplan_msgs mirrors it
 #   idl_msg_mirror_selftest: the checker catches renamed fields, changed types, dropped constants, ...
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  set(SIGMAPLAN_PYTHON3 ${Python3_EXECUTABLE})
-else()
-  set(SIGMAPLAN_PYTHON3 python3)
-endif()
-
 add_test(NAME idl_msg_mirror
   COMMAND ${SIGMAPLAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_msg_idl.py
           --idl-root ${PROJECT_SOURCE_DIR}/idl/dds

@@ -1,22 +1,17 @@
 # The benchmark suite's Python parts (deploy/suite/): metrics against
 # hand-computed cases, the scenario generator, and one instance of every
 # family through sigmaplan-eval (every generated file loads and runs).
-find_package(Python3 COMPONENTS Interpreter)
-set(suite_python python3)
-if(Python3_Interpreter_FOUND)
-  set(suite_python ${Python3_EXECUTABLE})
-endif()
 set(suite_dir ${PROJECT_SOURCE_DIR}/deploy/suite)
-add_test(NAME suite_metrics COMMAND ${suite_python} ${suite_dir}/test_metrics.py)
-add_test(NAME suite_families COMMAND ${suite_python} ${suite_dir}/test_families.py)
+add_test(NAME suite_metrics COMMAND ${SIGMAPLAN_PYTHON3} ${suite_dir}/test_metrics.py)
+add_test(NAME suite_families COMMAND ${SIGMAPLAN_PYTHON3} ${suite_dir}/test_families.py)
 add_test(NAME suite_smoke
-  COMMAND ${suite_python} ${suite_dir}/run_suite.py --build ${PROJECT_BINARY_DIR} --episodes 1
+  COMMAND ${SIGMAPLAN_PYTHON3} ${suite_dir}/run_suite.py --build ${PROJECT_BINARY_DIR} --episodes 1
           --variants ecut-aware,ecut-unaware --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
 set_tests_properties(suite_metrics suite_families PROPERTIES LABELS suite TIMEOUT 60)
 set_tests_properties(suite_smoke PROPERTIES LABELS suite TIMEOUT 300 PROCESSORS 2)
 # The committed hospital scenario is what its generator writes.
 add_test(NAME hospital_scenario_generated
   COMMAND bash -c "diff <(\"$0\" \"$1\") \"$2\""
-          ${suite_python} ${PROJECT_SOURCE_DIR}/deploy/config/hospital/make_scenario.py
+          ${SIGMAPLAN_PYTHON3} ${PROJECT_SOURCE_DIR}/deploy/config/hospital/make_scenario.py
           ${PROJECT_SOURCE_DIR}/deploy/config/hospital.pbtxt)
 set_tests_properties(hospital_scenario_generated PROPERTIES LABELS suite TIMEOUT 60)
