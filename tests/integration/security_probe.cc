@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
     return participant->CreateReader<msgs::AgentBeliefs>(RosTopic(topics::kBeliefs), q,
                                                          [](const msgs::AgentBeliefs&) {});
   }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::stoi(args.flags.Get("wait-ms", "3000"))));
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(std::stoi(args.flags.Get("wait-ms", "3000"))));
   for (const Probe& p : probes) {
     if (p.matched) {
       std::cout << p.name << " matched " << p.matched() << "\n";

@@ -177,6 +177,22 @@ TEST_F(PipelineConfigFiles, PathsAreRelativeToThePipelineFile) {
   EXPECT_EQ(a.transport.profiles_file, "/etc/x.xml");
 }
 
+TEST_F(PipelineConfigFiles, SecurityKeystore) {
+  File("s.pbtxt", Slurp(kScenario));
+  EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\n")).security_keystore, "");
+  fs::create_directories(dir_ + "/keys/enclaves");
+  const PipelineConfig c = LoadPipelineFile(
+      File("q.pbtxt", "scenario: \"s.pbtxt\"\ntransport { security_keystore: \"keys\" }\n"));
+  EXPECT_EQ(c.security_keystore, dir_ + "/keys");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport {\n  security_keystore: \"nokeys\"\n}\n"),
+            dir_ + "/p.pbtxt:3:3: transport.security_keystore: \"" + dir_ +
+                "/nokeys\" is not a keystore (no enclaves/ in it; make one with "
+                "deploy/security/make_keystore.sh)");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { security_keystore: \"\" }\n"),
+            dir_ + "/p.pbtxt:2:13: transport.security_keystore: is empty (leave it out for no "
+                   "security)");
+}
+
 TEST_F(PipelineConfigFiles, DurationsAreMillisecondsToNanoseconds) {
   File("s.pbtxt", Slurp(kScenario));
   const PipelineConfig c = LoadPipelineFile(File("p.pbtxt",

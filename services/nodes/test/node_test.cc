@@ -3,6 +3,7 @@
 // the stamp guard.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 #include <vector>
 
@@ -13,6 +14,31 @@
 
 namespace sigmaplan::nodes {
 namespace {
+
+TEST(Security, EnclaveOfEachRole) {
+  EXPECT_EQ(EnclaveName("sim"), "/sigmaplan/simulator");
+  EXPECT_EQ(EnclaveName("estimator"), "/sigmaplan/estimator");
+  EXPECT_EQ(EnclaveName("planner"), "/sigmaplan/planner");
+  EXPECT_EQ(EnclaveName("predictor_w1"), "/sigmaplan/worker_w1");
+  EXPECT_EQ(EnclaveName("tracker"), "/sigmaplan/tracker");
+}
+
+TEST(Security, KeystoreFromTheEnvironmentAsRos2DoesElseTheFile) {
+  PipelineConfig config;
+  config.security_keystore = "/from/file";
+  unsetenv("ROS_SECURITY_ENABLE");
+  setenv("ROS_SECURITY_KEYSTORE", "/from/env", 1);
+  EXPECT_EQ(SecurityKeystore(config), "/from/file");  // not enabled
+  setenv("ROS_SECURITY_ENABLE", "false", 1);
+  EXPECT_EQ(SecurityKeystore(config), "/from/file");
+  setenv("ROS_SECURITY_ENABLE", "true", 1);
+  EXPECT_EQ(SecurityKeystore(config), "/from/env");
+  unsetenv("ROS_SECURITY_KEYSTORE");
+  EXPECT_EQ(SecurityKeystore(config), "/from/file");  // enabled, but no keystore named
+  unsetenv("ROS_SECURITY_ENABLE");
+  config.security_keystore.clear();
+  EXPECT_EQ(SecurityKeystore(config), "");
+}
 
 // Nearest rank: the q-quantile of n values is the ceil(q n)-th smallest.
 TEST(Percentile, NearestRank) {
