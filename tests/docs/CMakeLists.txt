@@ -1,6 +1,6 @@
 # Documentation that stands alone (python3 standard library only; nothing to build).
 #   docs_links:          every *.md of the repository links only to files (and headings) in it,
-#                        and names no path outside it ("../shared", "/work/")
+#                        and names no path that leaves it
 #   docs_links_selftest: the checker fails on a missing file, a missing anchor, a link out of
 #                        the repository, ...
 add_test(NAME docs_links

@@ -7,8 +7,11 @@
 Scans every *.md below the root, except in .git, build*/ and out/ folders, and reports as
 FILE:LINE: MESSAGE:
 
-1. any occurrence of "../shared" or "/work/" (a path outside the repository), code blocks
-   included;
+1. any path that leaves the repository: in prose (outside code blocks and code spans), a
+   relative path "../..." that, taken from the file's folder, ends outside the root or at
+   nothing; anywhere,
+   code blocks included, an absolute path into the folder the repository sits in (where a
+   developer's checkout and its neighbours are, which users do not have);
 2. every relative link [text](path), [text](path#anchor), ![alt](path) and reference
    definition "[label]: path" (outside code blocks and code spans) whose path does not exist,
    is absolute, or leaves the repository; http://, https:// and mailto: links are not checked;
@@ -28,7 +31,7 @@ import tempfile
 import unicodedata
 import urllib.parse
 
-FORBIDDEN = ('../shared', '/work/')
+RELATIVE_PATH = re.compile(r'(?<![\w./-])(\.\./[^\s`)\]>"\',;]*)')
 IGNORED_SCHEMES = ('http', 'https', 'mailto')
 
 FENCE = re.compile(r'^\s{0,3}(`{3,}|~{3,})')
@@ -155,9 +158,7 @@ def check_link(root, md, n, target, problems, anchor_cache):
         problems.append('%s:%d: absolute link (not relative to the file): %s' % (md, n, target))
         return True
     dest = os.path.normpath(os.path.join(os.path.dirname(md), path)) if path else md
-    real_root = os.path.realpath(root)
-    real_dest = os.path.realpath(dest)
-    if os.path.commonpath([real_root, real_dest]) != real_root:
+    if outside(root, dest):
         problems.append('%s:%d: link leaves the repository: %s' % (md, n, target))
         return True
     if not os.path.exists(dest):
@@ -170,6 +171,29 @@ def check_link(root, md, n, target, problems, anchor_cache):
     return True
 
 
+def outside(root, path):
+    """Whether `path` (absolute) lies outside the folder `root`."""
+    real_root = os.path.realpath(root)
+    return os.path.commonpath([real_root, os.path.realpath(path)]) != real_root
+
+
+def check_paths(root, md, lines, problems):
+    """Rule 1: paths in the text that leave the repository."""
+    rel = os.path.relpath(md, root)
+    neighbours = os.path.join(os.path.dirname(os.path.realpath(root)), '')
+    for n, line in enumerate(lines, 1):
+        if neighbours in line:
+            problems.append('%s:%d: absolute path next to the repository (%s...): %s'
+                            % (rel, n, neighbours, line.strip()))
+    for n, line in prose_lines(lines):
+        for m in RELATIVE_PATH.finditer(CODE_SPAN.sub('', line)):
+            dest = os.path.join(os.path.dirname(md), m.group(1).partition('#')[0])
+            if outside(root, dest):
+                problems.append('%s:%d: path leaves the repository: %s' % (rel, n, m.group(1)))
+            elif not os.path.exists(dest):
+                problems.append('%s:%d: path to a missing file: %s' % (rel, n, m.group(1)))
+
+
 def check(root):
     """Returns (problems, files checked, links checked)."""
     problems = []
@@ -178,13 +202,8 @@ def check(root):
     links = 0
     for md in markdown_files(root):
         files += 1
-        rel = os.path.relpath(md, root)
         lines = read_lines(md)
-        for n, line in enumerate(lines, 1):
-            for bad in FORBIDDEN:
-                if bad in line:
-                    problems.append('%s:%d: points outside the repository (%r): %s'
-                                    % (rel, n, bad, line.strip()))
+        check_paths(root, md, lines, problems)
         for first, block in paragraphs(lines):
             # Code spans are not links, but a link's text may be one: blank their content
             # (keeping the line breaks, for the line numbers).
@@ -214,8 +233,11 @@ SELF_TEST_CASES = [
     ('missing own anchor', '# A\n[x](#b)\n', 'no heading for anchor #b'),
     ('outside the repository', '[x](../outside.md)\n', 'link leaves the repository'),
     ('absolute', '[x](/etc/passwd)\n', 'absolute link'),
-    ('shared folder', 'see ../shared/notes\n', "points outside the repository ('../shared')"),
-    ('work path', '```\ncat /work/x\n```\n', "points outside the repository ('/work/')"),
+    ('relative path out', 'see ../notes/a.txt\n', 'path leaves the repository: ../notes/a.txt'),
+    ('relative path in', 'see sub/../other.md and ../repo/other.md\n', None),
+    ('relative path to nothing', 'see ../repo/nothing.md\n', 'path to a missing file'),
+    ('path next to the repository', '```\ncat {neighbours}x\n```\n',
+     'absolute path next to the repository'),
     ('reference definition', '[x][y]\n\n[y]: gone.md\n', 'link to a missing file: gone.md'),
     ('image', '![x](img/none.png)\n', 'link to a missing file: img/none.png'),
     ('link text over two lines', 'one\n\ntwo [a `wrapped\ncode` link\ntext](gone.md#x)\n',
@@ -235,9 +257,9 @@ def self_test():
                 f.write('# The other heading\n')
             # Ignored folders: a bad link there must not count.
             with open(os.path.join(repo, 'build', 'x', 'bad.md'), 'w', encoding='utf-8') as f:
-                f.write('[x](nowhere.md) ../shared\n')
+                f.write('[x](nowhere.md) ../../../elsewhere\n')
             with open(os.path.join(repo, 'case.md'), 'w', encoding='utf-8') as f:
-                f.write(text)
+                f.write(text.replace('{neighbours}', os.path.join(os.path.realpath(tmp), '')))
             problems, _, links = check(repo)
             case_problems = [p for p in problems if p.startswith('case.md:')]
             other = [p for p in problems if not p.startswith('case.md:')]
@@ -246,7 +268,7 @@ def self_test():
             if expected is None:
                 if case_problems:
                     failures.append('%s: should pass, got %s' % (name, case_problems))
-                if links < 6:
+                if name == 'good' and links < 6:
                     failures.append('%s: only %d links counted' % (name, links))
             else:
                 if not any(expected in p for p in case_problems):
