@@ -84,10 +84,7 @@ for m in "${samples[@]}"; do
   "${PIPELINE_BIN}/sigmaplan-sim" "${flags[@]}" --backend "$(pipeline_backend "${vendors}" sim)" \
     --out-dir "${run}" \
     2> "${run}/sim.log" > "${run}/summary.txt" || sim_status=$?
-  [ "${sim_status}" -eq 0 ] || sleep 1
-  if ! pipeline_report_exited "bench: " || [ "${sim_status}" -ne 0 ]; then
-    [ "${sim_status}" -eq 0 ] ||
-      echo "bench: the simulator failed (status ${sim_status}): $(tail -n 1 "${run}/sim.log")" >&2
+  if ! pipeline_check "bench: " "${sim_status}"; then
     echo "bench: failed; logs in ${run}/" >&2
     exit 1
   fi

@@ -35,9 +35,9 @@ source deploy/pipeline.sh
 if [ "${SECURE:-0}" = 1 ]; then
   [ "${vendors}" != mixed ] || { echo "demo: SECURE=1 needs VENDORS=fastdds or cyclonedds" >&2; exit 2; }
   rm -rf "${out_dir}/keystore"
-  config_domain="$(sed -n 's/^ *domain_id: *\([0-9]*\).*/\1/p' "${config}" | head -1)"
-  deploy/security/make_keystore.sh "${out_dir}/keystore" --workers w1,w2 \
-    --domain "${SIGMAPLAN_DOMAIN:-${config_domain:-0}}" > "${out_dir}/keystore.log"
+  # A throwaway keystore: valid on every domain, whatever the file or SIGMAPLAN_DOMAIN says.
+  deploy/security/make_keystore.sh "${out_dir}/keystore" --workers w1,w2 --domain 0-232 \
+    > "${out_dir}/keystore.log"
   export ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE="${out_dir}/keystore"
   echo "demo: DDS Security on (keystore: ${out_dir}/keystore)"
 fi
@@ -53,12 +53,7 @@ sim_status=0
 "${PIPELINE_BIN}/sigmaplan-sim" --config "${config}" "${domain[@]}" --out-dir "${out_dir}" \
   --backend "$(pipeline_backend "${vendors}" sim)" 2> "${PIPELINE_LOGS}/sim.log" || sim_status=$?
 failed=0
-[ "${sim_status}" -eq 0 ] || sleep 1  # roles that fail as the simulator did: let them end first
-pipeline_report_exited "demo: " || failed=1
-if [ "${sim_status}" -ne 0 ]; then
-  echo "demo: the simulator failed (status ${sim_status}): $(tail -n 1 "${PIPELINE_LOGS}/sim.log")" >&2
-  failed=1
-fi
+pipeline_check "demo: " "${sim_status}" || failed=1
 pipeline_stop
 trap - EXIT
 if [ "${failed}" -ne 0 ]; then

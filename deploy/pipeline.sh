@@ -8,8 +8,11 @@
 #   pipeline_role VENDORS NAME ROLE ARGS...  pipeline_start with that --backend
 #   pipeline_long_run DIR STEPS [SED_ARGS...]  case-1 configuration files
 #                                      for a run of STEPS steps (below)
-#   pipeline_report_exited PREFIX      roles that are no longer running: their
-#                                      exit status and last log line (stderr)
+#   pipeline_check PREFIX SIM_STATUS   after the simulator ran (its log in
+#                                      ${PIPELINE_LOGS}/sim.log): each role no
+#                                      longer running and a failed simulator,
+#                                      with status and last log line (stderr);
+#                                      status 1 if there was any
 # Needs PIPELINE_BIN (folder of the sigmaplan-* binaries) and PIPELINE_LOGS.
 
 declare -gA PIPELINE_PIDS=()
@@ -21,8 +24,10 @@ pipeline_start() {
   PIPELINE_PIDS["${name}"]=$!
 }
 
-pipeline_report_exited() {
-  local prefix="$1" name pid status rc=0
+pipeline_check() {
+  local prefix="$1" sim_status="$2" name pid status rc=0
+  # Roles that fail as the simulator did (a bad file): let them end first.
+  [ "${sim_status}" -eq 0 ] || sleep 1
   for name in "${!PIPELINE_PIDS[@]}"; do
     pid="${PIPELINE_PIDS[${name}]}"
     kill -0 "${pid}" 2> /dev/null && continue
@@ -31,6 +36,10 @@ pipeline_report_exited() {
     echo "${prefix}${name} exited early (status ${status}): $(tail -n 1 "${PIPELINE_LOGS}/${name}.log")" >&2
     rc=1
   done
+  if [ "${sim_status}" -ne 0 ]; then
+    echo "${prefix}the simulator failed (status ${sim_status}): $(tail -n 1 "${PIPELINE_LOGS}/sim.log")" >&2
+    rc=1
+  fi
   return "${rc}"
 }
 

@@ -82,6 +82,17 @@ run_sim() {
     2> "${PIPELINE_LOGS}/sim.log" | tee "$2/summary.txt"
 }
 
+# same_as_episode RUN_DIR WHAT: RUN_DIR's lockstep trajectory (step, t, robot
+# x, y, theta, command x, y) is the in-process episode's of case 1, seed 1,
+# to the printed digit; else fail "WHAT's trajectory differs ...".
+same_as_episode() {
+  "${BUILD_DIR}/services/tools/sigmaplan-episode" \
+    --scenario "${SOURCE_DIR}/deploy/config/case1_pipeline.pbtxt" --seed 1 --quiet \
+    --out-dir "${PIPELINE_LOGS}/episode" > "${PIPELINE_LOGS}/episode.txt"
+  cmp <(cut -d, -f1-7 "${PIPELINE_LOGS}/episode/steps.csv") <(cut -d, -f1-7 "$1/steps.csv") ||
+    fail "$2's trajectory differs from the in-process episode"
+}
+
 # field NAME FILE: the value after "NAME:" in a summary.
 field() { grep -m1 "^$1:" "$2" | sed "s/^$1: *//"; }
 

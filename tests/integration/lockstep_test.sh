@@ -18,12 +18,7 @@ grep -q "^lockstep timeouts: *0" "${out}/two/summary.txt" || fail "lockstep time
 share="$(field "samples by workers" "${out}/two/summary.txt")"
 [[ "${share}" != 0.0* ]] || fail "workers evaluated no samples (${share})"
 
-"${BUILD_DIR}/services/tools/sigmaplan-episode" \
-  --scenario "${SOURCE_DIR}/deploy/config/case1_pipeline.pbtxt" --seed 1 --quiet \
-  --out-dir "${out}/episode" > "${out}/episode.txt"
-# step, t, robot x, y, theta, command x, y: same bits printed the same way.
-cmp <(cut -d, -f1-7 "${out}/episode/steps.csv") <(cut -d, -f1-7 "${out}/two/steps.csv") ||
-  fail "pipeline trajectory differs from the in-process episode"
+same_as_episode "${out}/two" "the pipeline"
 echo "trajectory equals the in-process episode ($(wc -l < "${out}/two/steps.csv") rows)"
 
 start_pipeline "${CONFIG_LOCKSTEP}"

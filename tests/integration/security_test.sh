@@ -56,10 +56,6 @@ for role in sim estimator planner w1; do
 done
 grep -q "^goal reached: *yes" "${out}/run/summary.txt" || fail "goal not reached"
 grep -q "^lockstep timeouts: *0" "${out}/run/summary.txt" || fail "lockstep timeouts"
-"${BUILD_DIR}/services/tools/sigmaplan-episode" \
-  --scenario "${SOURCE_DIR}/deploy/config/case1_pipeline.pbtxt" --seed 1 --quiet \
-  --out-dir "${out}/episode" > "${out}/episode.txt"
-cmp <(cut -d, -f1-7 "${out}/episode/steps.csv") <(cut -d, -f1-7 "${out}/run/steps.csv") ||
-  fail "the secured pipeline's trajectory differs from the in-process episode"
+same_as_episode "${out}/run" "the secured pipeline"
 echo "PASS: secured pipeline = in-process episode; no credentials: nothing matched;" \
   "tracker's grant: detections only"
