@@ -4,6 +4,8 @@
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -165,8 +167,8 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   c.transport.backend =
       p.transport().has_backend() ? p.transport().backend() : transport::kDefaultBackend;
   if (!transport::IsKnownBackend(c.transport.backend)) {
-    transport.Fail("backend", "must be \"fastdds\" or \"cyclonedds\", got \"" +
-                                  c.transport.backend + "\"");
+    transport.Fail("backend",
+                   "must be \"fastdds\" or \"cyclonedds\", got \"" + c.transport.backend + "\"");
   }
   c.transport.domain_id = p.transport().domain_id();
   if (c.transport.domain_id < 0 || c.transport.domain_id > 232) {
@@ -192,6 +194,21 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
                                               "\" is not a keystore (no enclaves/ in it; make "
                                               "one with deploy/security/make_keystore.sh)");
     }
+  }
+
+  if (p.transport().has_ros_graph()) c.ros_graph = p.transport().ros_graph();
+  if (p.transport().has_node_prefix()) {
+    c.node_prefix = p.transport().node_prefix();
+    const auto bad = std::find_if_not(c.node_prefix.begin(), c.node_prefix.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_';
+    });
+    if (bad != c.node_prefix.end() ||
+        (!c.node_prefix.empty() && std::isdigit(static_cast<unsigned char>(c.node_prefix[0])))) {
+      transport.Fail("node_prefix", "\"" + c.node_prefix +
+                                        "\" is not the start of a ROS 2 node name (letters, "
+                                        "digits and '_', not starting with a digit)");
+    }
+    if (c.node_prefix.size() > 200) transport.Fail("node_prefix", "is longer than 200 characters");
   }
 
   const Checker estimator(path, p.estimator(), nested("estimator"), "estimator");
@@ -241,7 +258,8 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     }
   }
   if (pl.has_worker_backoff_ms()) {
-    c.planner.worker_backoff_ns = planner.NonNegativeMs("worker_backoff_ms", pl.worker_backoff_ms());
+    c.planner.worker_backoff_ns =
+        planner.NonNegativeMs("worker_backoff_ms", pl.worker_backoff_ms());
   }
   if (pl.has_verify_seed()) c.planner.verify_seed = pl.verify_seed();
   if (pl.has_max_stamp_age_ms()) {

@@ -68,6 +68,10 @@ struct PipelineConfig {
   /// DDS Security: the SROS2 keystore, absolute; empty: none. Each role's
   /// participant takes its enclave from it (nodes::MakeParticipant).
   std::string security_keystore;
+  /// ROS 2 graph presence: each role announces itself as the ROS 2 node
+  /// node_prefix + its name (nodes::RosNodeName).
+  bool ros_graph{true};
+  std::string node_prefix{"sigmaplan_"};
   EstimatorConfig estimator;
   PlannerServiceConfig planner;
   WorkerConfig worker;

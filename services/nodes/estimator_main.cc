@@ -20,7 +20,7 @@ class EstimatorNode {
       : config_(config),
         tracker_(config.scenario.tracker),
         stamps_(config.estimator.max_future_stamp_ns, config.estimator.stamp_resync_after),
-        participant_(MakeParticipant(config, kRole)) {
+        participant_(MakeParticipant(config, kRole, &counters_)) {
     using transport::RosTopic;
     beliefs_ = participant_->CreateWriter<msgs::AgentBeliefs>(RosTopic(topics::kBeliefs),
                                                               transport::kRos2Default);
@@ -137,13 +137,13 @@ class EstimatorNode {
   PipelineConfig config_;
   AgentTracker tracker_;
   StampGuard stamps_;  ///< the detections' stamps against this host's clock
+  Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::AgentBeliefs>> beliefs_;
   std::unique_ptr<transport::Writer<msgs::EstimatorStatus>> status_;
   std::unique_ptr<transport::Reader> reader_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  Counters counters_;
   std::uint64_t accepted_{0};
   std::int64_t last_detection_stamp_ns_{0};
   std::int64_t last_rx_wall_ns_{0};

@@ -1,6 +1,7 @@
 #include "services/nodes/node.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -72,6 +73,44 @@ void CountRejection(const std::string& role, Counters* counters, const std::stri
   if (n != 1) return;  // not a power of ten
   Log(role, "rejected",
       counter + ": " + what + (count > 1 ? " (" + std::to_string(count) + " so far)" : ""));
+}
+
+namespace {
+/// Why a QoS event matters, for its log line.
+const char* QosEventHint(transport::QosEvent::Kind kind) {
+  using Kind = transport::QosEvent::Kind;
+  switch (kind) {
+    case Kind::kOfferedIncompatibleQos:
+      return "a reader on the domain asks for more than this writer offers; it gets nothing "
+             "(docs/ROS2.md, QoS)";
+    case Kind::kRequestedIncompatibleQos:
+      return "a writer on the domain offers less than this reader asks for; nothing of it is "
+             "received (docs/ROS2.md, QoS)";
+    case Kind::kLivelinessLost:
+      return "this writer did not assert its liveliness in time";
+    case Kind::kLivelinessChanged:
+      return "a writer matched with this reader is no longer alive";
+    case Kind::kOfferedDeadlineMissed:
+    case Kind::kRequestedDeadlineMissed:
+      return "a deadline was missed";
+  }
+  return "";
+}
+}  // namespace
+
+transport::QosEventCallback QosEventCounter(const std::string& role, Counters* counters) {
+  return [role, counters](const transport::QosEvent& e) {
+    const std::string name = std::string("qos_") + transport::QosEventName(e.kind);
+    const std::uint64_t count = counters->Add(name + ":" + e.topic);
+    // Each incompatible peer is one event: the first ten are logged, then
+    // every power of ten (a peer that keeps rejoining cannot flood the log).
+    std::uint64_t n = count;
+    while (n % 10 == 0) n /= 10;
+    if (count > 10 && n != 1) return;
+    Log(role, name,
+        e.topic + (e.policy.empty() ? std::string() : " policy=" + e.policy) +
+            " total=" + std::to_string(e.total) + ": " + QosEventHint(e.kind));
+  };
 }
 
 void WriterWatch::Check(const std::string& role, Counters* counters) {
@@ -181,25 +220,50 @@ std::string SecurityKeystore(const PipelineConfig& config) {
   return config.security_keystore;
 }
 
-std::string EnclaveName(const std::string& role) {
-  if (role == "sim") return "/sigmaplan/simulator";
+namespace {
+
+/// What a role is called in enclave and node names: "simulator" for "sim",
+/// "worker_<id>" for "predictor_<id>", else the role.
+std::string RoleName(const std::string& role) {
+  if (role == "sim") return "simulator";
   const std::string predictor = "predictor_";
-  if (role.rfind(predictor, 0) == 0) return "/sigmaplan/worker_" + role.substr(predictor.size());
-  return "/sigmaplan/" + role;
+  if (role.rfind(predictor, 0) == 0) return "worker_" + role.substr(predictor.size());
+  return role;
+}
+
+}  // namespace
+
+std::string EnclaveName(const std::string& role) { return "/sigmaplan/" + RoleName(role); }
+
+std::string RosNodeName(const std::string& prefix, const std::string& role) {
+  std::string name = prefix + RoleName(role);
+  for (char& c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0) c = '_';
+  }
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0])) != 0) name = "_" + name;
+  return name.substr(0, msgs::kMaxNodeNameLength);
 }
 
 std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& config,
-                                                        const std::string& role) {
+                                                        const std::string& role,
+                                                        Counters* counters) {
   transport::ParticipantOptions options = config.transport;
   options.name = "sigmaplan_" + role;
+  options.on_qos_event = QosEventCounter(role, counters);
   const std::string keystore = SecurityKeystore(config);
   if (!keystore.empty()) {
     options.enclave_name = EnclaveName(role);
     options.security_enclave = keystore + "/enclaves" + options.enclave_name;
   }
   auto participant = transport::CreateParticipant(options);
+  std::string node = " ros_node=off";
+  if (config.ros_graph) {
+    const std::string name = RosNodeName(config.node_prefix, role);
+    participant->AnnounceRosNode("/", name);
+    node = " ros_node=/" + name;
+  }
   Log(role, "participant",
-      "backend=" + options.backend + " domain=" + std::to_string(options.domain_id) +
+      "backend=" + options.backend + " domain=" + std::to_string(options.domain_id) + node +
           (keystore.empty() ? std::string(" security=off")
                             : " security=on enclave=" + options.security_enclave));
   return participant;

@@ -61,7 +61,7 @@ class RecentValues {
     ++count_;
   }
   const std::vector<double>& values() const { return values_; }  ///< in no order
-  std::uint64_t count() const { return count_; }                  ///< ever pushed
+  std::uint64_t count() const { return count_; }                 ///< ever pushed
   bool empty() const { return count_ == 0; }
 
  private:
@@ -134,10 +134,25 @@ std::string SecurityKeystore(const PipelineConfig& config);
 /// (deploy/security/make_keystore.sh makes them).
 std::string EnclaveName(const std::string& role);
 
+/// The ROS 2 node name of a role: `prefix` + "simulator", "estimator",
+/// "planner", "worker_<id>" (any other role: its name), with every
+/// character other than a letter, digit or '_' made '_'.
+std::string RosNodeName(const std::string& prefix, const std::string& role);
+
+/// The on_qos_event of a role's participant: counts each event under
+/// qos_<event>:<topic> (e.g. qos_requested_incompatible_qos:rt/odom, in the
+/// role's status) and logs it with the policy that failed, the first ten
+/// times and then every power of ten.
+transport::QosEventCallback QosEventCounter(const std::string& role, Counters* counters);
+
 /// The participant of a role, named "sigmaplan_<role>"; with a keystore
-/// (SecurityKeystore), authenticated as the role's enclave in it.
+/// (SecurityKeystore), authenticated as the role's enclave in it; unless
+/// transport.ros_graph is false, announced as the ROS 2 node
+/// RosNodeName(transport.node_prefix, role). Its QoS events go to
+/// QosEventCounter(role, counters); `counters` must outlive it.
 std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& config,
-                                                        const std::string& role);
+                                                        const std::string& role,
+                                                        Counters* counters);
 
 /// Topic names (ROS 2 names; the wire name is transport::RosTopic(name)).
 namespace topics {

@@ -58,7 +58,7 @@ class PlannerNode {
         verify_seed_(config.planner.verify_seed ? *config.planner.verify_seed
                                                 : std::random_device{}()),
         verify_rng_(verify_seed_),
-        participant_(MakeParticipant(config, kRole)) {
+        participant_(MakeParticipant(config, kRole, &counters_)) {
     if (config.planner.goal_from_scenario) goal_ = Goal{config.scenario.planner.cost.goal, {}};
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
@@ -167,9 +167,9 @@ class PlannerNode {
     }
     for (const msgs::AgentBeliefMsg& b : m.agents) {
       if (b.position.cwiseAbs().maxCoeff() > kMaxPositionCoordinate) {
-        Reject("rejected_beliefs_out_of_range",
-               "belief of person " + std::to_string(b.id) + " beyond " +
-                   std::to_string(kMaxPositionCoordinate) + " m");
+        Reject("rejected_beliefs_out_of_range", "belief of person " + std::to_string(b.id) +
+                                                    " beyond " +
+                                                    std::to_string(kMaxPositionCoordinate) + " m");
         return;
       }
     }
@@ -200,9 +200,9 @@ class PlannerNode {
       return;
     }
     if (std::max(std::abs(m.pose.x), std::abs(m.pose.y)) > kMaxPositionCoordinate) {
-      Reject("rejected_odometry_out_of_range",
-             "odometry at (" + std::to_string(m.pose.x) + ", " + std::to_string(m.pose.y) +
-                 ") is beyond " + std::to_string(kMaxPositionCoordinate) + " m");
+      Reject("rejected_odometry_out_of_range", "odometry at (" + std::to_string(m.pose.x) + ", " +
+                                                   std::to_string(m.pose.y) + ") is beyond " +
+                                                   std::to_string(kMaxPositionCoordinate) + " m");
       return;
     }
     // The pose is planned on as it is (no tf): it must be in the planning frame.
@@ -767,6 +767,7 @@ class PlannerNode {
   std::optional<Goal> goal_;     ///< none: idle (WAITING)
   GoalState goal_state_{GoalState::kApproaching};
   msgs::PlanMsg last_plan_;  ///< storage of the last plan published
+  Counters counters_;        // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::Twist>> cmd_vel_;
   std::unique_ptr<transport::Writer<msgs::PlanMsg>> plan_;
@@ -790,7 +791,6 @@ class PlannerNode {
   bool new_beliefs_{false};
   std::optional<Pending> pending_;
   std::map<std::string, WorkerEntry> workers_;
-  Counters counters_;
   bool stopped_{true};
   std::string stop_cause_;
   const std::int64_t period_ns_{

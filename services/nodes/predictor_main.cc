@@ -26,7 +26,7 @@ class WorkerNode {
       : config_(config),
         id_(std::move(id)),
         worker_(WorkerParams(config), config.scenario.predictor_model, config.scenario.obstacles),
-        participant_(MakeParticipant(config, kRole + std::string("_") + id_)) {
+        participant_(MakeParticipant(config, kRole + std::string("_") + id_, &counters_)) {
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
     costs_ = participant_->CreateWriter<msgs::RolloutCosts>(RosTopic(topics::kRolloutCosts),
@@ -245,6 +245,7 @@ class WorkerNode {
   PipelineConfig config_;
   std::string id_;
   RolloutWorker worker_;
+  Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::RolloutCosts>> costs_;
   std::unique_ptr<transport::Writer<msgs::WorkerStatus>> status_;
@@ -258,7 +259,6 @@ class WorkerNode {
   std::optional<RolloutInput> last_input_;
   bool forecaster_{false};
   std::vector<double> costs_buffer_;
-  Counters counters_;
   std::uint64_t shards_{0};
   std::uint64_t samples_{0};
 };

@@ -30,7 +30,7 @@ class SimNode {
   SimNode(const PipelineConfig& config, std::string out_dir)
       : config_(config),
         world_(config.scenario, config.simulator.seed),
-        participant_(MakeParticipant(config, kRole)),
+        participant_(MakeParticipant(config, kRole, &counters_)),
         out_dir_(std::move(out_dir)) {
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
@@ -363,6 +363,7 @@ class SimNode {
 
   PipelineConfig config_;
   World world_;
+  Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
   std::string out_dir_;
   std::unique_ptr<transport::Writer<msgs::Odometry>> odom_;
@@ -388,7 +389,6 @@ class SimNode {
   std::uint64_t samples_remote_{0};
   std::uint64_t missed_periods_{0};
   std::vector<double> latencies_ms_;
-  Counters counters_;
 };
 
 }  // namespace

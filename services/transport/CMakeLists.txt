@@ -2,15 +2,18 @@
 # is its own library: both vendors' generated headers have the same paths
 # ("geometry_msgs/msg/Twist.h"), so no translation unit may see both trees.
 # The layer links them PRIVATE: its users see neither.
+# The Participant base (its ROS 2 node announcement), shared by the backends.
+sigmaplan_add_library(sigmaplan_transport_base SOURCES participant.cc DEPS Eigen3::Eigen Threads::Threads)
 sigmaplan_add_library(sigmaplan_transport_fastdds
   SOURCES fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc
-  DEPS sigmaplan_msgs_fastdds Eigen3::Eigen Threads::Threads)
-sigmaplan_add_library(sigmaplan_transport SOURCES transport.cc DEPS Eigen3::Eigen Threads::Threads)
+  DEPS sigmaplan_transport_base sigmaplan_msgs_fastdds Eigen3::Eigen Threads::Threads)
+sigmaplan_add_library(sigmaplan_transport SOURCES transport.cc
+  DEPS sigmaplan_transport_base Eigen3::Eigen Threads::Threads)
 target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   sigmaplan_add_library(sigmaplan_transport_cyclonedds
     SOURCES cyclonedds/cyclonedds_participant.cc cyclonedds/cyclonedds_convert.cc
-    DEPS sigmaplan_msgs_cyclonedds Eigen3::Eigen Threads::Threads)
+    DEPS sigmaplan_transport_base sigmaplan_msgs_cyclonedds Eigen3::Eigen Threads::Threads)
   target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_cyclonedds)
 endif()
 target_compile_definitions(sigmaplan_transport

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -88,6 +89,31 @@ struct Marker {
 /// visualization_msgs/MarkerArray.
 struct MarkerArray {
   std::vector<Marker> markers;
+};
+
+// ---- rmw_dds_common (ROS 2 graph presence) ----
+
+/// rmw_dds_common/Gid (Humble): an entity's 16-byte RTPS GUID as on the
+/// wire, then 8 zero bytes.
+using Gid = std::array<std::uint8_t, 24>;
+
+/// rmw_dds_common/NodeEntitiesInfo's bound on a node's name and namespace.
+inline constexpr std::size_t kMaxNodeNameLength = 256;
+
+/// rmw_dds_common/NodeEntitiesInfo: one ROS 2 node and the GIDs of its
+/// readers and writers.
+struct NodeEntitiesInfo {
+  std::string node_namespace;
+  std::string node_name;
+  std::vector<Gid> reader_gids;
+  std::vector<Gid> writer_gids;
+};
+
+/// rmw_dds_common/ParticipantEntitiesInfo: what a ROS 2 process publishes
+/// on ros_discovery_info (the nodes of its participant).
+struct ParticipantEntitiesInfo {
+  Gid gid{};
+  std::vector<NodeEntitiesInfo> nodes;
 };
 
 // ---- sigmaplan_msgs ----
@@ -256,7 +282,8 @@ struct AgentStates {
   X(PlannerStatus, sigmaplan_msgs, PlannerStatus)     \
   X(WorkerStatus, sigmaplan_msgs, WorkerStatus)       \
   X(EstimatorStatus, sigmaplan_msgs, EstimatorStatus) \
-  X(AgentStates, sigmaplan_msgs, AgentStates)
+  X(AgentStates, sigmaplan_msgs, AgentStates)         \
+  X(ParticipantEntitiesInfo, rmw_dds_common, ParticipantEntitiesInfo)
 
 /// One id per message type, for the type-erased backend interface.
 enum class MessageType {
@@ -294,6 +321,8 @@ inline std::uint32_t MaxSampleBytes(MessageType type) {
     case MessageType::kPoseStamped:
     case MessageType::kOdometry:
       return 64 * kKiB;
+    case MessageType::kParticipantEntitiesInfo:  // ~48 bytes an endpoint
+      return 1 * kMiB;
     case MessageType::kPlanMsg:
     case MessageType::kPlannerStatus:
     case MessageType::kWorkerStatus:
@@ -305,7 +334,7 @@ inline std::uint32_t MaxSampleBytes(MessageType type) {
       return 2 * kMiB;
     case MessageType::kRolloutRequest:
       return 4 * kMiB;
-    case MessageType::kPath:        // ~160 000 poses
+    case MessageType::kPath:  // ~160 000 poses
     case MessageType::kRolloutCosts:
       return 16 * kMiB;
     case MessageType::kMarkerArray:

@@ -6,10 +6,12 @@
 // every QoS policy explicit).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,36 @@ inline constexpr Qos kRollout{Reliability::kReliable, Durability::kVolatile, 32}
 
 inline constexpr const char* kDefaultBackend = "fastdds";
 
+/// A DDS status event of one of a participant's writers or readers: a peer
+/// whose QoS cannot match, or a deadline or liveliness broken. None of
+/// these reaches a message callback, so without it a mismatch is silent.
+struct QosEvent {
+  enum class Kind {
+    kOfferedIncompatibleQos,    ///< a remote reader asks for more than our writer offers
+    kRequestedIncompatibleQos,  ///< a remote writer offers less than our reader asks for
+    kLivelinessLost,            ///< our writer did not assert its liveliness in time
+    kLivelinessChanged,         ///< a writer matched with our reader is no longer alive
+    kOfferedDeadlineMissed,     ///< our writer missed its deadline
+    kRequestedDeadlineMissed,   ///< a matched writer missed our reader's deadline
+  };
+  Kind kind{Kind::kOfferedIncompatibleQos};
+  std::string topic;
+  std::string policy;      ///< incompatible QoS: the policy that failed, e.g. "RELIABILITY"
+  std::uint64_t total{0};  ///< the status's count so far on this writer or reader
+};
+
+/// "offered_incompatible_qos", "requested_incompatible_qos",
+/// "liveliness_lost", "liveliness_changed", "offered_deadline_missed",
+/// "requested_deadline_missed".
+const char* QosEventName(QosEvent::Kind kind);
+
+/// The name of a DDS QoS policy id (the DDS specification's numbering, which
+/// both vendors use), e.g. 11: "RELIABILITY"; unknown ids as "policy <id>".
+std::string QosPolicyName(std::uint32_t id);
+
+/// Runs on a backend thread, for every event of every writer and reader.
+using QosEventCallback = std::function<void(const QosEvent&)>;
+
 struct ParticipantOptions {
   std::string backend{kDefaultBackend};  ///< one of Backends()
   int domain_id{0};                      ///< 0..232
@@ -55,6 +87,8 @@ struct ParticipantOptions {
   std::string security_enclave;
   /// The ROS 2 enclave name announced in USER_DATA ("enclave=<name>;").
   std::string enclave_name{"/"};
+  /// QoS events of every writer and reader; empty: not reported.
+  QosEventCallback on_qos_event;
 };
 
 /// The backends this build has, e.g. {"fastdds", "cyclonedds"}.
@@ -72,17 +106,29 @@ std::string RosTopic(const std::string& ros_name);
 /// What a reader saw that it could not hand on (wire form it cannot convert).
 using ErrorCallback = std::function<void(const std::string& what)>;
 
+/// A participant's, writer's or reader's RTPS GUID as on the wire: the
+/// 12-byte prefix of its participant, then the 4-byte entity id.
+using Guid = std::array<std::uint8_t, 16>;
+
+/// The ROS 2 (Humble) GID of an entity: its GUID and 8 zero bytes.
+msgs::Gid GidOf(const Guid& guid);
+
+/// The DDS topic on which ROS 2 processes announce their nodes.
+inline constexpr const char* kRosDiscoveryTopic = "ros_discovery_info";
+
 class RawWriter {
  public:
   virtual ~RawWriter() = default;
   virtual bool Write(const void* domain_message) = 0;
   virtual int matched() const = 0;  ///< matched readers
+  virtual Guid guid() const = 0;
 };
 
 class RawReader {
  public:
   virtual ~RawReader() = default;
   virtual int matched() const = 0;  ///< matched writers
+  virtual Guid guid() const = 0;
 };
 
 /// A typed writer of domain messages of type T.
@@ -93,6 +139,7 @@ class Writer {
   /// False if the backend refused the sample (logged by the backend).
   bool Write(const T& message) { return raw_->Write(&message); }
   int matched() const { return raw_->matched(); }
+  Guid guid() const { return raw_->guid(); }
 
  private:
   std::unique_ptr<RawWriter> raw_;
@@ -103,6 +150,7 @@ class Reader {
  public:
   explicit Reader(std::unique_ptr<RawReader> raw) : raw_(std::move(raw)) {}
   int matched() const { return raw_->matched(); }
+  Guid guid() const { return raw_->guid(); }
 
  private:
   std::unique_ptr<RawReader> raw_;
@@ -112,10 +160,22 @@ class Participant {
  public:
   virtual ~Participant() = default;
 
+  virtual Guid guid() const = 0;
+
+  /// Announces this participant as the ROS 2 node `node_namespace` +
+  /// `node_name`, as ROS 2 Humble's rmw implementations do: a
+  /// rmw_dds_common/ParticipantEntitiesInfo on kRosDiscoveryTopic (reliable,
+  /// transient local, keep last 1) listing every reader and writer made
+  /// through this participant, republished whenever one is made. Then
+  /// `ros2 node list` and `ros2 node info` show the node. Call once.
+  void AnnounceRosNode(const std::string& node_namespace, const std::string& node_name);
+
   /// `topic` is the wire name (use RosTopic for ROS 2 topics).
   template <class T>
   std::unique_ptr<Writer<T>> CreateWriter(const std::string& topic, const Qos& qos) {
-    return std::make_unique<Writer<T>>(CreateRawWriter(topic, msgs::MessageTypeOf<T>::kValue, qos));
+    auto raw = CreateRawWriter(topic, msgs::MessageTypeOf<T>::kValue, qos);
+    AddToRosNode(raw->guid(), /*writer=*/true);
+    return std::make_unique<Writer<T>>(std::move(raw));
   }
 
   /// on_message runs on a backend thread for every sample received;
@@ -125,17 +185,32 @@ class Participant {
                                        std::function<void(const T&)> on_message,
                                        ErrorCallback on_error = {}) {
     auto erased = [cb = std::move(on_message)](const void* m) { cb(*static_cast<const T*>(m)); };
-    return std::make_unique<Reader>(CreateRawReader(topic, msgs::MessageTypeOf<T>::kValue, qos,
-                                                    std::move(erased), std::move(on_error)));
+    auto raw = CreateRawReader(topic, msgs::MessageTypeOf<T>::kValue, qos, std::move(erased),
+                               std::move(on_error));
+    AddToRosNode(raw->guid(), /*writer=*/false);
+    return std::make_unique<Reader>(std::move(raw));
   }
 
  protected:
+  /// A backend's destructor calls this first: the announcement's writer
+  /// goes before the backend's entities.
+  void CloseRosNode();
+
   virtual std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic,
                                                      msgs::MessageType type, const Qos& qos) = 0;
   virtual std::unique_ptr<RawReader> CreateRawReader(const std::string& topic,
                                                      msgs::MessageType type, const Qos& qos,
                                                      std::function<void(const void*)> on_message,
                                                      ErrorCallback on_error) = 0;
+
+ private:
+  /// Lists a new entity in the node and republishes the announcement.
+  void AddToRosNode(const Guid& guid, bool writer);
+  void PublishRosNode();  ///< with ros_node_mutex_ held
+
+  std::mutex ros_node_mutex_;
+  msgs::NodeEntitiesInfo ros_node_;  ///< entities are listed before the node is announced
+  std::unique_ptr<RawWriter> ros_discovery_writer_;  ///< set by AnnounceRosNode
 };
 
 /// Creates the participant of the named backend. Throws std::runtime_error

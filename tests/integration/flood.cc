@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   const long poses = std::stol(args.flags.Get("poses", "300000"));
   const long people = std::stol(args.flags.Get("detections", "100000"));
   const long period_ms = std::stol(args.flags.Get("period-ms", "500"));
-  auto participant = MakeParticipant(args.config, "flood");
+  Counters qos_events;  // of the participant (logged)
+  auto participant = MakeParticipant(args.config, "flood", &qos_events);
   auto path_writer = participant->CreateWriter<msgs::Path>(transport::RosTopic(topics::kGlobalPlan),
                                                            transport::kRos2Default);
   auto detections_writer = participant->CreateWriter<msgs::AgentDetections>(

@@ -40,7 +40,8 @@ bool Fail(const std::string& why) {
 int main(int argc, char** argv) {
   NodeArgs args = ParseNodeArgs(argc, argv, "goal-client",
                                 "Test tool: goal_pose in, PlannerStatus and cmd_vel checked.");
-  auto participant = MakeParticipant(args.config, "goal_client");
+  Counters qos_events;  // of the participant (logged)
+  auto participant = MakeParticipant(args.config, "goal_client", &qos_events);
   auto goal_writer = participant->CreateWriter<msgs::PoseStamped>(
       transport::RosTopic(topics::kGoalPose), transport::kRos2Default);
   Seen seen;

@@ -19,7 +19,8 @@ using namespace sigmaplan::nodes;
 int main(int argc, char** argv) {
   NodeArgs args = ParseNodeArgs(argc, argv, "inject-detections",
                                 "Test tool: malformed detections to the estimator.");
-  auto participant = MakeParticipant(args.config, "inject_detections");
+  Counters qos_events;  // of the participant (logged)
+  auto participant = MakeParticipant(args.config, "inject_detections", &qos_events);
   auto writer = participant->CreateWriter<msgs::AgentDetections>(
       transport::RosTopic(topics::kDetections), transport::kRos2Default);
   std::mutex mutex;

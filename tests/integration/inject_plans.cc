@@ -23,7 +23,8 @@ using namespace sigmaplan::nodes;
 
 int main(int argc, char** argv) {
   NodeArgs args = ParseNodeArgs(argc, argv, "inject-plans", "Test tool: plans of the wrong shape.");
-  auto participant = MakeParticipant(args.config, "inject_plans");
+  Counters qos_events;  // of the participant (logged)
+  auto participant = MakeParticipant(args.config, "inject_plans", &qos_events);
   auto writer = participant->CreateWriter<msgs::PlanMsg>(transport::RosTopic(topics::kPlan),
                                                          transport::kRos2Default);
   std::mutex mutex;
@@ -149,12 +150,11 @@ int main(int argc, char** argv) {
 
   // Odometry and beliefs 1e7 m out: refused by the planner, which keeps
   // planning on the simulator's odometry and the estimator's beliefs.
-  auto odom_writer = participant->CreateWriter<msgs::Odometry>(
-      transport::RosTopic(topics::kOdom), transport::kSensorData);
+  auto odom_writer = participant->CreateWriter<msgs::Odometry>(transport::RosTopic(topics::kOdom),
+                                                               transport::kSensorData);
   auto beliefs_writer = participant->CreateWriter<msgs::AgentBeliefs>(
       transport::RosTopic(topics::kBeliefs), transport::kRos2Default);
-  wait_for_match(10,
-                 [&] { return odom_writer->matched() > 0 && beliefs_writer->matched() > 0; });
+  wait_for_match(10, [&] { return odom_writer->matched() > 0 && beliefs_writer->matched() > 0; });
   for (int i = 0; i < 5; ++i) {
     msgs::Odometry far;
     far.header = {WallNs(), args.config.planner.frame_id};

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     params.mppi.threads = 1;
     RolloutWorker worker(params, config.scenario.predictor_model, config.scenario.obstacles);
     std::mt19937_64 rng(std::stoull(args.flags.Get("seed", "1")));
-    auto participant = MakeParticipant(config, "lying_worker_" + id);
+    Counters qos_events;  // of the participant (logged)
+    auto participant = MakeParticipant(config, "lying_worker_" + id, &qos_events);
     auto costs = participant->CreateWriter<msgs::RolloutCosts>(
         transport::RosTopic(topics::kRolloutCosts), transport::kRollout);
     auto status = participant->CreateWriter<msgs::WorkerStatus>(

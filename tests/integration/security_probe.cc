@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
        {"wait-ms", "MS", "how long to wait for matches", "3000", false}},
       " --role tracker");
   const std::string role = args.flags.Get("role");
-  auto participant = MakeParticipant(args.config, role);
+  Counters qos_events;  // of the participant (logged)
+  auto participant = MakeParticipant(args.config, role, &qos_events);
   using transport::RosTopic;
   const transport::Qos q = transport::kRos2Default;
   std::vector<Probe> probes;

@@ -1,9 +1,10 @@
 # Wire-level ROS 2 interoperability (ros2_wire_test.sh): fake ROS 2 nodes
 # on the raw vendor APIs, with their own IDL of the ROS 2 Humble messages
 # (humble/*.idl, generated here at build time), talk to the real
-# sigmaplan-sim and sigmaplan-planner. They link no project library.
+# sigmaplan-sim and sigmaplan-planner, and read their ROS 2 graph
+# announcements (ros_discovery_info). They link no project library.
 set(wire_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/humble)
-set(wire_idl_stems ros2_humble sigmaplan_detections)
+set(wire_idl_stems ros2_humble sigmaplan_detections rmw_dds_common)
 set(wire_idls)
 foreach(stem ${wire_idl_stems})
   list(APPEND wire_idls ${wire_idl_dir}/${stem}.idl)
@@ -51,7 +52,7 @@ if(SIGMAPLAN_WITH_CYCLONEDDS)
   target_link_libraries(ros2_wire_cyclonedds PRIVATE ros2_wire_common ros2_wire_cyclonedds_types)
 endif()
 
-# ---- the tests: ros2_wire_<mode>_<vendor> on DDS domains 121-126 ----
+# ---- the tests: ros2_wire_<mode>_<vendor> on DDS domains 121-126, 151-153 ----
 # ros2_wire_test.sh BUILD_DIR SOURCE_DIR DOMAIN VENDOR MODE [SERVICES_VENDOR]
 function(ros2_wire_test name domain vendor mode services)
   add_test(NAME ${name}
@@ -61,10 +62,13 @@ function(ros2_wire_test name domain vendor mode services)
 endfunction()
 ros2_wire_test(ros2_wire_sim_fastdds 121 fastdds sim fastdds)
 ros2_wire_test(ros2_wire_planner_fastdds 122 fastdds planner fastdds)
+ros2_wire_test(ros2_wire_graph_fastdds 151 fastdds graph fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   ros2_wire_test(ros2_wire_sim_cyclonedds 123 cyclonedds sim cyclonedds)
   ros2_wire_test(ros2_wire_planner_cyclonedds 124 cyclonedds planner cyclonedds)
   # Across vendors: the fake node on Cyclone, the services on Fast DDS.
   ros2_wire_test(ros2_wire_sim_cyclonedds_to_fastdds 125 cyclonedds sim fastdds)
   ros2_wire_test(ros2_wire_planner_cyclonedds_to_fastdds 126 cyclonedds planner fastdds)
+  ros2_wire_test(ros2_wire_graph_cyclonedds 152 cyclonedds graph cyclonedds)
+  ros2_wire_test(ros2_wire_graph_cyclonedds_to_fastdds 153 cyclonedds graph fastdds)
 endif()

@@ -3,13 +3,21 @@
 // <pkg>::msg::dds_::<Type>_ from tests/wire/humble/*.idl by `idlc -x final`,
 // rclcpp::QoS(10) set explicitly). Loopback configuration given to
 // dds_create_domain (docs/DDS.md): lo only, no multicast, peer 127.0.0.1.
-// Modes and checks: wire_node.h.
+// Graph mode: discovery from the built-in topics DCPSParticipant,
+// DCPSPublication and DCPSSubscription, ros_discovery_info taken by a
+// listener. Modes and checks: wire_node.h.
 #include <dds/dds.h>
 
+#include <algorithm>
+#include <deque>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "rmw_dds_common.h"
 #include "ros2_humble.h"
 #include "sigmaplan_detections.h"
 #include "tests/wire/wire_node.h"
@@ -75,6 +83,38 @@ void TwistToWire(const Vec3& linear, const Vec3& angular, geometry_msgs_msg_dds_
   Vec3ToWire(angular, &out->angular);
 }
 
+/// dds_guid_t.v is in the wire order already: prefix, then entity id.
+Guid GuidFromCyclone(const dds_guid_t& g) {
+  Guid out;
+  std::copy(g.v, g.v + 16, out.bytes.begin());
+  return out;
+}
+
+Gid GidFromWire(const rmw_dds_common_msg_dds__Gid_& g) {
+  Gid out;
+  std::copy(g.data, g.data + 24, out.begin());
+  return out;
+}
+
+ParticipantEntitiesInfo InfoFromWire(const rmw_dds_common_msg_dds__ParticipantEntitiesInfo_& w) {
+  ParticipantEntitiesInfo m;
+  m.gid = GidFromWire(w.gid);
+  for (std::uint32_t i = 0; i < w.node_entities_info_seq._length; ++i) {
+    const rmw_dds_common_msg_dds__NodeEntitiesInfo_& n = w.node_entities_info_seq._buffer[i];
+    NodeEntitiesInfo out;
+    out.node_namespace = n.node_namespace;  // string<256>: char[257], NUL-terminated
+    out.node_name = n.node_name;
+    for (std::uint32_t j = 0; j < n.reader_gid_seq._length; ++j) {
+      out.reader_gid_seq.push_back(GidFromWire(n.reader_gid_seq._buffer[j]));
+    }
+    for (std::uint32_t j = 0; j < n.writer_gid_seq._length; ++j) {
+      out.writer_gid_seq.push_back(GidFromWire(n.writer_gid_seq._buffer[j]));
+    }
+    m.node_entities_info_seq.push_back(std::move(out));
+  }
+  return m;
+}
+
 class CycloneEndpoints : public Endpoints {
  public:
   explicit CycloneEndpoints(const Options& options) {
@@ -97,6 +137,36 @@ class CycloneEndpoints : public Endpoints {
     if (options.mode == Mode::kSim) {
       cmd_vel_w_ = Writer("rt/cmd_vel", &geometry_msgs_msg_dds__Twist__desc);
       odom_r_ = Reader("rt/odom", &nav_msgs_msg_dds__Odometry__desc);
+    } else if (options.mode == Mode::kGraph) {
+      // As rmw's (rmw_dds_common): reliable, transient local (a
+      // participant's last announcement reaches a later reader), keep last 1. Taken
+      // by a listener as it arrives: keep last 1 on an unkeyed topic keeps
+      // one sample of all writers together.
+      dds_qos_t* q = dds_create_qos();
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_listener_t* listener = dds_create_listener(this);
+      dds_lset_data_available(listener, &CycloneEndpoints::OnParticipantInfo);
+      info_r_ = dds_create_reader(
+          participant_,
+          MakeTopic("ros_discovery_info", &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc),
+          q, listener);
+      dds_delete_listener(listener);
+      dds_delete_qos(q);
+      Check(info_r_, "dds_create_reader ros_discovery_info");
+      participants_r_ = Check(
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
+          "dds_create_reader DCPSParticipant");
+      publications_r_ = Check(
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+          "dds_create_reader DCPSPublication");
+      subscriptions_r_ = Check(
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+          "dds_create_reader DCPSSubscription");
+      dds_guid_t own;
+      Check(dds_get_guid(participant_, &own), "dds_get_guid");
+      own_ = GuidFromCyclone(own);
     } else {
       odom_w_ = Writer("rt/odom", &nav_msgs_msg_dds__Odometry__desc);
       goal_w_ = Writer("rt/goal_pose", &geometry_msgs_msg_dds__PoseStamped__desc);
@@ -177,6 +247,54 @@ class CycloneEndpoints : public Endpoints {
                                                });
   }
 
+  bool TakeParticipantInfo(ParticipantEntitiesInfo* m) override {
+    Need(info_r_, "ros_discovery_info reader");
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!listener_error_.empty()) throw std::runtime_error(listener_error_);
+    if (infos_.empty()) return false;
+    *m = std::move(infos_.front());
+    infos_.pop_front();
+    return true;
+  }
+
+  // The built-in topics hold every entity known, this process's own too
+  // (left out here); a disposed instance is one gone.
+  Discovery Discovered() override {
+    Need(info_r_, "ros_discovery_info reader");  // graph mode only
+    TakeAll<dds_builtintopic_participant_t>(
+        participants_r_, [&](const dds_builtintopic_participant_t& s, const dds_sample_info_t& i) {
+          if (i.instance_state != DDS_IST_ALIVE) {
+            participants_.erase(i.instance_handle);
+          } else if (i.valid_data) {
+            participants_[i.instance_handle] = GuidFromCyclone(s.key);
+          }
+        });
+    for (const bool writer : {true, false}) {
+      TakeAll<dds_builtintopic_endpoint_t>(
+          writer ? publications_r_ : subscriptions_r_,
+          [&](const dds_builtintopic_endpoint_t& s, const dds_sample_info_t& i) {
+            const std::pair<bool, dds_instance_handle_t> key{writer, i.instance_handle};
+            if (i.instance_state != DDS_IST_ALIVE) {
+              endpoints_.erase(key);
+            } else if (i.valid_data) {
+              endpoints_[key] = {GuidFromCyclone(s.key), s.topic_name ? s.topic_name : "",
+                                 s.type_name ? s.type_name : "", writer};
+            }
+          });
+    }
+    auto other = [&](const Guid& g) {
+      return !std::equal(own_.bytes.begin(), own_.bytes.begin() + 12, g.bytes.begin());
+    };
+    Discovery d;
+    for (const auto& [handle, guid] : participants_) {
+      if (other(guid)) d.participants.push_back(guid);
+    }
+    for (const auto& [key, e] : endpoints_) {
+      if (other(e.guid)) d.endpoints.push_back(e);
+    }
+    return d;
+  }
+
  private:
   static dds_entity_t Need(dds_entity_t endpoint, const char* what) {
     if (endpoint <= 0) throw std::logic_error(std::string("no ") + what + " in this mode");
@@ -210,6 +328,38 @@ class CycloneEndpoints : public Endpoints {
     return static_cast<int>(s.current_count);
   }
 
+  /// On Cyclone's thread: every ros_discovery_info sample now, for the
+  /// test's thread (no exception may leave a C callback).
+  static void OnParticipantInfo(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<CycloneEndpoints*>(arg);
+    try {
+      ParticipantEntitiesInfo m;
+      while (Take<rmw_dds_common_msg_dds__ParticipantEntitiesInfo_>(
+          reader, [&](const auto& w) { m = InfoFromWire(w); })) {
+        std::lock_guard<std::mutex> lock(self->mutex_);
+        self->infos_.push_back(std::move(m));
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(self->mutex_);
+      self->listener_error_ = std::string("ros_discovery_info listener: ") + e.what();
+    }
+  }
+
+  /// Every sample waiting (loaned), valid or not, to `use`.
+  template <class T, class Use>
+  static void TakeAll(dds_entity_t reader, Use use) {
+    constexpr int kBatch = 16;
+    while (true) {
+      void* samples[kBatch] = {};
+      dds_sample_info_t info[kBatch];
+      const dds_return_t n = dds_take(reader, samples, info, kBatch, kBatch);
+      Check(n, "dds_take");
+      for (int i = 0; i < n; ++i) use(*static_cast<const T*>(samples[i]), info[i]);
+      if (n > 0) dds_return_loan(reader, samples, n);
+      if (n < kBatch) return;
+    }
+  }
+
   /// The next valid sample (loaned) to `use`; false when none is waiting.
   template <class T, class Use>
   static bool Take(dds_entity_t reader, Use use) {
@@ -231,6 +381,15 @@ class CycloneEndpoints : public Endpoints {
   dds_qos_t* qos_{nullptr};
   dds_entity_t cmd_vel_w_{0}, odom_w_{0}, goal_w_{0}, detections_w_{0};
   dds_entity_t cmd_vel_r_{0}, odom_r_{0};
+  // Graph mode.
+  dds_entity_t info_r_{0}, participants_r_{0}, publications_r_{0}, subscriptions_r_{0};
+  Guid own_;
+  std::map<dds_instance_handle_t, Guid> participants_;
+  std::map<std::pair<bool, dds_instance_handle_t>, DiscoveredEndpoint>
+      endpoints_;     ///< (writer?, handle)
+  std::mutex mutex_;  ///< for the two below, filled by OnParticipantInfo
+  std::deque<ParticipantEntitiesInfo> infos_;
+  std::string listener_error_;
 };
 
 }  // namespace
@@ -240,7 +399,7 @@ int main(int argc, char** argv) {
   using namespace sigmaplan::wire;
   const Options options = ParseOptions(argc, argv, "ros2_wire_cyclonedds");
   std::cout << "ros2_wire_cyclonedds: Cyclone DDS, domain " << options.domain << ", mode "
-            << (options.mode == Mode::kSim ? "sim" : "planner") << std::endl;
+            << ModeName(options.mode) << std::endl;
   try {
     CycloneEndpoints endpoints(options);
     return Run(options, &endpoints);

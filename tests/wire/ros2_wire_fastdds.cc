@@ -2,26 +2,37 @@
 // participant with user_data "enclave=/;", topics rt/<name>, types
 // <pkg>::msg::dds_::<Type>_ from tests/wire/humble/*.idl by fastddsgen,
 // rclcpp::QoS(10) set explicitly). UDPv4 on 127.0.0.1 only, initial peer
-// 127.0.0.1 (docs/DDS.md, loopback). Modes and checks: wire_node.h.
+// 127.0.0.1 (docs/DDS.md, loopback). Graph mode: a DomainParticipantListener
+// for discovery, ros_discovery_info taken by a DataReaderListener. Modes and
+// checks: wire_node.h.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
+#include <deque>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "rmw_dds_commonPubSubTypes.h"
 #include "ros2_humblePubSubTypes.h"
 #include "sigmaplan_detectionsPubSubTypes.h"
 #include "tests/wire/wire_node.h"
@@ -32,6 +43,8 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 namespace gm = geometry_msgs::msg::dds_;
+namespace rdc = rmw_dds_common::msg::dds_;
+namespace rtps = eprosima::fastrtps::rtps;
 
 void Check(bool ok, const std::string& what) {
   if (!ok) throw std::runtime_error("Fast DDS: " + what);
@@ -74,6 +87,114 @@ void PoseToWire(const Vec3& p, const Quat& q, gm::Pose_* out) {
   out->orientation().w(q.w);
 }
 
+/// guidPrefix.value[12] then entityId.value[4]: the wire order.
+Guid GuidFromFast(const rtps::GUID_t& g) {
+  Guid out;
+  std::copy(g.guidPrefix.value, g.guidPrefix.value + 12, out.bytes.begin());
+  std::copy(g.entityId.value, g.entityId.value + 4, out.bytes.begin() + 12);
+  return out;
+}
+
+ParticipantEntitiesInfo InfoFromWire(const rdc::ParticipantEntitiesInfo_& w) {
+  ParticipantEntitiesInfo m;
+  m.gid = w.gid().data();
+  for (const rdc::NodeEntitiesInfo_& n : w.node_entities_info_seq()) {
+    NodeEntitiesInfo out;
+    out.node_namespace = n.node_namespace().to_string();
+    out.node_name = n.node_name().to_string();
+    for (const rdc::Gid_& g : n.reader_gid_seq()) out.reader_gid_seq.push_back(g.data());
+    for (const rdc::Gid_& g : n.writer_gid_seq()) out.writer_gid_seq.push_back(g.data());
+    m.node_entities_info_seq.push_back(std::move(out));
+  }
+  return m;
+}
+
+/// Graph mode: what Fast DDS's threads report, for the test's thread.
+/// Discovery from the participant's listener; ros_discovery_info taken the
+/// moment it arrives (its reader keeps only the last sample of all writers).
+class GraphListener : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    const Guid guid = GuidFromFast(info.info.m_guid);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
+        info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      participants_.erase(guid);
+      // Its endpoints go with it, whether or not Fast DDS reports each.
+      for (auto it = endpoints_.begin(); it != endpoints_.end();) {
+        it = std::equal(guid.bytes.begin(), guid.bytes.begin() + 12, it->first.bytes.begin())
+                 ? endpoints_.erase(it)
+                 : std::next(it);
+      }
+    } else {
+      participants_.insert(guid);
+    }
+  }
+
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    Endpoint(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(),
+             true, info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
+  }
+
+  void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+    Endpoint(info.info.guid(), info.info.topicName().to_string(), info.info.typeName().to_string(),
+             false, info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
+  }
+
+  void on_data_available(dds::DataReader* reader) override {
+    rdc::ParticipantEntitiesInfo_ w;
+    dds::SampleInfo si;
+    while (reader->take_next_sample(&w, &si) == ReturnCode_t::RETCODE_OK) {
+      if (!si.valid_data) continue;
+      ParticipantEntitiesInfo m = InfoFromWire(w);
+      std::lock_guard<std::mutex> lock(mutex_);
+      infos_.push_back(std::move(m));
+    }
+  }
+
+  bool TakeInfo(ParticipantEntitiesInfo* m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (infos_.empty()) return false;
+    *m = std::move(infos_.front());
+    infos_.pop_front();
+    return true;
+  }
+
+  /// Without the entities of the participant `own` (this process).
+  Discovery Snapshot(const Guid& own) {
+    auto other = [&](const Guid& g) {
+      return !std::equal(own.bytes.begin(), own.bytes.begin() + 12, g.bytes.begin());
+    };
+    Discovery d;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Guid& guid : participants_) {
+      if (other(guid)) d.participants.push_back(guid);
+    }
+    for (const auto& [guid, e] : endpoints_) {
+      if (other(guid)) d.endpoints.push_back(e);
+    }
+    return d;
+  }
+
+ private:
+  void Endpoint(const rtps::GUID_t& g, std::string topic, std::string type, bool writer,
+                bool removed) {
+    const Guid guid = GuidFromFast(g);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (removed) {
+      endpoints_.erase(guid);
+    } else {
+      endpoints_[guid] = {guid, std::move(topic), std::move(type), writer};
+    }
+  }
+
+  std::mutex mutex_;
+  std::set<Guid> participants_;
+  std::map<Guid, DiscoveredEndpoint> endpoints_;
+  std::deque<ParticipantEntitiesInfo> infos_;
+};
+
 /// One topic: its type registered, a writer or a reader with rclcpp::QoS(10).
 class FastDdsEndpoints : public Endpoints {
  public:
@@ -95,7 +216,12 @@ class FastDdsEndpoints : public Endpoints {
     peer.kind = LOCATOR_KIND_UDPv4;
     eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
     qos.wire_protocol().builtin.initialPeersList.push_back(peer);
-    participant_ = factory->create_participant(options.domain, qos);
+    // Graph mode: a listener for the discovery callbacks only
+    // (StatusMask::none(): no entity's status goes up to it).
+    participant_ =
+        options.mode == Mode::kGraph
+            ? factory->create_participant(options.domain, qos, &graph_, dds::StatusMask::none())
+            : factory->create_participant(options.domain, qos);
     Check(participant_ != nullptr,
           "create_participant failed on domain " + std::to_string(options.domain));
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -104,6 +230,18 @@ class FastDdsEndpoints : public Endpoints {
     if (options.mode == Mode::kSim) {
       cmd_vel_w_ = Writer("rt/cmd_vel", new gm::Twist_PubSubType());
       odom_r_ = Reader("rt/odom", new nav_msgs::msg::dds_::Odometry_PubSubType());
+    } else if (options.mode == Mode::kGraph) {
+      // As rmw's (rmw_dds_common): reliable, transient local (a
+      // participant's last announcement reaches a later reader), keep last 1.
+      dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+      q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      info_r_ = subscriber_->create_datareader(
+          MakeTopic("ros_discovery_info", new rdc::ParticipantEntitiesInfo_PubSubType()), q,
+          &graph_, dds::StatusMask::data_available());
+      Check(info_r_ != nullptr, "create_datareader ros_discovery_info");
     } else {
       odom_w_ = Writer("rt/odom", new nav_msgs::msg::dds_::Odometry_PubSubType());
       goal_w_ = Writer("rt/goal_pose", new gm::PoseStamped_PubSubType());
@@ -179,6 +317,16 @@ class FastDdsEndpoints : public Endpoints {
     return true;
   }
 
+  bool TakeParticipantInfo(ParticipantEntitiesInfo* m) override {
+    Need(info_r_, "ros_discovery_info reader");
+    return graph_.TakeInfo(m);
+  }
+
+  Discovery Discovered() override {
+    Need(info_r_, "ros_discovery_info reader");  // graph mode only
+    return graph_.Snapshot(GuidFromFast(participant_->guid()));
+  }
+
  private:
   template <class T>
   static T* Need(T* endpoint, const char* what) {
@@ -245,6 +393,7 @@ class FastDdsEndpoints : public Endpoints {
     return false;
   }
 
+  GraphListener graph_;  // outlives the participant (deleted in the destructor's body)
   dds::DomainParticipant* participant_{nullptr};
   dds::Publisher* publisher_{nullptr};
   dds::Subscriber* subscriber_{nullptr};
@@ -254,6 +403,7 @@ class FastDdsEndpoints : public Endpoints {
   dds::DataWriter* detections_w_{nullptr};
   dds::DataReader* cmd_vel_r_{nullptr};
   dds::DataReader* odom_r_{nullptr};
+  dds::DataReader* info_r_{nullptr};
 };
 
 }  // namespace
@@ -263,7 +413,7 @@ int main(int argc, char** argv) {
   using namespace sigmaplan::wire;
   const Options options = ParseOptions(argc, argv, "ros2_wire_fastdds");
   std::cout << "ros2_wire_fastdds: Fast DDS, domain " << options.domain << ", mode "
-            << (options.mode == Mode::kSim ? "sim" : "planner") << std::endl;
+            << ModeName(options.mode) << std::endl;
   try {
     FastDdsEndpoints endpoints(options);
     return Run(options, &endpoints);

@@ -12,6 +12,13 @@
 #            (odom), RViz (goal_pose) and a people tracker seeing nobody
 #            (empty sigmaplan/detections: they keep the beliefs fresh), and
 #            checks cmd_vel.
+#   graph    sigmaplan-estimator + sigmaplan-planner; the fake node reads
+#            ros_discovery_info and DDS discovery, as `ros2 node list` and
+#            `ros2 node info` would, and checks that both announce their ROS 2
+#            nodes with their own participant's GUID and their topics: the
+#            planner writes cmd_vel and reads odom, the estimator reads
+#            sigmaplan/detections and writes sigmaplan/beliefs
+#            (services/nodes/*_main.cc).
 # Exit 0 pass, 1 fail (logs printed).
 if [ $# -lt 5 ]; then
   echo "usage: $0 BUILD_DIR SOURCE_DIR DOMAIN VENDOR MODE [SERVICES_VENDOR]" >&2
@@ -28,7 +35,16 @@ FAKE="${BUILD_DIR}/tests/wire/ros2_wire_${VENDOR}"
 echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}"
 
 [ -x "${FAKE}" ] || fail "${FAKE} is not built"
-case "${MODE}" in sim | planner) ;; *) fail "MODE must be sim or planner, got '${MODE}'" ;; esac
+case "${MODE}" in
+  sim | planner) ARGS=() ;;
+  graph)
+    ARGS=(--expect-node sigmaplan_estimator --expect-node sigmaplan_planner
+      --expect-writer sigmaplan_planner=rt/cmd_vel --expect-reader sigmaplan_planner=rt/odom
+      --expect-reader sigmaplan_estimator=rt/sigmaplan/detections
+      --expect-writer sigmaplan_estimator=rt/sigmaplan/beliefs)
+    ;;
+  *) fail "MODE must be sim, planner or graph, got '${MODE}'" ;;
+esac
 
 # wait_log NAME PATTERN SECONDS: until the service's log has PATTERN.
 wait_log() {
@@ -54,7 +70,7 @@ if [ "${MODE}" = sim ]; then
 fi
 
 rc=0
-"${FAKE}" --domain "${DOMAIN}" --mode "${MODE}" || rc=$?
+"${FAKE}" --domain "${DOMAIN}" --mode "${MODE}" "${ARGS[@]}" || rc=$?
 for name in "${!PIPELINE_PIDS[@]}"; do
   kill -0 "${PIPELINE_PIDS[${name}]}" 2> /dev/null || fail "sigmaplan ${name} died during the test"
 done

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -395,14 +396,310 @@ int RunPlanner(const Options& opt, Endpoints* io) {
   return 0;
 }
 
+// ---- --mode graph: the ROS 2 graph as `ros2 node list` / `ros2 node info` see it ----
+
+/// "01.0f.3a....": bytes as `ros2 topic info -v` prints a gid.
+template <size_t N>
+std::string Hex(const std::array<std::uint8_t, N>& bytes, size_t n = N) {
+  std::string out;
+  for (size_t i = 0; i < n; ++i) out += Fmt(i == 0 ? "%02x" : ".%02x", bytes[i]);
+  return out;
+}
+std::string Hex(const Guid& g) { return Hex(g.bytes); }
+
+/// The GUID in a gid; false unless its last 8 bytes are zero (rmw's form).
+bool GuidOfGid(const Gid& gid, Guid* guid) {
+  std::copy(gid.begin(), gid.begin() + guid->bytes.size(), guid->bytes.begin());
+  return std::all_of(gid.begin() + guid->bytes.size(), gid.end(),
+                     [](std::uint8_t b) { return b == 0; });
+}
+
+/// A gid: its GUID's bytes, all 24 where the last 8 are not zero.
+std::string HexGid(const Gid& gid) {
+  Guid guid;
+  return GuidOfGid(gid, &guid) ? Hex(guid) : Hex(gid);
+}
+
+/// Entities of one participant share its 12-byte GUID prefix.
+bool SamePrefix(const Guid& a, const Guid& b) {
+  return std::equal(a.bytes.begin(), a.bytes.begin() + 12, b.bytes.begin());
+}
+
+std::string FullName(const NodeEntitiesInfo& n) {
+  return (n.node_namespace == "/" ? "" : n.node_namespace) + "/" + n.node_name;
+}
+
+/// "rt/cmd_vel" -> "/cmd_vel" (rmw's prefix of ROS topics); other DDS
+/// topics as they are.
+std::string RosTopicName(const std::string& dds) {
+  return dds.rfind("rt/", 0) == 0 ? dds.substr(2) : dds;
+}
+
+/// "geometry_msgs::msg::dds_::Twist_" -> "geometry_msgs/msg/Twist"; others
+/// as they are.
+std::string RosTypeName(const std::string& dds) {
+  const std::string dds_ = "::msg::dds_::";
+  const size_t at = dds.find(dds_);
+  if (at == std::string::npos || dds.empty() || dds.back() != '_') return dds;
+  return dds.substr(0, at) + "/msg/" +
+         dds.substr(at + dds_.size(), dds.size() - at - dds_.size() - 1);
+}
+
+/// What the checks look at: ros_discovery_info and DDS discovery, indexed.
+struct Graph {
+  std::map<Gid, ParticipantEntitiesInfo> announced;  ///< the latest sample per participant gid
+  std::set<Guid> participants;
+  std::map<Guid, DiscoveredEndpoint> endpoints;
+};
+
+bool Discovered(const Graph& g, const Gid& participant_gid) {
+  Guid guid;
+  return GuidOfGid(participant_gid, &guid) && g.participants.count(guid) > 0;
+}
+
+struct AnnouncedNode {
+  const ParticipantEntitiesInfo* participant{nullptr};
+  const NodeEntitiesInfo* node{nullptr};
+};
+
+/// The node /name; one of a discovered participant first (a participant
+/// that went away leaves its last announcement behind here).
+AnnouncedNode FindNode(const Graph& g, const std::string& name) {
+  AnnouncedNode found;
+  for (const auto& [gid, p] : g.announced) {
+    for (const NodeEntitiesInfo& n : p.node_entities_info_seq) {
+      if (n.node_namespace != "/" || n.node_name != name) continue;
+      if (found.node == nullptr || Discovered(g, gid)) found = {&p, &n};
+    }
+  }
+  return found;
+}
+
+/// The nodes announced, "/a, /b" ("none").
+std::string NodeList(const Graph& g) {
+  std::string out;
+  for (const auto& [gid, p] : g.announced) {
+    for (const NodeEntitiesInfo& n : p.node_entities_info_seq) {
+      out += (out.empty() ? "" : ", ") + FullName(n);
+    }
+  }
+  return out.empty() ? "none" : out;
+}
+
+/// What is wrong with the graph now; nothing once every expectation holds.
+std::vector<std::string> GraphProblems(const Options& opt, const Graph& g) {
+  std::vector<std::string> problems;
+  // Always: every gid in rmw's form (16 GUID bytes, 8 zeros), and every
+  // entity a node lists one of the participant announcing it (rmw lists
+  // only its own participant's readers and writers).
+  for (const auto& [gid, p] : g.announced) {
+    Guid participant;
+    if (!GuidOfGid(p.gid, &participant)) {
+      problems.push_back("participant gid " + Hex(p.gid) +
+                         " on ros_discovery_info is not 16 GUID bytes followed by 8 zeros");
+    }
+    for (const NodeEntitiesInfo& n : p.node_entities_info_seq) {
+      for (const bool writer : {false, true}) {
+        const char* kind = writer ? "writer" : "reader";
+        for (const Gid& e : writer ? n.writer_gid_seq : n.reader_gid_seq) {
+          Guid guid;
+          if (!GuidOfGid(e, &guid)) {
+            problems.push_back(Fmt("node %s lists %s gid %s: not 16 GUID bytes followed by 8 zeros",
+                                   FullName(n).c_str(), kind, Hex(e).c_str()));
+            continue;
+          }
+          if (!SamePrefix(guid, participant)) {
+            problems.push_back(
+                Fmt("node %s lists %s gid %s, not an entity of its participant %s (GUID prefix "
+                    "differs)",
+                    FullName(n).c_str(), kind, Hex(guid).c_str(), Hex(participant).c_str()));
+          }
+          const auto it = g.endpoints.find(guid);
+          if (it != g.endpoints.end() && it->second.writer != writer) {
+            problems.push_back(Fmt("node %s lists %s %s as a %s; discovery has it as a %s on %s",
+                                   FullName(n).c_str(), kind, Hex(guid).c_str(), kind,
+                                   it->second.writer ? "writer" : "reader",
+                                   it->second.topic.c_str()));
+          }
+        }
+      }
+    }
+  }
+  for (const std::string& name : opt.expect_nodes) {
+    const AnnouncedNode a = FindNode(g, name);
+    if (a.node == nullptr) {
+      problems.push_back(
+          Fmt("no node %s announced on ros_discovery_info (participants discovered: %zu, endpoints "
+              "discovered: %zu, ros_discovery_info from %zu participants; nodes announced: %s)",
+              name.c_str(), g.participants.size(), g.endpoints.size(), g.announced.size(),
+              NodeList(g).c_str()));
+    } else if (!Discovered(g, a.participant->gid)) {
+      problems.push_back(
+          Fmt("node /%s announced by participant gid %s, which is not the GUID of a discovered "
+              "participant (%zu discovered)",
+              name.c_str(), HexGid(a.participant->gid).c_str(), g.participants.size()));
+    }
+  }
+  for (const bool writer : {true, false}) {
+    const char* kind = writer ? "writer" : "reader";
+    for (const EntityExpectation& x : writer ? opt.expect_writers : opt.expect_readers) {
+      const AnnouncedNode a = FindNode(g, x.node);
+      if (a.node == nullptr) {
+        problems.push_back(Fmt("--expect-%s %s=%s: no node %s announced", kind, x.node.c_str(),
+                               x.topic.c_str(), x.node.c_str()));
+        continue;
+      }
+      const std::vector<Gid>& gids = writer ? a.node->writer_gid_seq : a.node->reader_gid_seq;
+      std::set<std::string> topics;
+      size_t unknown = 0;
+      bool found = false;
+      for (const Gid& e : gids) {
+        Guid guid;
+        GuidOfGid(e, &guid);
+        const auto it = g.endpoints.find(guid);
+        if (it == g.endpoints.end() || it->second.writer != writer) {
+          ++unknown;
+          continue;
+        }
+        topics.insert(it->second.topic);
+        found = found || it->second.topic == x.topic;
+      }
+      if (!found) {
+        std::string list;
+        for (const std::string& t : topics) list += (list.empty() ? "" : ", ") + t;
+        problems.push_back(Fmt(
+            "node /%s lists no discovered %s on %s (of its %zu %s gids, %zu are discovered %ss, "
+            "on [%s]; %zu are not)",
+            x.node.c_str(), kind, x.topic.c_str(), gids.size(), kind, gids.size() - unknown, kind,
+            list.c_str(), unknown));
+      }
+    }
+  }
+  return problems;
+}
+
+/// As `ros2 node info` for every announced node: its topics, resolved from
+/// its gids by discovery (topic: type, sorted, each once; a reader gid only
+/// to a discovered reader, as GraphCache), and the gids left unresolved.
+void PrintGraph(const Options& opt, const Graph& g) {
+  size_t nodes = 0;
+  for (const auto& [gid, p] : g.announced) nodes += p.node_entities_info_seq.size();
+  std::cout << Fmt(
+      "ros_discovery_info: %zu participants announcing %zu nodes; discovery: %zu participants, "
+      "%zu endpoints\n",
+      g.announced.size(), nodes, g.participants.size(), g.endpoints.size());
+  for (const auto& [gid, p] : g.announced) {
+    const std::string from =
+        "participant " + HexGid(gid) + (Discovered(g, gid) ? "" : ", not discovered");
+    if (p.node_entities_info_seq.empty()) std::cout << "(no nodes: " << from << ")\n";
+    for (const NodeEntitiesInfo& n : p.node_entities_info_seq) {
+      std::cout << FullName(n) << "  (" << from << ")\n";
+      for (const bool writer : {false, true}) {
+        std::set<std::string> topics;
+        std::vector<std::string> unknown;
+        for (const Gid& e : writer ? n.writer_gid_seq : n.reader_gid_seq) {
+          Guid guid;
+          GuidOfGid(e, &guid);
+          const auto it = g.endpoints.find(guid);
+          if (it == g.endpoints.end()) {
+            unknown.push_back(HexGid(e) + ": not discovered");
+          } else if (it->second.writer != writer) {
+            unknown.push_back(HexGid(e) + ": discovered as a " +
+                              (it->second.writer ? "writer" : "reader") + " on " +
+                              it->second.topic);
+          } else {
+            topics.insert(RosTopicName(it->second.topic) + ": " + RosTypeName(it->second.type));
+          }
+        }
+        std::cout << (writer ? "  Publishers:\n" : "  Subscribers:\n");
+        for (const std::string& t : topics) std::cout << "    " << t << "\n";
+        for (const std::string& u : unknown) std::cout << "    (gid " << u << ")\n";
+      }
+    }
+  }
+  if (!opt.verbose) return;
+  // Discovery itself, by participant (an endpoint's participant may be
+  // gone or not yet discovered: those come last).
+  std::set<Guid> listed;
+  auto endpoints_of = [&](const Guid* participant) {
+    for (const auto& [guid, e] : g.endpoints) {
+      if (participant ? !SamePrefix(guid, *participant) : listed.count(guid) > 0) continue;
+      listed.insert(guid);
+      std::cout << Fmt("  %s %s %s [%s]\n", e.writer ? "writer" : "reader", Hex(guid).c_str(),
+                       e.topic.c_str(), e.type.c_str());
+    }
+  };
+  for (const Guid& p : g.participants) {
+    std::cout << "discovered participant " << Hex(p) << "\n";
+    endpoints_of(&p);
+  }
+  if (listed.size() < g.endpoints.size()) {
+    std::cout << "discovered endpoints of no discovered participant:\n";
+    endpoints_of(nullptr);
+  }
+}
+
+int RunGraph(const Options& opt, Endpoints* io) {
+  const double t0 = SteadyS();
+  Graph g;
+  std::vector<std::string> problems;
+  size_t samples = 0;
+  const bool ok = Every(opt.match_timeout_s, [&] {
+    // ros_discovery_info before discovery: whoever sent a sample is then
+    // discovered already, unless gone.
+    for (ParticipantEntitiesInfo m; io->TakeParticipantInfo(&m); m = {}) {
+      ++samples;
+      if (opt.verbose) {
+        std::cout << Fmt("ros_discovery_info at %.2f s from %s: %zu nodes\n", SteadyS() - t0,
+                         HexGid(m.gid).c_str(), m.node_entities_info_seq.size());
+      }
+      g.announced[m.gid] = std::move(m);
+    }
+    const Discovery d = io->Discovered();
+    g.participants = std::set<Guid>(d.participants.begin(), d.participants.end());
+    g.endpoints.clear();
+    for (const DiscoveredEndpoint& e : d.endpoints) g.endpoints[e.guid] = e;
+    problems = GraphProblems(opt, g);
+    return problems.empty();
+  });
+  std::cout << Fmt("%s after %.2f s, %zu ros_discovery_info samples:\n",
+                   ok ? "every expectation holds" : "NOT every expectation holds", SteadyS() - t0,
+                   samples);
+  PrintGraph(opt, g);
+  if (!ok) {
+    for (const std::string& p : problems) std::cout << "problem: " << p << "\n";
+    return Fail(problems.front() +
+                (problems.size() > 1 ? Fmt(" (and %zu more problems above)", problems.size() - 1)
+                                     : std::string()) +
+                Fmt(" after %.0f s", opt.match_timeout_s));
+  }
+  size_t gids = 0;
+  for (const auto& [gid, p] : g.announced) {
+    for (const NodeEntitiesInfo& n : p.node_entities_info_seq) {
+      gids += n.reader_gid_seq.size() + n.writer_gid_seq.size();
+    }
+  }
+  std::string nodes;
+  for (const std::string& n : opt.expect_nodes) nodes += (nodes.empty() ? "/" : ", /") + n;
+  std::cout << Fmt(
+      "PASS: nodes %s announced by discovered participants, %zu expected writers and %zu "
+      "readers listed, all %zu gids listed are GUIDs of the announcing participant\n",
+      nodes.empty() ? "(none expected)" : nodes.c_str(), opt.expect_writers.size(),
+      opt.expect_readers.size(), gids);
+  return 0;
+}
+
 // ---- command line ----
 
 const char* const kUsage =
     "  --domain N            DDS domain (required)\n"
-    "  --mode sim|planner    sim: drive sigmaplan-sim by cmd_vel and check its odom;\n"
+    "  --mode sim|planner|graph  sim: drive sigmaplan-sim by cmd_vel and check its odom;\n"
     "                        planner: publish odom, goal_pose and empty detections to\n"
-    "                        sigmaplan-planner/-estimator and check its cmd_vel (required)\n"
-    "  --match-timeout S     wait this long for the service's endpoints (30)\n"
+    "                        sigmaplan-planner/-estimator and check its cmd_vel;\n"
+    "                        graph: read ros_discovery_info and DDS discovery and check\n"
+    "                        the ROS 2 nodes as `ros2 node info` sees them (required)\n"
+    "  --match-timeout S     wait this long for the service's endpoints; graph: until\n"
+    "                        every expectation holds (30)\n"
     "  --vx V --vy V         sim: commanded linear.x, linear.y [m/s] (0.6, -0.4)\n"
     "  --drive S             sim: publish cmd_vel this long (4)\n"
     "  --settle S            sim: leave the first S s of driving out of the speed fit (1)\n"
@@ -414,12 +711,21 @@ const char* const kUsage =
     "  --goal-dx DX --goal-dy DY  planner: goal A at robot + (DX, DY), then goal B at\n"
     "                        robot - (DX, DY) (3, 0)\n"
     "  --phase-timeout S     planner: per goal (30)\n"
+    "  --expect-node NAME    graph: node /NAME is announced by a discovered participant\n"
+    "                        (repeatable)\n"
+    "  --expect-writer NAME=TOPIC  graph: node NAME lists a discovered writer on the DDS\n"
+    "                        topic TOPIC, e.g. rt/cmd_vel (repeatable)\n"
+    "  --expect-reader NAME=TOPIC  graph: the same for a reader (repeatable)\n"
+    "  --verbose             graph: also print every discovered participant and endpoint\n"
+    "                        and each ros_discovery_info sample\n"
+    "Graph mode always checks that every gid a node lists is a GUID (16 bytes, 8 zeros)\n"
+    "of the participant announcing it.\n"
     "Exit status: 0 pass, 1 fail (the reason on the last line), 2 bad arguments.\n";
 
 [[noreturn]] void Usage(const char* program, const std::string& error) {
   std::ostream& out = error.empty() ? std::cout : std::cerr;
   if (!error.empty()) out << program << ": " << error << "\n";
-  out << "usage: " << program << " --domain N --mode sim|planner [options]\n" << kUsage;
+  out << "usage: " << program << " --domain N --mode sim|planner|graph [options]\n" << kUsage;
   std::exit(error.empty() ? 0 : 2);
 }
 
@@ -432,7 +738,29 @@ double Number(const char* program, const std::string& flag, const std::string& t
   return v;
 }
 
+/// NAME=TOPIC of --expect-writer / --expect-reader.
+EntityExpectation Expectation(const char* program, const std::string& flag,
+                              const std::string& value) {
+  const size_t eq = value.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) {
+    Usage(program, flag + ": NAME=TOPIC, got '" + value + "'");
+  }
+  return {value.substr(0, eq), value.substr(eq + 1)};
+}
+
 }  // namespace
+
+const char* ModeName(Mode mode) {
+  switch (mode) {
+    case Mode::kSim:
+      return "sim";
+    case Mode::kPlanner:
+      return "planner";
+    case Mode::kGraph:
+      return "graph";
+  }
+  return "?";
+}
 
 std::int64_t WallNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -473,6 +801,10 @@ Options ParseOptions(int argc, char** argv, const char* program) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") Usage(program, "");
+    if (flag == "--verbose") {
+      o.verbose = true;
+      continue;
+    }
     if (i + 1 >= argc) Usage(program, flag + ": needs a value");
     const std::string value = argv[++i];
     if (flag == "--domain") {
@@ -480,9 +812,20 @@ Options ParseOptions(int argc, char** argv, const char* program) {
       if (d < 0 || d > 232 || d != std::floor(d)) Usage(program, "--domain: must be 0..232");
       o.domain = static_cast<int>(d);
     } else if (flag == "--mode") {
-      if (value != "sim" && value != "planner") Usage(program, "--mode: sim or planner");
-      o.mode = value == "sim" ? Mode::kSim : Mode::kPlanner;
+      if (value != "sim" && value != "planner" && value != "graph") {
+        Usage(program, "--mode: sim, planner or graph");
+      }
+      o.mode = value == "sim" ? Mode::kSim : value == "planner" ? Mode::kPlanner : Mode::kGraph;
       have_mode = true;
+    } else if (flag == "--expect-node") {
+      if (value.empty() || value.find('/') != std::string::npos) {
+        Usage(program, "--expect-node: a node name without namespace, got '" + value + "'");
+      }
+      o.expect_nodes.push_back(value);
+    } else if (flag == "--expect-writer") {
+      o.expect_writers.push_back(Expectation(program, flag, value));
+    } else if (flag == "--expect-reader") {
+      o.expect_readers.push_back(Expectation(program, flag, value));
     } else if (flag == "--frame-id") {
       o.frame_id = value;
     } else if (flag == "--child-frame-id") {
@@ -500,12 +843,30 @@ Options ParseOptions(int argc, char** argv, const char* program) {
     Usage(program, "--drive must exceed --settle by more than 1 s");
   if (std::hypot(o.goal_dx, o.goal_dy) < 0.5)
     Usage(program, "--goal-dx, --goal-dy: at least 0.5 m");
+  const bool expectations =
+      !o.expect_nodes.empty() || !o.expect_writers.empty() || !o.expect_readers.empty();
+  // Graph mode passes once every expectation holds: without any it would
+  // pass at once, having checked nothing.
+  if (o.mode == Mode::kGraph && !expectations) {
+    Usage(program, "--mode graph needs --expect-node, --expect-writer or --expect-reader");
+  }
+  if (o.mode != Mode::kGraph && (expectations || o.verbose)) {
+    Usage(program, "--expect-* and --verbose are for --mode graph");
+  }
   return o;
 }
 
 int Run(const Options& options, Endpoints* endpoints) {
   try {
-    return options.mode == Mode::kSim ? RunSim(options, endpoints) : RunPlanner(options, endpoints);
+    switch (options.mode) {
+      case Mode::kSim:
+        return RunSim(options, endpoints);
+      case Mode::kPlanner:
+        return RunPlanner(options, endpoints);
+      case Mode::kGraph:
+        return RunGraph(options, endpoints);
+    }
+    return Fail("unknown mode");
   } catch (const std::exception& e) {
     return Fail(e.what());
   }

@@ -4,11 +4,14 @@
 // uses; each vendor program
 // (ros2_wire_fastdds.cc, ros2_wire_cyclonedds.cc) moves them to and from
 // its own generated types (tests/wire/humble/*.idl) and implements Endpoints
-// with the raw vendor API. Options, the two modes and every check live here.
+// with the raw vendor API. Options, the three modes and every check live
+// here.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sigmaplan::wire {
 
@@ -41,7 +44,48 @@ struct PoseStamped {
   Quat orientation;
 };
 
-enum class Mode { kSim, kPlanner };
+/// An RTPS GUID, its 16 bytes in wire order: the 12-byte prefix (the
+/// participant's) then the 4-byte entity id.
+struct Guid {
+  std::array<std::uint8_t, 16> bytes{};
+  bool operator<(const Guid& o) const { return bytes < o.bytes; }
+  bool operator==(const Guid& o) const { return bytes == o.bytes; }
+};
+/// A remote DataWriter or DataReader as DDS discovery (SEDP) reports it.
+struct DiscoveredEndpoint {
+  Guid guid;
+  std::string topic;  ///< the DDS topic name, e.g. "rt/cmd_vel"
+  std::string type;   ///< the DDS type name
+  bool writer{false};
+};
+/// What DDS discovery knows now: remote participants and their endpoints.
+struct Discovery {
+  std::vector<Guid> participants;
+  std::vector<DiscoveredEndpoint> endpoints;
+};
+/// rmw_dds_common/Gid (Humble): char[24], a GUID's 16 bytes then 8 zeros.
+using Gid = std::array<std::uint8_t, 24>;
+/// rmw_dds_common/NodeEntitiesInfo.
+struct NodeEntitiesInfo {
+  std::string node_namespace;
+  std::string node_name;
+  std::vector<Gid> reader_gid_seq;
+  std::vector<Gid> writer_gid_seq;
+};
+/// rmw_dds_common/ParticipantEntitiesInfo: one participant's ROS 2 nodes.
+struct ParticipantEntitiesInfo {
+  Gid gid{};
+  std::vector<NodeEntitiesInfo> node_entities_info_seq;
+};
+
+enum class Mode { kSim, kPlanner, kGraph };
+const char* ModeName(Mode mode);
+
+/// --expect-writer / --expect-reader NODE=TOPIC.
+struct EntityExpectation {
+  std::string node;
+  std::string topic;  ///< the DDS topic name
+};
 
 struct Options {
   int domain{-1};
@@ -62,6 +106,10 @@ struct Options {
   /// towards the diagonal (seen 14 deg off at (3, 1.5)).
   double goal_dx{3.0}, goal_dy{0.0};
   double phase_timeout_s{30.0};  ///< per goal
+  // --mode graph (match_timeout_s: until every expectation holds)
+  std::vector<std::string> expect_nodes;  ///< node names, namespace "/"
+  std::vector<EntityExpectation> expect_writers, expect_readers;
+  bool verbose{false};  ///< print every discovered participant and endpoint
 };
 
 /// Parses the command line; prints usage and exits 2 on an error, 0 on --help.
@@ -70,8 +118,10 @@ Options ParseOptions(int argc, char** argv, const char* program);
 /// The endpoints of one mode, made by a vendor program with its raw API:
 /// sim mode: writer cmd_vel, reader odom; planner mode: writers odom,
 /// goal_pose and sigmaplan/detections, reader cmd_vel. Every one with
-/// rclcpp::QoS(10): reliable, volatile, keep last 10. A call for an
-/// endpoint the mode does not have is a programming error (throws).
+/// rclcpp::QoS(10): reliable, volatile, keep last 10. Graph mode: a reader
+/// of ros_discovery_info (reliable, transient local, keep last 1, as rmw's)
+/// and DDS discovery of the domain. A call for an endpoint the mode does
+/// not have is a programming error (throws).
 class Endpoints {
  public:
   virtual ~Endpoints() = default;
@@ -88,6 +138,13 @@ class Endpoints {
   /// The next received sample, false when none is waiting.
   virtual bool TakeOdom(Odom* m) = 0;
   virtual bool TakeCmdVel(Twist* m) = 0;
+  /// Graph mode: the next ros_discovery_info sample received (a vendor
+  /// program takes them as they arrive: on an unkeyed topic keep last 1
+  /// keeps one sample of all writers together), false when none is waiting.
+  virtual bool TakeParticipantInfo(ParticipantEntitiesInfo* m) = 0;
+  /// Graph mode: the remote participants and endpoints discovered so far
+  /// and not gone, this process's own left out.
+  virtual Discovery Discovered() = 0;
 };
 
 /// Runs the mode; prints what it saw and "PASS: ..." or "FAIL: reason".

@@ -1,7 +1,6 @@
 #include "services/config/pipeline_config.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -170,8 +169,9 @@ TEST_F(PipelineConfigFiles, PathsAreRelativeToThePipelineFile) {
   EXPECT_EQ(c.transport.profiles_file, dir_ + "/dds/x.xml");
 
   // Absolute paths stay as written.
-  const std::string abs = File("q.pbtxt", "scenario: \"" + dir_ + "/sub/scen.pbtxt\"\n"
-                                          "transport { profiles_file: \"/etc/x.xml\" }\n");
+  const std::string abs = File("q.pbtxt", "scenario: \"" + dir_ +
+                                              "/sub/scen.pbtxt\"\n"
+                                              "transport { profiles_file: \"/etc/x.xml\" }\n");
   const PipelineConfig a = LoadPipelineFile(abs);
   EXPECT_EQ(a.scenario.name, "in_sub");
   EXPECT_EQ(a.transport.profiles_file, "/etc/x.xml");
@@ -189,16 +189,42 @@ TEST_F(PipelineConfigFiles, SecurityKeystore) {
                 "/nokeys\" is not a keystore (no enclaves/ in it; make one with "
                 "deploy/security/make_keystore.sh)");
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { security_keystore: \"\" }\n"),
-            dir_ + "/p.pbtxt:2:13: transport.security_keystore: is empty (leave it out for no "
-                   "security)");
+            dir_ +
+                "/p.pbtxt:2:13: transport.security_keystore: is empty (leave it out for no "
+                "security)");
+}
+
+TEST_F(PipelineConfigFiles, RosGraphAndNodePrefix) {
+  File("s.pbtxt", Slurp(kScenario));
+  const PipelineConfig d = LoadPipelineFile(File("d.pbtxt", "scenario: \"s.pbtxt\"\n"));
+  EXPECT_TRUE(d.ros_graph);
+  EXPECT_EQ(d.node_prefix, "sigmaplan_");
+  const PipelineConfig c = LoadPipelineFile(
+      File("q.pbtxt",
+           "scenario: \"s.pbtxt\"\ntransport { ros_graph: false node_prefix: \"robot1_\" }\n"));
+  EXPECT_FALSE(c.ros_graph);
+  EXPECT_EQ(c.node_prefix, "robot1_");
+  EXPECT_EQ(
+      LoadPipelineFile(File("e.pbtxt", "scenario: \"s.pbtxt\"\ntransport { node_prefix: \"\" }\n"))
+          .node_prefix,
+      "");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport {\n  node_prefix: \"my-robot/\"\n}\n"),
+            dir_ +
+                "/p.pbtxt:3:3: transport.node_prefix: \"my-robot/\" is not the start of a ROS 2 "
+                "node name (letters, digits and '_', not starting with a digit)");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { node_prefix: \"2nd_\" }\n"),
+            dir_ +
+                "/p.pbtxt:2:13: transport.node_prefix: \"2nd_\" is not the start of a ROS 2 "
+                "node name (letters, digits and '_', not starting with a digit)");
 }
 
 TEST_F(PipelineConfigFiles, DurationsAreMillisecondsToNanoseconds) {
   File("s.pbtxt", Slurp(kScenario));
-  const PipelineConfig c = LoadPipelineFile(File("p.pbtxt",
-                                                 "scenario: \"s.pbtxt\"\n"
-                                                 "planner { max_input_age_ms: 0.5 shard_deadline_ms: 12.25 }\n"
-                                                 "simulator { lockstep_timeout_ms: 3000 }\n"));
+  const PipelineConfig c =
+      LoadPipelineFile(File("p.pbtxt",
+                            "scenario: \"s.pbtxt\"\n"
+                            "planner { max_input_age_ms: 0.5 shard_deadline_ms: 12.25 }\n"
+                            "simulator { lockstep_timeout_ms: 3000 }\n"));
   EXPECT_EQ(c.planner.max_input_age_ns, 500'000);
   EXPECT_EQ(c.planner.shard_deadline_ns, 12'250'000);
   EXPECT_EQ(c.simulator.lockstep_timeout_ns, 3'000'000'000);
@@ -213,8 +239,9 @@ TEST_F(PipelineConfigFiles, HashFollowsCostRelevantScenarioValues) {
   EXPECT_NE(HashOf(Replace(scenario, "goal_weight: 2.0", "goal_weight: 2.5"), "goal"), base);
   EXPECT_NE(HashOf(Replace(scenario, "samples: 500", "samples: 400"), "samples"), base);
   EXPECT_NE(HashOf(Replace(scenario, "risk_alpha: 1.96", "risk_alpha: 1.5"), "alpha"), base);
-  EXPECT_NE(HashOf(Replace(scenario, "variant: \"ecut-aware\"", "variant: \"ecut-mean\""), "variant"),
-            base);
+  EXPECT_NE(
+      HashOf(Replace(scenario, "variant: \"ecut-aware\"", "variant: \"ecut-mean\""), "variant"),
+      base);
   EXPECT_NE(HashOf(Replace(scenario, "radius: 1.0 }", "radius: 1.1 }"), "obstacle"), base);
 }
 
@@ -223,10 +250,10 @@ TEST_F(PipelineConfigFiles, HashIgnoresThreadsCommentsAndLayout) {
   const std::uint64_t base = HashOf(scenario, "base");
   EXPECT_EQ(HashOf(Replace(scenario, "threads: 1", "threads: 8"), "threads8"), base);
   EXPECT_EQ(HashOf(Replace(scenario, "  threads: 1\n", ""), "nothreads"), base);
-  EXPECT_EQ(HashOf("# a new first line\n" +
-                       Replace(scenario, "# M (paper, CPU)", "# another comment"),
-                   "comments"),
-            base);
+  EXPECT_EQ(
+      HashOf("# a new first line\n" + Replace(scenario, "# M (paper, CPU)", "# another comment"),
+             "comments"),
+      base);
   EXPECT_EQ(HashOf(Replace(scenario, "samples: 500             ", "samples:500\n\n"), "layout"),
             base);
 }
@@ -234,13 +261,12 @@ TEST_F(PipelineConfigFiles, HashIgnoresThreadsCommentsAndLayout) {
 TEST_F(PipelineConfigFiles, HashIgnoresThePipelineFileItself) {
   File("s.pbtxt", Slurp(kScenario));
   const std::uint64_t a = LoadPipelineFile(File("a.pbtxt", "scenario: \"s.pbtxt\"\n")).params_hash;
-  const std::uint64_t b =
-      LoadPipelineFile(File("b.pbtxt",
-                            "scenario: \"s.pbtxt\"\n"
-                            "worker { threads: 8 }\n"
-                            "transport { domain_id: 7 }\n"
-                            "simulator { lockstep: true seed: 9 }\n"))
-          .params_hash;
+  const std::uint64_t b = LoadPipelineFile(File("b.pbtxt",
+                                                "scenario: \"s.pbtxt\"\n"
+                                                "worker { threads: 8 }\n"
+                                                "transport { domain_id: 7 }\n"
+                                                "simulator { lockstep: true seed: 9 }\n"))
+                              .params_hash;
   EXPECT_EQ(a, b);
 }
 
@@ -257,8 +283,9 @@ TEST_F(PipelineConfigFiles, DomainIdOutOfRange) {
 
 TEST_F(PipelineConfigFiles, StampGuardBounds) {
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nestimator { max_future_stamp_ms: -1 }\n"),
-            dir_ + "/p.pbtxt:2:13: estimator.max_future_stamp_ms: must be a duration in [0, 1e9] "
-                   "ms, got -1.000000");
+            dir_ +
+                "/p.pbtxt:2:13: estimator.max_future_stamp_ms: must be a duration in [0, 1e9] "
+                "ms, got -1.000000");
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nplanner { stamp_resync_after: 0 }\n"),
             dir_ + "/p.pbtxt:2:11: planner.stamp_resync_after: must be in [1, 1000000], got 0");
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nestimator { max_future_stamp_ms: 0 "
@@ -273,8 +300,8 @@ TEST_F(PipelineConfigFiles, WorkerVerification) {
                 .find("planner.worker_backoff_ms: must be a duration"),
             std::string::npos);
   File("s.pbtxt", Slurp(kScenario));
-  const PipelineConfig c = LoadPipelineFile(File(
-      "p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { verify_samples: 0 verify_seed: 7 }\n"));
+  const PipelineConfig c = LoadPipelineFile(
+      File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { verify_samples: 0 verify_seed: 7 }\n"));
   EXPECT_EQ(c.planner.verify_samples, 0);
   EXPECT_EQ(c.planner.verify_seed, std::optional<std::uint64_t>(7));
 }
@@ -286,15 +313,17 @@ TEST_F(PipelineConfigFiles, MaxStampAge) {
   File("s.pbtxt", Slurp(kScenario));
   EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\n")).planner.max_stamp_age_ns,
             300'000'000);
-  EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { max_stamp_age_ms: 0 }\n"))
-                .planner.max_stamp_age_ns,
-            0);
+  EXPECT_EQ(
+      LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { max_stamp_age_ms: 0 }\n"))
+          .planner.max_stamp_age_ns,
+      0);
 }
 
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {
   const std::string e = ErrorOf("scenario: \"s.pbtxt\"\nplanner { max_input_age_ms: -1 }\n");
-  EXPECT_NE(e.find(dir_ + "/p.pbtxt:2:11: planner.max_input_age_ms: must be a duration in (0, 1e9] ms"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find(dir_ + "/p.pbtxt:2:11: planner.max_input_age_ms: must be a duration in (0, 1e9] ms"),
+      std::string::npos)
       << e;
   EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { shard_deadline_ms: 0 }\n")
                 .find("p.pbtxt:2:11: planner.shard_deadline_ms:"),
@@ -331,15 +360,17 @@ TEST_F(PipelineConfigFiles, NegativePublishRate) {
 
 TEST_F(PipelineConfigFiles, UnknownBackend) {
   EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport { backend: \"cyclone\" }\n"),
-            dir_ + "/p.pbtxt:2:13: transport.backend: must be \"fastdds\" or \"cyclonedds\", "
-                   "got \"cyclone\"");
+            dir_ +
+                "/p.pbtxt:2:13: transport.backend: must be \"fastdds\" or \"cyclonedds\", "
+                "got \"cyclone\"");
 }
 
 TEST_F(PipelineConfigFiles, CycloneBackendAndConfigRelativeToTheFile) {
   File("s.pbtxt", Slurp(kScenario));
   const PipelineConfig c = LoadPipelineFile(
-      File("p.pbtxt", "scenario: \"s.pbtxt\"\n"
-                      "transport { backend: \"cyclonedds\" cyclonedds_config: \"dds/c.xml\" }\n"));
+      File("p.pbtxt",
+           "scenario: \"s.pbtxt\"\n"
+           "transport { backend: \"cyclonedds\" cyclonedds_config: \"dds/c.xml\" }\n"));
   EXPECT_EQ(c.transport.backend, "cyclonedds");
   EXPECT_EQ(c.transport.cyclonedds_config, dir_ + "/dds/c.xml");
 }
@@ -353,9 +384,9 @@ TEST_F(PipelineConfigFiles, MissingScenario) {
 
 TEST_F(PipelineConfigFiles, ScenarioFileThatDoesNotExist) {
   const std::string e = ErrorOf("# first\nscenario: \"nope.pbtxt\"\n");
-  EXPECT_NE(e.find(dir_ + "/p.pbtxt:2:1: pipeline.scenario: cannot open \"" + dir_ +
-                   "/nope.pbtxt\""),
-            std::string::npos)
+  EXPECT_NE(
+      e.find(dir_ + "/p.pbtxt:2:1: pipeline.scenario: cannot open \"" + dir_ + "/nope.pbtxt\""),
+      std::string::npos)
       << e;
   fs::create_directories(dir_ + "/adir");
   const std::string d = ErrorOf("scenario: \"adir\"\n");

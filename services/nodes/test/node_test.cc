@@ -1,15 +1,16 @@
 // The helpers every process shares: percentiles of reported figures, the
 // named counters of the status messages, the throttled rejection log and
 // the stamp guard.
+#include "services/nodes/node.h"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "services/nodes/node.h"
 #include "services/nodes/stamp_guard.h"
 
 namespace sigmaplan::nodes {
@@ -21,6 +22,31 @@ TEST(Security, EnclaveOfEachRole) {
   EXPECT_EQ(EnclaveName("planner"), "/sigmaplan/planner");
   EXPECT_EQ(EnclaveName("predictor_w1"), "/sigmaplan/worker_w1");
   EXPECT_EQ(EnclaveName("tracker"), "/sigmaplan/tracker");
+}
+
+TEST(RosGraph, NodeNameOfEachRole) {
+  EXPECT_EQ(RosNodeName("sigmaplan_", "sim"), "sigmaplan_simulator");
+  EXPECT_EQ(RosNodeName("sigmaplan_", "estimator"), "sigmaplan_estimator");
+  EXPECT_EQ(RosNodeName("sigmaplan_", "planner"), "sigmaplan_planner");
+  EXPECT_EQ(RosNodeName("sigmaplan_", "predictor_w1"), "sigmaplan_worker_w1");
+  // Worker ids may hold characters a ROS 2 node name may not.
+  EXPECT_EQ(RosNodeName("", "predictor_gpu-1.a"), "worker_gpu_1_a");
+  EXPECT_EQ(RosNodeName("", "9lives"), "_9lives");
+  EXPECT_EQ(RosNodeName(std::string(300, 'a'), "planner").size(), 256u);
+}
+
+TEST(QosEvents, CountedPerEventAndTopic) {
+  Counters counters;
+  const transport::QosEventCallback report = QosEventCounter("test", &counters);
+  using Kind = transport::QosEvent::Kind;
+  for (int i = 1; i <= 12; ++i) {
+    report(
+        {Kind::kRequestedIncompatibleQos, "rt/odom", "RELIABILITY", static_cast<std::uint64_t>(i)});
+  }
+  report({Kind::kOfferedIncompatibleQos, "rt/cmd_vel", "DURABILITY", 1});
+  EXPECT_EQ(counters.Get("qos_requested_incompatible_qos:rt/odom"), 12u);
+  EXPECT_EQ(counters.Get("qos_offered_incompatible_qos:rt/cmd_vel"), 1u);
+  EXPECT_EQ(counters.Get("qos_offered_incompatible_qos:rt/odom"), 0u);
 }
 
 TEST(Security, KeystoreFromTheEnvironmentAsRos2DoesElseTheFile) {
@@ -130,7 +156,8 @@ TEST(StampGuard, RefusesStampsTooFarAheadWithoutMovingTheLastStamp) {
   // is still accepted.
   EXPECT_EQ(guard.Check(now + 12 * 365 * 24 * 3600 * kSecond, now), StampGuard::Verdict::kInFuture);
   EXPECT_EQ(guard.last_ns(), now);
-  EXPECT_EQ(guard.Why(StampGuard::Verdict::kInFuture, 7), "stamp 7 ns is more than 500 ms ahead of this host's clock");
+  EXPECT_EQ(guard.Why(StampGuard::Verdict::kInFuture, 7),
+            "stamp 7 ns is more than 500 ms ahead of this host's clock");
   EXPECT_EQ(guard.Check(now + kSecond / 20, now + kSecond / 20), StampGuard::Verdict::kAccept);
   // Within the skew bound ahead of the receiver's clock: accepted.
   EXPECT_EQ(guard.Check(now + kSecond / 2, now + kSecond / 10), StampGuard::Verdict::kAccept);

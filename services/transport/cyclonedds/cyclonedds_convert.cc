@@ -1,5 +1,7 @@
 #include "services/transport/cyclonedds/cyclonedds_convert.h"
 
+#include <algorithm>
+#include <iterator>
 #include <type_traits>
 
 #include "services/transport/wire_common.h"
@@ -218,7 +220,8 @@ bool FromWire(const Wire<msgs::Odometry>::Type& in, msgs::Odometry* out, std::st
 void ToWire(const msgs::Path& in, Wire<msgs::Path>::Type* out, Arena* arena) {
   HeaderToWire(in.header, &out->header, arena);
   auto* poses = Resize(&out->poses, in.poses.size(), arena);
-  for (std::size_t i = 0; i < in.poses.size(); ++i) PoseStampedToWire(in.poses[i], &poses[i], arena);
+  for (std::size_t i = 0; i < in.poses.size(); ++i)
+    PoseStampedToWire(in.poses[i], &poses[i], arena);
 }
 bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string*) {
   HeaderFromWire(in.header, &out->header);
@@ -290,8 +293,7 @@ bool FromWire(const Wire<msgs::MarkerArray>::Type& in, msgs::MarkerArray* out, s
 
 // ---- sigmaplan_msgs ----
 
-void ToWire(const msgs::AgentDetections& in, Wire<msgs::AgentDetections>::Type* out,
-            Arena* arena) {
+void ToWire(const msgs::AgentDetections& in, Wire<msgs::AgentDetections>::Type* out, Arena* arena) {
   HeaderToWire(in.header, &out->header, arena);
   auto* w = Resize(&out->detections, in.detections.size(), arena);
   for (std::size_t i = 0; i < in.detections.size(); ++i) {
@@ -329,8 +331,7 @@ bool FromWire(const Wire<msgs::AgentBeliefs>::Type& in, msgs::AgentBeliefs* out,
   return true;
 }
 
-void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* out,
-            Arena* arena) {
+void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* out, Arena* arena) {
   HeaderToWire(in.header, &out->header, arena);
   out->iteration = in.iteration;
   out->seed = in.seed;
@@ -529,8 +530,7 @@ bool FromWire(const Wire<msgs::WorkerStatus>::Type& in, msgs::WorkerStatus* out,
   return true;
 }
 
-void ToWire(const msgs::EstimatorStatus& in, Wire<msgs::EstimatorStatus>::Type* out,
-            Arena* arena) {
+void ToWire(const msgs::EstimatorStatus& in, Wire<msgs::EstimatorStatus>::Type* out, Arena* arena) {
   HeaderToWire(in.header, &out->header, arena);
   out->tracks = in.tracks;
   out->detections_accepted = in.detections_accepted;
@@ -560,6 +560,58 @@ bool FromWire(const Wire<msgs::AgentStates>::Type& in, msgs::AgentStates* out, s
   for (std::uint32_t i = 0; i < in.agents._length; ++i) {
     const auto& a = in.agents._buffer[i];
     out->agents[i] = {a.id, VectorFromArray<2>(a.position), VectorFromArray<2>(a.velocity)};
+  }
+  return true;
+}
+
+// ---- rmw_dds_common ----
+
+namespace {
+/// A string<N> field (an inline char[N + 1]): `s` cut to N characters.
+template <std::size_t Size>
+void BoundedToWire(const std::string& s, char (&out)[Size]) {
+  const std::size_t n = std::min(s.size(), Size - 1);
+  std::copy(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(n), out);
+  out[n] = '\0';
+}
+}  // namespace
+
+void ToWire(const msgs::ParticipantEntitiesInfo& in, Wire<msgs::ParticipantEntitiesInfo>::Type* out,
+            Arena* arena) {
+  auto gids = [arena](const std::vector<msgs::Gid>& from,
+                      dds_sequence_rmw_dds_common_msg_dds__Gid_* to) {
+    auto* w = Resize(to, from.size(), arena);
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      std::copy(from[i].begin(), from[i].end(), w[i].data);
+    }
+  };
+  std::copy(in.gid.begin(), in.gid.end(), out->gid.data);
+  auto* nodes = Resize(&out->node_entities_info_seq, in.nodes.size(), arena);
+  for (std::size_t i = 0; i < in.nodes.size(); ++i) {
+    BoundedToWire(in.nodes[i].node_namespace, nodes[i].node_namespace);
+    BoundedToWire(in.nodes[i].node_name, nodes[i].node_name);
+    gids(in.nodes[i].reader_gids, &nodes[i].reader_gid_seq);
+    gids(in.nodes[i].writer_gids, &nodes[i].writer_gid_seq);
+  }
+}
+bool FromWire(const Wire<msgs::ParticipantEntitiesInfo>::Type& in,
+              msgs::ParticipantEntitiesInfo* out, std::string*) {
+  auto gids = [](const dds_sequence_rmw_dds_common_msg_dds__Gid_& from) {
+    std::vector<msgs::Gid> to(from._length);
+    for (std::uint32_t i = 0; i < from._length; ++i) {
+      std::copy(std::begin(from._buffer[i].data), std::end(from._buffer[i].data), to[i].begin());
+    }
+    return to;
+  };
+  std::copy(std::begin(in.gid.data), std::end(in.gid.data), out->gid.begin());
+  out->nodes.resize(in.node_entities_info_seq._length);
+  for (std::uint32_t i = 0; i < in.node_entities_info_seq._length; ++i) {
+    const auto& node = in.node_entities_info_seq._buffer[i];
+    msgs::NodeEntitiesInfo& to = out->nodes[i];
+    to.node_namespace = FromCString(node.node_namespace);
+    to.node_name = FromCString(node.node_name);
+    to.reader_gids = gids(node.reader_gid_seq);
+    to.writer_gids = gids(node.writer_gid_seq);
   }
   return true;
 }

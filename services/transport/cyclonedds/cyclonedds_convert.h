@@ -15,6 +15,7 @@
 #include "geometry_msgs/msg/Twist.h"
 #include "nav_msgs/msg/Odometry.h"
 #include "nav_msgs/msg/Path.h"
+#include "rmw_dds_common/msg/ParticipantEntitiesInfo.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "services/transport/messages.h"
 #include "sigmaplan_msgs/msg/AgentBeliefs.h"

@@ -3,10 +3,12 @@
 #include <dds/dds.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <initializer_list>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "services/transport/backend.h"
@@ -114,11 +116,30 @@ class DomainRegistry {
   std::map<int, Entry> domains_;
 };
 
+/// The GUID of a Cyclone entity (dds_guid_t is already in wire order).
+Guid GuidOf(dds_entity_t entity) {
+  dds_guid_t guid{};
+  if (dds_get_guid(entity, &guid) != DDS_RETCODE_OK) {
+    throw std::runtime_error("cannot read the GUID of a Cyclone DDS entity");
+  }
+  Guid out{};
+  static_assert(sizeof(guid.v) == std::tuple_size_v<Guid>);
+  std::memcpy(out.data(), guid.v, out.size());
+  return out;
+}
+
 /// Shared by the writers and readers of one participant.
 struct Context {
   dds_entity_t participant{0};
   std::mutex mutex;
   std::map<std::string, std::pair<dds_entity_t, std::string>> topics;  ///< name: (topic, type)
+  QosEventCallback on_qos_event;
+
+  /// Hands a status event to on_qos_event; `policy` only for incompatible QoS.
+  void Report(QosEvent::Kind kind, const std::string& topic, std::uint32_t total,
+              const std::string& policy = {}) const {
+    if (on_qos_event) on_qos_event({kind, topic, policy, total});
+  }
 
   /// The topic of `name`, created on first use.
   template <class T>
@@ -144,10 +165,28 @@ struct Context {
 template <class T>
 class CycloneWriter final : public RawWriter {
  public:
-  CycloneWriter(Context* context, const std::string& topic, const Qos& q) {
+  CycloneWriter(Context* context, const std::string& topic, const Qos& q)
+      : context_(context), topic_(topic) {
     QosHandle qos;
     ApplyQos(q, /*writer=*/true, qos.qos);
-    writer_ = dds_create_writer(context->participant, context->GetTopic<T>(topic), qos.qos, nullptr);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_offered_incompatible_qos(
+        listener, [](dds_entity_t, const dds_offered_incompatible_qos_status_t s, void* self) {
+          static_cast<CycloneWriter*>(self)->Report(QosEvent::Kind::kOfferedIncompatibleQos,
+                                                    s.total_count, QosPolicyName(s.last_policy_id));
+        });
+    dds_lset_liveliness_lost(
+        listener, [](dds_entity_t, const dds_liveliness_lost_status_t s, void* self) {
+          static_cast<CycloneWriter*>(self)->Report(QosEvent::Kind::kLivelinessLost, s.total_count);
+        });
+    dds_lset_offered_deadline_missed(
+        listener, [](dds_entity_t, const dds_offered_deadline_missed_status_t s, void* self) {
+          static_cast<CycloneWriter*>(self)->Report(QosEvent::Kind::kOfferedDeadlineMissed,
+                                                    s.total_count);
+        });
+    writer_ =
+        dds_create_writer(context->participant, context->GetTopic<T>(topic), qos.qos, listener);
+    dds_delete_listener(listener);
     if (writer_ < 0) {
       throw std::runtime_error("cannot create a writer on " + topic + ": " + Reason(writer_));
     }
@@ -172,7 +211,15 @@ class CycloneWriter final : public RawWriter {
     return static_cast<int>(status.current_count);
   }
 
+  Guid guid() const override { return GuidOf(writer_); }
+
  private:
+  void Report(QosEvent::Kind kind, std::uint32_t total, const std::string& policy = {}) const {
+    context_->Report(kind, topic_, total, policy);
+  }
+
+  Context* context_;
+  std::string topic_;
   dds_entity_t writer_{0};
 };
 
@@ -181,11 +228,32 @@ class CycloneReader final : public RawReader {
  public:
   CycloneReader(Context* context, const std::string& topic, const Qos& q,
                 std::function<void(const void*)> on_message, ErrorCallback on_error)
-      : topic_(topic), on_message_(std::move(on_message)), on_error_(std::move(on_error)) {
+      : context_(context),
+        topic_(topic),
+        on_message_(std::move(on_message)),
+        on_error_(std::move(on_error)) {
     QosHandle qos;
     ApplyQos(q, /*writer=*/false, qos.qos);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &CycloneReader::OnDataAvailable);
+    dds_lset_requested_incompatible_qos(
+        listener, [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* self) {
+          static_cast<CycloneReader*>(self)->Report(QosEvent::Kind::kRequestedIncompatibleQos,
+                                                    s.total_count, QosPolicyName(s.last_policy_id));
+        });
+    dds_lset_liveliness_changed(
+        listener, [](dds_entity_t, const dds_liveliness_changed_status_t s, void* self) {
+          // Writers coming alive are matches, not faults.
+          if (s.not_alive_count_change > 0) {
+            static_cast<CycloneReader*>(self)->Report(QosEvent::Kind::kLivelinessChanged,
+                                                      s.not_alive_count);
+          }
+        });
+    dds_lset_requested_deadline_missed(
+        listener, [](dds_entity_t, const dds_requested_deadline_missed_status_t s, void* self) {
+          static_cast<CycloneReader*>(self)->Report(QosEvent::Kind::kRequestedDeadlineMissed,
+                                                    s.total_count);
+        });
     reader_ =
         dds_create_reader(context->participant, context->GetTopic<T>(topic), qos.qos, listener);
     dds_delete_listener(listener);
@@ -201,6 +269,8 @@ class CycloneReader final : public RawReader {
     dds_get_subscription_matched_status(reader_, &status);
     return static_cast<int>(status.current_count);
   }
+
+  Guid guid() const override { return GuidOf(reader_); }
 
  private:
   static void OnDataAvailable(dds_entity_t reader, void* arg) {
@@ -219,8 +289,8 @@ class CycloneReader final : public RawReader {
         if (!infos[i].valid_data) continue;
         T message;
         std::string error;
-        if (cdds::FromWire(*static_cast<const typename cdds::Wire<T>::Type*>(samples[i]),
-                           &message, &error)) {
+        if (cdds::FromWire(*static_cast<const typename cdds::Wire<T>::Type*>(samples[i]), &message,
+                           &error)) {
           on_message_(&message);
         } else if (on_error_) {
           on_error_(topic_ + ": " + error);
@@ -230,6 +300,11 @@ class CycloneReader final : public RawReader {
     }
   }
 
+  void Report(QosEvent::Kind kind, std::uint32_t total, const std::string& policy = {}) const {
+    context_->Report(kind, topic_, total, policy);
+  }
+
+  Context* context_;
   std::string topic_;
   std::function<void(const void*)> on_message_;
   ErrorCallback on_error_;
@@ -266,6 +341,7 @@ class CycloneParticipant final : public Participant {
     }
     const std::string enclave = "enclave=" + options.enclave_name + ";";  // as ROS 2 nodes do
     dds_qset_userdata(qos.qos, enclave.data(), enclave.size());
+    context_.on_qos_event = options.on_qos_event;
     context_.participant =
         dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos.qos, nullptr);
     if (context_.participant < 0) {
@@ -276,10 +352,13 @@ class CycloneParticipant final : public Participant {
   }
 
   ~CycloneParticipant() override {
+    CloseRosNode();
     // Writers and readers are deleted by their owners first.
     dds_delete(context_.participant);
     DomainRegistry::Get().Release(domain_id_);
   }
+
+  Guid guid() const override { return GuidOf(context_.participant); }
 
  protected:
   std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic, msgs::MessageType type,
@@ -292,7 +371,7 @@ class CycloneParticipant final : public Participant {
                                              std::function<void(const void*)> on_message,
                                              ErrorCallback on_error) override {
     return MakeForType<CycloneReader, RawReader>(type, &context_, topic, qos, std::move(on_message),
-                                      std::move(on_error));
+                                                 std::move(on_error));
   }
 
  private:

@@ -535,4 +535,39 @@ bool FromWire(const Wire<msgs::AgentStates>::Type& in, msgs::AgentStates* out, s
   return true;
 }
 
+// ---- rmw_dds_common ----
+
+void ToWire(const msgs::ParticipantEntitiesInfo& in,
+            Wire<msgs::ParticipantEntitiesInfo>::Type* out) {
+  auto gids = [](const std::vector<msgs::Gid>& from,
+                 std::vector<rmw_dds_common::msg::dds_::Gid_>* to) {
+    to->resize(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) (*to)[i].data(from[i]);
+  };
+  out->gid().data(in.gid);
+  out->node_entities_info_seq().resize(in.nodes.size());
+  for (std::size_t i = 0; i < in.nodes.size(); ++i) {
+    auto& node = out->node_entities_info_seq()[i];
+    node.node_namespace(in.nodes[i].node_namespace);
+    node.node_name(in.nodes[i].node_name);
+    gids(in.nodes[i].reader_gids, &node.reader_gid_seq());
+    gids(in.nodes[i].writer_gids, &node.writer_gid_seq());
+  }
+}
+bool FromWire(const Wire<msgs::ParticipantEntitiesInfo>::Type& in,
+              msgs::ParticipantEntitiesInfo* out, std::string*) {
+  auto gids = [](const std::vector<rmw_dds_common::msg::dds_::Gid_>& from) {
+    std::vector<msgs::Gid> to(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) to[i] = from[i].data();
+    return to;
+  };
+  out->gid = in.gid().data();
+  out->nodes.clear();
+  for (const auto& node : in.node_entities_info_seq()) {
+    out->nodes.push_back({node.node_namespace().to_string(), node.node_name().to_string(),
+                          gids(node.reader_gid_seq()), gids(node.writer_gid_seq())});
+  }
+  return true;
+}
+
 }  // namespace sigmaplan::transport::fastdds

@@ -1,8 +1,11 @@
 #include "services/transport/fastdds/fastdds_participant.h"
 
+#include <algorithm>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -10,7 +13,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <cstring>
 #include <initializer_list>
 #include <map>
 #include <mutex>
@@ -89,6 +91,14 @@ class GuardedPubSub final : public Base {
   std::uint32_t max_bytes_;
 };
 
+Guid GuidOf(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  Guid out{};
+  std::memcpy(out.data(), guid.guidPrefix.value, eprosima::fastrtps::rtps::GuidPrefix_t::size);
+  std::memcpy(out.data() + eprosima::fastrtps::rtps::GuidPrefix_t::size, guid.entityId.value,
+              eprosima::fastrtps::rtps::EntityId_t::size);
+  return out;
+}
+
 /// Shared by the writers and readers of one participant.
 struct Context {
   dds::DomainParticipant* participant{nullptr};
@@ -97,6 +107,15 @@ struct Context {
   std::mutex mutex;
   std::map<std::string, dds::Topic*> topics;  ///< by topic name
   std::map<std::string, std::string> topic_types;
+  QosEventCallback on_qos_event;
+
+  /// Hands a status event to on_qos_event; `policy` only for incompatible QoS.
+  void Report(QosEvent::Kind kind, const std::string& topic, std::int32_t total,
+              const std::string& policy = {}) const {
+    if (on_qos_event) {
+      on_qos_event({kind, topic, policy, static_cast<std::uint64_t>(std::max(total, 0))});
+    }
+  }
 
   /// The topic of `name`, created on first use; its type registered once.
   template <class T>
@@ -127,19 +146,24 @@ struct Context {
 };
 
 template <class T>
-class FastWriter final : public RawWriter {
+class FastWriter final : public RawWriter, private dds::DataWriterListener {
  public:
-  FastWriter(Context* context, const std::string& topic, const Qos& q) : context_(context) {
+  FastWriter(Context* context, const std::string& topic, const Qos& q)
+      : context_(context), topic_(topic) {
     dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
     ApplyQos(q, &qos.reliability(), &qos.durability(), &qos.history());
     NoDataSharing(&qos.data_sharing());
-    writer_ = context->publisher->create_datawriter(context->GetTopic<T>(topic), qos);
+    writer_ = context->publisher->create_datawriter(
+        context->GetTopic<T>(topic), qos, this,
+        dds::StatusMask::offered_incompatible_qos()
+            << dds::StatusMask::liveliness_lost() << dds::StatusMask::offered_deadline_missed());
     if (writer_ == nullptr) throw std::runtime_error("cannot create a writer on " + topic);
   }
   ~FastWriter() override {
     // A process's last samples (the planner's stop) reach matched reliable
     // readers before the writer goes.
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, kLastSamplesWaitNs));
+    writer_->set_listener(nullptr);
     context_->publisher->delete_datawriter(writer_);
   }
 
@@ -155,8 +179,24 @@ class FastWriter final : public RawWriter {
     return status.current_count;
   }
 
+  Guid guid() const override { return GuidOf(writer_->guid()); }
+
  private:
+  void on_offered_incompatible_qos(dds::DataWriter*,
+                                   const dds::OfferedIncompatibleQosStatus& status) override {
+    context_->Report(QosEvent::Kind::kOfferedIncompatibleQos, topic_, status.total_count,
+                     QosPolicyName(status.last_policy_id));
+  }
+  void on_liveliness_lost(dds::DataWriter*, const dds::LivelinessLostStatus& status) override {
+    context_->Report(QosEvent::Kind::kLivelinessLost, topic_, status.total_count);
+  }
+  void on_offered_deadline_missed(dds::DataWriter*,
+                                  const dds::OfferedDeadlineMissedStatus& status) override {
+    context_->Report(QosEvent::Kind::kOfferedDeadlineMissed, topic_, status.total_count);
+  }
+
   Context* context_;
+  std::string topic_;
   dds::DataWriter* writer_{nullptr};
 };
 
@@ -172,8 +212,11 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
     ApplyQos(q, &qos.reliability(), &qos.durability(), &qos.history());
     NoDataSharing(&qos.data_sharing());
-    reader_ = context->subscriber->create_datareader(context->GetTopic<T>(topic), qos, this,
-                                                     dds::StatusMask::data_available());
+    reader_ = context->subscriber->create_datareader(
+        context->GetTopic<T>(topic), qos, this,
+        dds::StatusMask::data_available() << dds::StatusMask::requested_incompatible_qos()
+                                          << dds::StatusMask::liveliness_changed()
+                                          << dds::StatusMask::requested_deadline_missed());
     if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
   }
   ~FastReader() override {
@@ -187,7 +230,26 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     return status.current_count;
   }
 
+  Guid guid() const override { return GuidOf(reader_->guid()); }
+
  private:
+  void on_requested_incompatible_qos(dds::DataReader*,
+                                     const dds::RequestedIncompatibleQosStatus& status) override {
+    context_->Report(QosEvent::Kind::kRequestedIncompatibleQos, topic_, status.total_count,
+                     QosPolicyName(status.last_policy_id));
+  }
+  void on_liveliness_changed(dds::DataReader*,
+                             const dds::LivelinessChangedStatus& status) override {
+    // Writers coming alive are matches, not faults.
+    if (status.not_alive_count_change > 0) {
+      context_->Report(QosEvent::Kind::kLivelinessChanged, topic_, status.not_alive_count);
+    }
+  }
+  void on_requested_deadline_missed(dds::DataReader*,
+                                    const dds::RequestedDeadlineMissedStatus& status) override {
+    context_->Report(QosEvent::Kind::kRequestedDeadlineMissed, topic_, status.total_count);
+  }
+
   void on_data_available(dds::DataReader* reader) override {
     typename fastdds::Wire<T>::Type wire;
     dds::SampleInfo info;
@@ -268,6 +330,7 @@ class FastParticipant final : public Participant {
     const std::string enclave = "enclave=" + options.enclave_name + ";";  // as ROS 2 nodes do
     qos.user_data().data_vec(
         std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+    context_.on_qos_event = options.on_qos_event;
     context_.participant = factory->create_participant(options.domain_id, qos);
     if (context_.participant == nullptr) {
       throw std::runtime_error(
@@ -286,10 +349,13 @@ class FastParticipant final : public Participant {
   }
 
   ~FastParticipant() override {
+    CloseRosNode();
     // Writers and readers are deleted by their owners first.
     context_.participant->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(context_.participant);
   }
+
+  Guid guid() const override { return GuidOf(context_.participant->guid()); }
 
  protected:
   std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic, msgs::MessageType type,
@@ -302,7 +368,7 @@ class FastParticipant final : public Participant {
                                              std::function<void(const void*)> on_message,
                                              ErrorCallback on_error) override {
     return MakeForType<FastReader, RawReader>(type, &context_, topic, qos, std::move(on_message),
-                                      std::move(on_error));
+                                              std::move(on_error));
   }
 
  private:

@@ -2,17 +2,17 @@
 // between participants of one process, on the loopback configurations and a
 // domain of its own (SIGMAPLAN_TEST_DOMAIN): every message type makes the
 // round trip field for field; wire names follow ROS 2.
-#include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include "services/transport/transport.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
 #include <map>
-
-#include "services/transport/transport.h"
+#include <mutex>
+#include <optional>
+#include <thread>
 
 namespace sigmaplan::transport {
 namespace {
@@ -105,6 +105,8 @@ class Transport : public testing::TestWithParam<Pair> {
 };
 
 TEST(TransportNames, WireNamesFollowRos2) {
+  EXPECT_STREQ(msgs::MessageTypeOf<msgs::ParticipantEntitiesInfo>::kDdsName,
+               "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_");
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::Twist>::kDdsName, "geometry_msgs::msg::dds_::Twist_");
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::PlanMsg>::kDdsName, "sigmaplan_msgs::msg::dds_::Plan_");
   EXPECT_EQ(RosTopic("/cmd_vel"), "rt/cmd_vel");
@@ -352,6 +354,115 @@ TEST(TransportErrors, CycloneConfigMissingOrDifferentInOneProcess) {
   o.cyclonedds_config = SIGMAPLAN_CYCLONEDDS_LOOPBACK + std::string(".other");
   EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("already runs here with configuration"),
             std::string::npos);
+}
+
+TEST_P(Transport, ParticipantEntitiesInfo) {
+  msgs::ParticipantEntitiesInfo info;
+  info.gid[0] = 1;
+  info.gid[15] = 2;
+  msgs::NodeEntitiesInfo node{"/robots", "planner", {info.gid}, {info.gid, info.gid}};
+  node.writer_gids[1][23] = 3;
+  info.nodes = {node, {"/", "other", {}, {}}};
+  const msgs::ParticipantEntitiesInfo info2 = RoundTrip("test_discovery_info", info);
+  EXPECT_EQ(info2.gid, info.gid);
+  ASSERT_EQ(info2.nodes.size(), 2u);
+  EXPECT_EQ(info2.nodes[0].node_namespace, "/robots");
+  EXPECT_EQ(info2.nodes[0].node_name, "planner");
+  EXPECT_EQ(info2.nodes[0].reader_gids, node.reader_gids);
+  EXPECT_EQ(info2.nodes[0].writer_gids, node.writer_gids);
+  EXPECT_EQ(info2.nodes[1].node_name, "other");
+  EXPECT_TRUE(info2.nodes[1].writer_gids.empty());
+}
+
+/// A participant announced as a ROS 2 node publishes, on ros_discovery_info,
+/// its own GID and exactly the GIDs of the writers and readers made through
+/// it, before and after the announcement (not the announcement's writer);
+/// each GID is its entity's GUID, which starts with the participant's prefix.
+TEST_P(Transport, AnnouncesTheRosNodeWithItsEntities) {
+  auto node = CreateParticipant(Options(GetParam().writer, "transport_test_node"));
+  auto before = node->CreateWriter<msgs::Twist>("rt/test_graph_cmd", kRos2Default);
+  node->AnnounceRosNode("/", "graph_test_node");
+  auto after = node->CreateReader<msgs::Odometry>("rt/test_graph_odom", kRos2Default,
+                                                  [](const msgs::Odometry&) {});
+  const msgs::Gid gid = GidOf(node->guid());
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::optional<msgs::ParticipantEntitiesInfo> latest;
+  auto reader =
+      Get(GetParam().reader, "b")
+          .CreateReader<msgs::ParticipantEntitiesInfo>(
+              kRosDiscoveryTopic, {Reliability::kReliable, Durability::kTransientLocal, 1},
+              [&](const msgs::ParticipantEntitiesInfo& m) {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (m.gid == gid) latest = m;
+                cv.notify_all();
+              });
+  std::unique_lock<std::mutex> lock(mutex);
+  ASSERT_TRUE(cv.wait_for(lock, kMatchTimeout, [&] {
+    return latest.has_value() && latest->nodes.size() == 1 &&
+           latest->nodes[0].reader_gids.size() == 1;
+  })) << "no announcement with the reader";
+  const msgs::NodeEntitiesInfo& info = latest->nodes[0];
+  EXPECT_EQ(info.node_namespace, "/");
+  EXPECT_EQ(info.node_name, "graph_test_node");
+  EXPECT_EQ(info.writer_gids, std::vector<msgs::Gid>{GidOf(before->guid())});
+  EXPECT_EQ(info.reader_gids, std::vector<msgs::Gid>{GidOf(after->guid())});
+  for (const msgs::Gid& entity : {info.writer_gids[0], info.reader_gids[0]}) {
+    EXPECT_TRUE(std::equal(gid.begin(), gid.begin() + 12, entity.begin())) << "prefix";
+    EXPECT_NE(entity, gid);
+    EXPECT_TRUE(
+        std::all_of(entity.begin() + 16, entity.end(), [](std::uint8_t b) { return b == 0; }));
+  }
+}
+
+/// A peer whose QoS cannot match is reported by the side that notices it: a
+/// best-effort writer to our reliable reader (requested), a transient-local
+/// reader of our volatile writer (offered), each naming the policy.
+TEST_P(Transport, IncompatibleQosIsReported) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<QosEvent> events;
+  ParticipantOptions options = Options(GetParam().writer, "transport_test_qos");
+  options.on_qos_event = [&](const QosEvent& e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    events.push_back(e);
+    cv.notify_all();
+  };
+  auto ours = CreateParticipant(options);
+  auto reader = ours->CreateReader<msgs::Twist>("rt/test_qos_reliable", kRos2Default,
+                                                [](const msgs::Twist&) {});
+  auto writer = ours->CreateWriter<msgs::Twist>("rt/test_qos_volatile", kRos2Default);
+  Participant& peer = Get(GetParam().reader, "b");
+  auto best_effort = peer.CreateWriter<msgs::Twist>("rt/test_qos_reliable", kSensorData);
+  auto transient = peer.CreateReader<msgs::Twist>(
+      "rt/test_qos_volatile", {Reliability::kReliable, Durability::kTransientLocal, 1},
+      [](const msgs::Twist&) {});
+  auto has = [&](QosEvent::Kind kind, const char* topic, const char* policy) {
+    return std::any_of(events.begin(), events.end(), [&](const QosEvent& e) {
+      return e.kind == kind && e.topic == topic && e.policy == policy && e.total >= 1;
+    });
+  };
+  std::unique_lock<std::mutex> lock(mutex);
+  EXPECT_TRUE(cv.wait_for(lock, kMatchTimeout,
+                          [&] {
+                            return has(QosEvent::Kind::kRequestedIncompatibleQos,
+                                       "rt/test_qos_reliable", "RELIABILITY") &&
+                                   has(QosEvent::Kind::kOfferedIncompatibleQos,
+                                       "rt/test_qos_volatile", "DURABILITY");
+                          }))
+      << events.size() << " events";
+  EXPECT_EQ(reader->matched(), 0);
+  EXPECT_EQ(writer->matched(), 0);
+}
+
+TEST(TransportNames, QosPoliciesAndEvents) {
+  EXPECT_EQ(QosPolicyName(2), "DURABILITY");
+  EXPECT_EQ(QosPolicyName(11), "RELIABILITY");
+  EXPECT_EQ(QosPolicyName(23), "DATA_REPRESENTATION");
+  EXPECT_EQ(QosPolicyName(99), "policy 99");
+  EXPECT_STREQ(QosEventName(QosEvent::Kind::kRequestedIncompatibleQos),
+               "requested_incompatible_qos");
 }
 
 /// Two participants of one backend share its domain; deleting one keeps the
