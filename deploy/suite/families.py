@@ -120,6 +120,7 @@ class Instance:
     routes: list = None
     enter: list = None       # per person: when they appear [s] (0: at the start)
     distracted: list = None  # per person: True = never attends to the robot
+    walls: list = None       # [[(x, y), ...]]: polylines, 0.2 m thick (scenario.proto Wall)
 
 
 def _scatter(rng, count, box, spacing, avoid=()):
@@ -227,6 +228,16 @@ def _distracted(rng):
                     distracted=[rng.random() < 0.35 for _ in people])
 
 
+def _doorway(rng):
+    # A wall across the way with one 1.6 m door: people come through it from
+    # the goal's side, the robot must go through against them.
+    door = rng.uniform(-1.0, 1.0)
+    walls = [[(0.0, -8.0), (0.0, door - 0.8)], [(0.0, door + 0.8), (0.0, 8.0)]]
+    people = _scatter(rng, 10, (0.8, 4.5, -3.0, 3.0), 0.8)
+    routes = [[(0.0, door), (-12.0, y)] for _, y in people]
+    return Instance(people, (-1.0, 0.0), routes=routes, walls=walls)
+
+
 FAMILIES = {
     "random": _random,
     "crowd20": _crowd(20, (-3, 3, -2.5, 2.5)),
@@ -239,6 +250,7 @@ FAMILIES = {
     "two_way": _two_way,
     "cross_flows": _cross_flows,
     "distracted": _distracted,
+    "doorway": _doorway,
 }
 
 
@@ -278,8 +290,10 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
     if inst.social_force and profile.fit_social_force:
         predictor = _model(profile, velocity, inst.field_of_view, social_force_gain())
     obstacles = "\n".join(
-        f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
-        for x, y, r in inst.obstacles)
+        [f"  obstacles {{ center {{ x: {x:.4f} y: {y:.4f} }} radius: {r:.4f} }}"
+         for x, y, r in inst.obstacles]
+        + ["  walls { " + "".join(f"points {{ x: {x:.4f} y: {y:.4f} }} " for x, y in wall)
+           + "thickness: 0.2 }" for wall in inst.walls or []])
     if inst.routes is None:
         people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
     else:

@@ -56,6 +56,19 @@ class FamiliesTest(unittest.TestCase):
         self.assertIn('modes { name: "distracted" attentive: false }',
                       families.scenario_text("distracted", families.PROFILES["realistic"], 1))
 
+    def test_doorway_has_one_door_the_people_walk_through(self):
+        for seed in SEEDS:
+            inst = families.FAMILIES["doorway"](random.Random(f"doorway/{seed}"))
+            (lower, upper) = inst.walls
+            self.assertAlmostEqual(upper[0][1] - lower[1][1], 1.6)  # the door
+            door = 0.5 * (upper[0][1] + lower[1][1])
+            for (x, _), route in zip(inst.people, inst.routes):
+                self.assertGreater(x, 0.5)  # on the goal's side
+                self.assertEqual(route[0], (0.0, door))
+        text = families.scenario_text("doorway", families.PROFILES["realistic"], 1)
+        self.assertEqual(text.count("walls {"), 2)
+        self.assertEqual(text.count("thickness: 0.2"), 2)
+
     def test_obstacles_leave_start_and_goal_free(self):
         for seed in SEEDS:
             inst = families.FAMILIES["random"](random.Random(f"random/{seed}"))

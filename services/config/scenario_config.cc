@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "idl/config/scenario.pb.h"
+#include "predictor/walls.h"
 #include "services/config/map_file.h"
 #include "services/config/text_format_errors.h"
 
@@ -35,6 +37,10 @@ using ParseLocation = pb::TextFormat::ParseLocation;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxMonteCarloParticles = 1000000;
+constexpr int kMaxWallPoints = 100000;  ///< per wall
+/// [m] around the walls in the grid drawn for them without a map: beyond
+/// the people's influence radius and the barriers' range of the profiles.
+constexpr double kWallGridMargin = 3.0;
 
 template <typename T>
 std::string Show(T value) {
@@ -88,8 +94,14 @@ class Node {
   }
 
   ParseLocation Location(const char* name, int index) const {
+    const pb::FieldDescriptor* field = Field(name);
+    if (field->is_repeated() && index < 0) {
+      // The repeated field as a whole: where its first value is.
+      if (message_->GetReflection()->FieldSize(*message_, field) == 0) return location_;
+      index = 0;
+    }
     if (tree_ != nullptr) {
-      const ParseLocation loc = tree_->GetLocation(Field(name), index);
+      const ParseLocation loc = tree_->GetLocation(field, index);
       if (loc.line >= 0) {
         return loc;
       }
@@ -228,17 +240,71 @@ bool ParseVariantName(const std::string& name, PredictionConfig* out) {
 
 // --- sections ---------------------------------------------------------------
 
-void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_name,
-               Scenario* s) {
+Wall ReadWall(const Node& node, const cfg::Wall& m) {
+  Wall wall;
+  wall.closed = m.closed();
+  SP_DOUBLE(node, m, thickness, Rule::kNonNegative, wall.thickness);
+  const int least = wall.closed ? 3 : 2;
+  if (m.points_size() < least) {
+    node.Fail("points", "has " + std::to_string(m.points_size()) + " points, at least " +
+                            std::to_string(least) + (wall.closed ? " for a closed wall" : ""));
+  }
+  if (m.points_size() > kMaxWallPoints) {
+    node.Fail("points", "has " + std::to_string(m.points_size()) + " points, at most " +
+                            std::to_string(kMaxWallPoints));
+  }
+  for (int i = 0; i < m.points_size(); ++i) {
+    wall.points.push_back(
+        ReadVec2(node.Child(m.points(i), "points", i), m.points(i), Rule::kFinite));
+  }
+  return wall;
+}
+
+void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_name, Scenario* s) {
+  std::optional<OccupancyGrid> grid;
   if (w.has_map()) {
     if (w.map().empty()) node.Fail("map", "must name a map_server YAML file");
     std::filesystem::path path = w.map();
     if (path.is_relative()) path = std::filesystem::path(source_name).parent_path() / path;
     try {
-      s->planner.cost.map = std::make_shared<const DistanceField>(LoadMapFile(path.string()));
+      grid = LoadMapFile(path.string());
     } catch (const std::invalid_argument& e) {
       node.Fail("map", e.what());
     }
+  }
+  if (w.has_wall_resolution() && grid.has_value()) {
+    node.Fail("wall_resolution", "applies only without a map (walls are drawn into the map)");
+  }
+  double resolution = 0.05;
+  SP_DOUBLE(node, w, wall_resolution, Rule::kPositive, resolution);
+  if (resolution < 0.01 || resolution > 1.0) {
+    node.Fail("wall_resolution", "must be in [0.01, 1] m, got " + Show(resolution));
+  }
+  std::vector<Wall> walls;
+  for (int i = 0; i < w.walls_size(); ++i) {
+    const Node wn = node.Child(w.walls(i), "walls", i);
+    walls.push_back(ReadWall(wn, w.walls(i)));
+    if (grid.has_value()) {
+      const Eigen::Vector2d lo = grid->origin;
+      const Eigen::Vector2d hi = lo + grid->resolution * Eigen::Vector2d(grid->width, grid->height);
+      for (int k = 0; k < static_cast<int>(walls.back().points.size()); ++k) {
+        const Eigen::Vector2d& p = walls.back().points[k];
+        if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) {
+          wn.Fail("points", "(" + Show(p.x()) + ", " + Show(p.y()) + ") lies outside the map", k);
+        }
+      }
+    }
+  }
+  if (!walls.empty() && !grid.has_value()) {
+    try {
+      grid = GridAround(walls, resolution, kWallGridMargin);
+    } catch (const std::invalid_argument& e) {
+      node.Fail("walls", e.what());
+    }
+  }
+  if (grid.has_value()) {
+    DrawWalls(walls, &*grid);
+    s->planner.cost.map = std::make_shared<const DistanceField>(*grid);
   }
   if (w.obstacles_size() == 0) {
     return;
@@ -478,8 +544,7 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
     node.Fail(m.has_samples() ? "samples" : "horizon",
               "samples x horizon = " + Show(static_cast<long long>(out->samples) * out->horizon) +
                   ": the control samples alone would take " +
-                  Show(static_cast<long long>(sample_bytes / (1 << 20))) +
-                  " MiB, more than 4 GiB");
+                  Show(static_cast<long long>(sample_bytes / (1 << 20))) + " MiB, more than 4 GiB");
   }
   SP_DOUBLE(node, m, noise_variance, Rule::kPositive, out->noise_variance);
   SP_BOOL(m, clip_noise, out->clip_noise);
@@ -488,7 +553,8 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   SP_BOOL(m, normalize_costs, out->normalize_costs);
   SP_DOUBLE(node, m, target_ess, Rule::kNonNegative, out->target_ess);
   if (out->target_ess >= 1.0) {
-    node.Fail("target_ess", "must be < 1 (a fraction of the samples), got " + Show(out->target_ess));
+    node.Fail("target_ess",
+              "must be < 1 (a fraction of the samples), got " + Show(out->target_ess));
   }
   if (m.has_initial_control()) {
     out->initial_control = ReadVec2(node.Child(m.initial_control(), "initial_control"),
@@ -500,9 +566,8 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   SP_INT_RANGE(node, m, threads, 0, kMaxThreads, out->threads);
   SP_DOUBLE(node, m, noise_correlation, Rule::kNonNegative, out->noise_correlation);
   if (out->noise_correlation >= 1.0) {
-    node.Fail("noise_correlation",
-              "must be < 1 (1 would never change a sample's noise), got " +
-                  Show(out->noise_correlation));
+    node.Fail("noise_correlation", "must be < 1 (1 would never change a sample's noise), got " +
+                                       Show(out->noise_correlation));
   }
   if (m.has_precision()) {
     out->precision = MapEnum(node, "precision", m.precision(),
@@ -517,9 +582,9 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
   SP_DOUBLE(node, c, obstacle_weight, Rule::kNonNegative, out->obstacle_weight);
   SP_DOUBLE(node, c, risk_alpha, Rule::kNonNegative, out->risk_alpha);
   if (c.has_risk_form()) {
-    out->risk_form = MapEnum(node, "risk_form", c.risk_form(),
-                             {std::pair{cfg::Cost::MIN, RiskForm::kMin},
-                              std::pair{cfg::Cost::SUM, RiskForm::kSum}});
+    out->risk_form = MapEnum(
+        node, "risk_form", c.risk_form(),
+        {std::pair{cfg::Cost::MIN, RiskForm::kMin}, std::pair{cfg::Cost::SUM, RiskForm::kSum}});
   }
   SP_DOUBLE(node, c, robot_radius, Rule::kNonNegative, out->robot_radius);
   SP_DOUBLE(node, c, agent_radius, Rule::kNonNegative, out->agent_radius);

@@ -125,6 +125,32 @@ TEST(HospitalScenario, LoadsTheMapAndTheRoutes) {
   EXPECT_EQ(s.planner.robot.kind, RobotKind::kUnicycle);
 }
 
+// Walls drawn into the map must lie on it; the map's own cells stay.
+TEST(HospitalScenario, WallsAreDrawnIntoTheMap) {
+  const std::string map = "world { map: \"hospital/map.yaml\" ";
+  const Scenario plain = ParseScenarioText(map + "}", kDeployDir + "/x.pbtxt");
+  const Scenario walled = ParseScenarioText(
+      map + "walls { points { x: 0 y: 1 } points { x: 1 y: 1 } } }", kDeployDir + "/x.pbtxt");
+  EXPECT_FALSE(plain.planner.cost.map->Occupied({0.5, 1.0}));
+  EXPECT_TRUE(walled.planner.cost.map->Occupied({0.5, 1.0}));
+  EXPECT_EQ(walled.planner.cost.map->lo(), plain.planner.cost.map->lo());
+  for (const std::string& extra :
+       {std::string("walls { points { x: 0 y: 1 } points { x: 100 y: 1 } } }"),
+        std::string("wall_resolution: 0.1 }")}) {
+    try {
+      ParseScenarioText(map + extra, kDeployDir + "/x.pbtxt");
+      ADD_FAILURE() << "no error for " << extra;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("world.walls[0].points[1]: (100, 1) lies outside the map") !=
+                      std::string::npos ||
+                  what.find("world.wall_resolution: applies only without a map") !=
+                      std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST(HospitalScenario, AMissingMapIsAConfigError) {
   try {
     ParseScenarioText("world { map: \"no_such_map.yaml\" }", kDeployDir + "/x.pbtxt");

@@ -72,6 +72,48 @@ TEST(ScenarioConfig, UnsetFieldsKeepDefaultsInsideSetMessages) {
   EXPECT_EQ(s.predictor_model.gain, 2.0);
 }
 
+// Walls without a map: drawn into a grid around them, which every obstacle
+// term then uses (the distance to a 0.2 m thick wall, to a cell).
+TEST(ScenarioConfig, WallsAsSegmentsAndPolygons) {
+  const Scenario s = ParseScenarioText(
+      "world {\n"
+      "  walls { points { x: 0 y: -1 } points { x: 0 y: 1 } thickness: 0.2 }\n"
+      "  walls { points { x: 3 y: 0 } points { x: 4 y: 0 } points { x: 4 y: 1 } closed: true }\n"
+      "}\n",
+      "t.pbtxt");
+  ASSERT_NE(s.planner.cost.map, nullptr);
+  EXPECT_TRUE(s.planner.cost.map->Occupied({0.0, 0.0}));
+  EXPECT_TRUE(s.planner.cost.map->Occupied({3.8, 0.3}));  // inside the triangle
+  EXPECT_FALSE(s.planner.cost.map->Occupied({1.5, 0.0}));
+  EXPECT_NEAR(s.planner.cost.map->Distance({1.0, 0.0}), 0.9, 0.075);
+  EXPECT_NEAR(s.planner.cost.map->resolution(), 0.05, 1e-12);
+  // 3 m around the walls.
+  EXPECT_LE(s.planner.cost.map->lo().x(), -3.1);
+  EXPECT_GE(s.planner.cost.map->hi().x(), 7.0);
+  EXPECT_EQ(ParseScenarioText("world { walls { points { x: 0 y: 0 } points { x: 1 y: 0 } } "
+                              "wall_resolution: 0.1 }",
+                              "t.pbtxt")
+                .planner.cost.map->resolution(),
+            0.1);
+}
+
+TEST(ScenarioConfig, BadWallsAreRefusedWithTheirPlace) {
+  EXPECT_EQ(ErrorOf("world {\n  walls { points { x: 0 y: 0 } }\n}"),
+            "t.pbtxt:2:11: world.walls[0].points: has 1 points, at least 2");
+  EXPECT_EQ(ErrorOf("world { walls { points { x: 0 y: 0 } points { x: 1 y: 0 } closed: true } }"),
+            "t.pbtxt:1:17: world.walls[0].points: has 2 points, at least 3 for a closed wall");
+  EXPECT_EQ(ErrorOf("world { walls { points { x: 0 y: 0 } points { x: nan y: 0 } } }"),
+            "t.pbtxt:1:47: world.walls[0].points[1].x: must be finite, got nan");
+  EXPECT_EQ(ErrorOf("world { walls { points { x: 0 y: 0 } points { x: 1 y: 0 } thickness: -1 } }"),
+            "t.pbtxt:1:59: world.walls[0].thickness: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("world { walls { points { x: 0 y: 0 } points { x: 1 y: 0 } } "
+                    "wall_resolution: 2 }"),
+            "t.pbtxt:1:61: world.wall_resolution: must be in [0.01, 1] m, got 2");
+  EXPECT_NE(ErrorOf("world { walls { points { x: 0 y: 0 } points { x: 1e6 y: 1e6 } } }")
+                .find("world.walls: walls: they span"),
+            std::string::npos);
+}
+
 TEST(ScenarioConfig, DtDrivesSimulationAndPlanner) {
   const Scenario s = ParseScenarioText("dt: 0.1", "t.pbtxt");
   EXPECT_EQ(s.dt, 0.1);
@@ -407,8 +449,7 @@ TEST(ScenarioConfig, GeodesicGoal) {
   EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.cost.geodesic_goal);
   EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.cost.linear_goal);
   EXPECT_TRUE(ParseScenarioText("cost { linear_goal: true }", "t.pbtxt").planner.cost.linear_goal);
-  const Scenario s =
-      ParseScenarioText("cost { geodesic_goal { resolution: 0.05 } }", "t.pbtxt");
+  const Scenario s = ParseScenarioText("cost { geodesic_goal { resolution: 0.05 } }", "t.pbtxt");
   EXPECT_TRUE(s.planner.cost.geodesic_goal);
   EXPECT_EQ(s.planner.cost.geodesic_resolution, 0.05);
   EXPECT_EQ(s.planner.cost.geodesic_clearance, 0.1);  // default
@@ -419,8 +460,10 @@ TEST(ScenarioConfig, GeodesicGoal) {
 }
 
 TEST(ScenarioConfig, GoalYawTolerance) {
-  EXPECT_LT(ParseScenarioText("", "t.pbtxt").goal_checker.yaw_tolerance, 0.0);  // heading not checked
-  EXPECT_EQ(ParseScenarioText("goal_yaw_tolerance: 0.25", "t.pbtxt").goal_checker.yaw_tolerance, 0.25);
+  EXPECT_LT(ParseScenarioText("", "t.pbtxt").goal_checker.yaw_tolerance,
+            0.0);  // heading not checked
+  EXPECT_EQ(ParseScenarioText("goal_yaw_tolerance: 0.25", "t.pbtxt").goal_checker.yaw_tolerance,
+            0.25);
 }
 
 TEST(ScenarioConfigErrors, SizesAreBounded) {
