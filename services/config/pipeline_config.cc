@@ -250,6 +250,10 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.planner.stamp_resync_after = planner.Count("stamp_resync_after", pl.stamp_resync_after());
   }
   if (pl.has_frame_id()) c.planner.frame_id = pl.frame_id();
+  if (pl.has_transform_tolerance_ms()) {
+    c.planner.transform_tolerance_ns =
+        planner.NonNegativeMs("transform_tolerance_ms", pl.transform_tolerance_ms());
+  }
   if (pl.has_verify_samples()) {
     c.planner.verify_samples = pl.verify_samples();
     if (c.planner.verify_samples < 0 || c.planner.verify_samples > kMaxSamples) {
@@ -291,6 +295,25 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     sim.Fail("steps", "must be >= 0, got " + std::to_string(c.simulator.steps));
   }
   if (s.has_frame_id()) c.simulator.frame_id = s.frame_id();
+  if (s.has_odom_frame()) c.simulator.odom_frame = s.odom_frame();
+  for (const auto& [name, frame] :
+       {std::pair<const char*, const std::string&>{"frame_id", c.simulator.frame_id},
+        {"odom_frame", c.simulator.odom_frame}}) {
+    if (frame.empty() || frame == "base_link") {
+      sim.Fail(name, "must name a frame other than base_link, got \"" + frame + "\"");
+    }
+  }
+  if (s.has_odom_offset()) {
+    const auto& o = s.odom_offset();
+    c.simulator.odom_offset = {o.x(), o.y(), o.theta()};
+    if (!c.simulator.odom_offset.allFinite() ||
+        c.simulator.odom_offset.head<2>().cwiseAbs().maxCoeff() > 1e6) {
+      sim.Fail("odom_offset", "must be finite and within 1e6 m");
+    }
+    if (c.simulator.odom_frame == c.simulator.frame_id && !c.simulator.odom_offset.isZero()) {
+      sim.Fail("odom_offset", "needs an odom_frame other than frame_id");
+    }
+  }
   return c;
 }
 

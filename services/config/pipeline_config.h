@@ -5,6 +5,7 @@
 // (checked at run time by a hash, ParamsHash).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -18,8 +19,8 @@ namespace sigmaplan {
 struct EstimatorConfig {
   /// 0: beliefs after every detections batch; > 0: at this rate, predicted to now.
   double publish_rate_hz{0.0};
-  std::string frame_id{"map"};         ///< detections in another frame are rejected
-  bool detections_best_effort{false};  ///< reader QoS: true accepts best-effort trackers
+  std::string frame_id{"map"};                    ///< detections in another frame are rejected
+  bool detections_best_effort{false};             ///< reader QoS: true accepts best-effort trackers
   std::int64_t max_future_stamp_ns{500'000'000};  ///< detections stamped further ahead: refused
   int stamp_resync_after{20};  ///< stamps back this often in a row: the tracker restarts
 };
@@ -46,6 +47,8 @@ struct PlannerServiceConfig {
   /// Beliefs' detections or odometry stamped longer ago (this host's clock):
   /// stop. 0: off; not used in lockstep (simulated time).
   std::int64_t max_stamp_age_ns{300'000'000};
+  /// Dynamic transforms taking odometry into frame_id: stamped within this of it.
+  std::int64_t transform_tolerance_ns{500'000'000};
 };
 
 struct WorkerConfig {
@@ -59,6 +62,8 @@ struct SimulatorConfig {
   std::uint64_t seed{1};
   int steps{0};  ///< 0: the scenario's episode_steps
   std::string frame_id{"map"};
+  std::string odom_frame{"odom"};  ///< odometry's frame; frame_id: no odom frame
+  Eigen::Vector3d odom_offset{Eigen::Vector3d::Zero()};  ///< odom_frame in frame_id [x, y, yaw]
 };
 
 struct PipelineConfig {

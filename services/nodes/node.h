@@ -154,6 +154,16 @@ std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& co
                                                         const std::string& role,
                                                         Counters* counters);
 
+/// tf2_ros's QoS: /tf reliable, volatile, keep last 100; /tf_static
+/// reliable, transient local (a late listener gets the static tree), keep
+/// last 1 on the broadcaster and 100 on the listener (tf2_ros/qos.hpp).
+inline constexpr transport::Qos kTfQos{transport::Reliability::kReliable,
+                                       transport::Durability::kVolatile, 100};
+inline constexpr transport::Qos kTfStaticWriterQos{transport::Reliability::kReliable,
+                                                   transport::Durability::kTransientLocal, 1};
+inline constexpr transport::Qos kTfStaticReaderQos{transport::Reliability::kReliable,
+                                                   transport::Durability::kTransientLocal, 100};
+
 /// Topic names (ROS 2 names; the wire name is transport::RosTopic(name)).
 namespace topics {
 inline constexpr const char* kCmdVel = "cmd_vel";
@@ -162,6 +172,8 @@ inline constexpr const char* kGoalPose = "goal_pose";
 inline constexpr const char* kGlobalPlan = "plan";
 inline constexpr const char* kLocalPlan = "local_plan";
 inline constexpr const char* kClock = "clock";
+inline constexpr const char* kTf = "tf";
+inline constexpr const char* kTfStatic = "tf_static";
 inline constexpr const char* kDetections = "sigmaplan/detections";
 inline constexpr const char* kBeliefs = "sigmaplan/beliefs";
 inline constexpr const char* kEstimatorStatus = "sigmaplan/estimator_status";

@@ -17,6 +17,7 @@
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
 #include "services/nodes/stamp_guard.h"
+#include "services/nodes/tf_buffer.h"
 #include "simulator/scenario.h"
 
 namespace sigmaplan::nodes {
@@ -86,6 +87,12 @@ class PlannerNode {
     readers_.push_back(participant_->CreateReader<msgs::Odometry>(
         RosTopic(topics::kOdom), transport::kSensorData,
         [this](const msgs::Odometry& m) { OnOdometry(m); }, error(topics::kOdom)));
+    readers_.push_back(participant_->CreateReader<msgs::TfMessage>(
+        RosTopic(topics::kTf), kTfQos, [this](const msgs::TfMessage& m) { OnTf(m, false); },
+        error(topics::kTf)));
+    readers_.push_back(participant_->CreateReader<msgs::TfMessage>(
+        RosTopic(topics::kTfStatic), kTfStaticReaderQos,
+        [this](const msgs::TfMessage& m) { OnTf(m, true); }, error(topics::kTfStatic)));
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
         RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); },
         error(topics::kGoalPose)));
@@ -205,15 +212,37 @@ class PlannerNode {
                                                    std::to_string(kMaxPositionCoordinate) + " m");
       return;
     }
-    // The pose is planned on as it is (no tf): it must be in the planning frame.
+    msgs::Odometry odom = m;
     if (m.header.frame_id != config_.planner.frame_id) {
-      Reject("rejected_odometry_frame", "odometry in frame '" + m.header.frame_id +
-                                            "', expected '" + config_.planner.frame_id + "'");
-      return;
+      // REP 105 odometry: into the planning frame through /tf, as Nav2's
+      // controllers take the robot's pose.
+      Transform2 planning_from_odom;
+      std::string why;
+      if (!tf_.Lookup(config_.planner.frame_id, m.header.frame_id, m.header.stamp_ns,
+                      config_.planner.transform_tolerance_ns, &planning_from_odom, &why)) {
+        Reject("rejected_odometry_no_transform", "odometry in frame '" + m.header.frame_id +
+                                                     "' cannot be had in '" +
+                                                     config_.planner.frame_id + "': " + why);
+        return;
+      }
+      const Transform2 pose =
+          Compose(planning_from_odom, Transform2{m.pose.x, m.pose.y, m.pose.yaw});
+      odom.header.frame_id = config_.planner.frame_id;
+      odom.pose = {pose.x, pose.y, pose.yaw};
     }
-    odom_ = m;
+    odom_ = odom;
     odom_rx_ns_ = SteadyNs();
     cv_.notify_all();
+  }
+
+  void OnTf(const msgs::TfMessage& m, bool is_static) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const msgs::TransformStamped& t : m.transforms) {
+      std::string why;
+      if (!tf_.Set(t, is_static, kMaxPositionCoordinate, &why)) {
+        Reject(is_static ? "rejected_tf_static" : "rejected_tf", why);
+      }
+    }
   }
 
   void OnGoal(const msgs::PoseStamped& m) {
@@ -785,7 +814,8 @@ class PlannerNode {
   std::optional<msgs::AgentBeliefs> beliefs_;
   StampGuard belief_stamps_{config_.planner.max_future_stamp_ns,
                             config_.planner.stamp_resync_after};
-  std::optional<msgs::Odometry> odom_;
+  std::optional<msgs::Odometry> odom_;  ///< in the planning frame
+  TfBuffer tf_;
   std::int64_t beliefs_rx_ns_{0};
   std::int64_t odom_rx_ns_{0};
   bool new_beliefs_{false};

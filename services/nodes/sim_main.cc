@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "services/nodes/node.h"
+#include "services/nodes/tf_buffer.h"
 #include "services/tools/cli.h"
 #include "services/tools/output.h"
 #include "services/tools/report.h"
@@ -24,6 +25,7 @@ namespace sigmaplan::nodes {
 namespace {
 
 constexpr const char* kRole = "sim";
+constexpr const char* kBaseLink = "base_link";
 
 class SimNode {
  public:
@@ -39,6 +41,17 @@ class SimNode {
         participant_->CreateWriter<msgs::AgentDetections>(RosTopic(topics::kDetections), q);
     truth_ = participant_->CreateWriter<msgs::AgentStates>(RosTopic(topics::kGroundTruth), q);
     clock_ = participant_->CreateWriter<msgs::Clock>(RosTopic(topics::kClock), q);
+    tf_ = participant_->CreateWriter<msgs::TfMessage>(RosTopic(topics::kTf), kTfQos);
+    if (HasOdomFrame()) {
+      // The localiser's map -> odom, constant here: the simulated odometry
+      // does not drift.
+      tf_static_ = participant_->CreateWriter<msgs::TfMessage>(RosTopic(topics::kTfStatic),
+                                                               kTfStaticWriterQos);
+      const Eigen::Vector3d& o = config_.simulator.odom_offset;
+      tf_static_->Write(msgs::TfMessage{{{{WallNs(), config_.simulator.frame_id},
+                                          config_.simulator.odom_frame,
+                                          {o.x(), o.y(), o.z()}}}});
+    }
     auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
     readers_.push_back(participant_->CreateReader<msgs::Twist>(
         RosTopic(topics::kCmdVel), q,
@@ -212,6 +225,9 @@ class SimNode {
     return !g_stop.load();
   }
 
+  /// Odometry in a frame of its own (REP 105), not the world frame.
+  bool HasOdomFrame() const { return config_.simulator.odom_frame != config_.simulator.frame_id; }
+
   void Publish(std::int64_t stamp) {
     const std::string& frame = config_.simulator.frame_id;
     {
@@ -220,12 +236,17 @@ class SimNode {
       if (sent_.size() > 256) sent_.pop_front();
     }
     clock_->Write(msgs::Clock{stamp});  // the clock every stamp is on
+    // REP 105: odometry (and odom -> base_link) in the odom frame, whose
+    // origin lies at odom_offset in the world frame.
+    const Transform2 in_world{world_.robot().x(), world_.robot().y(), world_.robot().z()};
+    const Transform2 in_odom = HasOdomFrame() ? Compose(odom_from_world_, in_world) : in_world;
     msgs::Odometry odom;
-    odom.header = {stamp, frame};
-    odom.child_frame_id = "base_link";
-    odom.pose = {world_.robot().x(), world_.robot().y(), world_.robot().z()};
+    odom.header = {stamp, HasOdomFrame() ? config_.simulator.odom_frame : frame};
+    odom.child_frame_id = kBaseLink;
+    odom.pose = {in_odom.x, in_odom.y, in_odom.yaw};
     odom.twist = BodyTwist();
     odom_->Write(odom);
+    tf_->Write(msgs::TfMessage{{{odom.header, kBaseLink, odom.pose}}});
     msgs::AgentStates truth;
     truth.header = {stamp, frame};
     const TruthAgents& agents = world_.agents();
@@ -370,6 +391,12 @@ class SimNode {
   std::unique_ptr<transport::Writer<msgs::AgentDetections>> detections_;
   std::unique_ptr<transport::Writer<msgs::AgentStates>> truth_;
   std::unique_ptr<transport::Writer<msgs::Clock>> clock_;
+  std::unique_ptr<transport::Writer<msgs::TfMessage>> tf_;
+  std::unique_ptr<transport::Writer<msgs::TfMessage>> tf_static_;  ///< with an odom frame
+  /// world -> odometry frame: the inverse of odom_offset.
+  const Transform2 odom_from_world_ =
+      Inverse({config_.simulator.odom_offset.x(), config_.simulator.odom_offset.y(),
+               config_.simulator.odom_offset.z()});
   std::vector<std::unique_ptr<transport::Reader>> readers_;
   std::unique_ptr<transport::Reader> odom_watch_reader_;  ///< only counts writers
   std::vector<WriterWatch> watches_;

@@ -60,6 +60,19 @@ struct Clock {
   std::int64_t clock_ns{0};
 };
 
+/// geometry_msgs/TransformStamped (planar): the pose of child_frame_id in
+/// header.frame_id, a translation in the plane and a rotation about z.
+struct TransformStamped {
+  Header header;
+  std::string child_frame_id;
+  Pose2 transform;
+};
+
+/// tf2_msgs/TFMessage: what /tf and /tf_static carry.
+struct TfMessage {
+  std::vector<TransformStamped> transforms;
+};
+
 /// visualization_msgs/Marker (the fields RViz needs for the shapes used here).
 struct Marker {
   enum Type : std::int32_t {
@@ -283,7 +296,8 @@ struct AgentStates {
   X(WorkerStatus, sigmaplan_msgs, WorkerStatus)       \
   X(EstimatorStatus, sigmaplan_msgs, EstimatorStatus) \
   X(AgentStates, sigmaplan_msgs, AgentStates)         \
-  X(ParticipantEntitiesInfo, rmw_dds_common, ParticipantEntitiesInfo)
+  X(ParticipantEntitiesInfo, rmw_dds_common, ParticipantEntitiesInfo) \
+  X(TfMessage, tf2_msgs, TFMessage)
 
 /// One id per message type, for the type-erased backend interface.
 enum class MessageType {
@@ -322,6 +336,7 @@ inline std::uint32_t MaxSampleBytes(MessageType type) {
     case MessageType::kOdometry:
       return 64 * kKiB;
     case MessageType::kParticipantEntitiesInfo:  // ~48 bytes an endpoint
+    case MessageType::kTfMessage:                // ~100 bytes a transform
       return 1 * kMiB;
     case MessageType::kPlanMsg:
     case MessageType::kPlannerStatus:

@@ -67,3 +67,10 @@ add_test(NAME pipeline_two_hosts
           ${PROJECT_SOURCE_DIR} 129 ${two_hosts_vendors})
 set_tests_properties(pipeline_two_hosts PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+# tf: odometry in an odom frame offset from the world, taken back through
+# /tf_static by the planner (the simulator on one vendor, the planner on the
+# other where both are built).
+add_test(NAME pipeline_tf
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tf_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 127 ${two_hosts_vendors})
+set_tests_properties(pipeline_tf PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)

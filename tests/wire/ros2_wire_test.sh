@@ -36,7 +36,10 @@ echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}"
 
 [ -x "${FAKE}" ] || fail "${FAKE} is not built"
 case "${MODE}" in
-  sim | planner) ARGS=() ;;
+  # The simulator's odometry is in the odom frame (REP 105); the fake
+  # robot's, in planner mode, in map (the planner's frame: no tf needed).
+  sim) ARGS=(--frame-id odom) ;;
+  planner) ARGS=() ;;
   graph)
     ARGS=(--expect-node sigmaplan_estimator --expect-node sigmaplan_planner
       --expect-writer sigmaplan_planner=rt/cmd_vel --expect-reader sigmaplan_planner=rt/odom

@@ -218,6 +218,33 @@ TEST_F(PipelineConfigFiles, RosGraphAndNodePrefix) {
                 "node name (letters, digits and '_', not starting with a digit)");
 }
 
+TEST_F(PipelineConfigFiles, OdometryFramesAndTransforms) {
+  File("s.pbtxt", Slurp(kScenario));
+  const PipelineConfig d = LoadPipelineFile(File("d.pbtxt", "scenario: \"s.pbtxt\"\n"));
+  EXPECT_EQ(d.simulator.odom_frame, "odom");
+  EXPECT_TRUE(d.simulator.odom_offset.isZero());
+  EXPECT_EQ(d.planner.transform_tolerance_ns, 500'000'000);
+  const PipelineConfig c = LoadPipelineFile(
+      File("q.pbtxt",
+           "scenario: \"s.pbtxt\"\nplanner { transform_tolerance_ms: 50 }\n"
+           "simulator { odom_frame: \"odom_wheels\" odom_offset { x: 1 y: -2 theta: 0.5 } }\n"));
+  EXPECT_EQ(c.simulator.odom_frame, "odom_wheels");
+  EXPECT_EQ(c.simulator.odom_offset, Eigen::Vector3d(1, -2, 0.5));
+  EXPECT_EQ(c.planner.transform_tolerance_ns, 50'000'000);
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nsimulator { odom_frame: \"base_link\" }\n"),
+            dir_ +
+                "/p.pbtxt:2:13: simulator.odom_frame: must name a frame other than base_link, "
+                "got \"base_link\"");
+  EXPECT_EQ(
+      ErrorOf("scenario: \"s.pbtxt\"\nsimulator { odom_frame: \"map\" odom_offset { x: 1 } }\n"),
+      dir_ + "/p.pbtxt:2:31: simulator.odom_offset: needs an odom_frame other than frame_id");
+  EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\nsimulator { odom_offset { x: inf } }\n"),
+            dir_ + "/p.pbtxt:2:13: simulator.odom_offset: must be finite and within 1e6 m");
+  EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { transform_tolerance_ms: -1 }\n")
+                .find("planner.transform_tolerance_ms: must be a duration in [0, 1e9] ms"),
+            std::string::npos);
+}
+
 TEST_F(PipelineConfigFiles, DurationsAreMillisecondsToNanoseconds) {
   File("s.pbtxt", Slurp(kScenario));
   const PipelineConfig c =

@@ -564,6 +564,33 @@ bool FromWire(const Wire<msgs::AgentStates>::Type& in, msgs::AgentStates* out, s
   return true;
 }
 
+// ---- tf2_msgs ----
+
+void ToWire(const msgs::TfMessage& in, Wire<msgs::TfMessage>::Type* out, Arena* arena) {
+  auto* transforms = Resize(&out->transforms, in.transforms.size(), arena);
+  for (std::size_t i = 0; i < in.transforms.size(); ++i) {
+    const msgs::TransformStamped& t = in.transforms[i];
+    HeaderToWire(t.header, &transforms[i].header, arena);
+    transforms[i].child_frame_id = arena->String(t.child_frame_id);
+    transforms[i].transform.translation = {t.transform.x, t.transform.y, 0.0};
+    transforms[i].transform.rotation = {0.0, 0.0, wire::QuaternionZ(t.transform.yaw),
+                                        wire::QuaternionW(t.transform.yaw)};
+  }
+}
+bool FromWire(const Wire<msgs::TfMessage>::Type& in, msgs::TfMessage* out, std::string*) {
+  out->transforms.resize(in.transforms._length);
+  for (std::uint32_t i = 0; i < in.transforms._length; ++i) {
+    const auto& w = in.transforms._buffer[i];
+    msgs::TransformStamped& t = out->transforms[i];
+    HeaderFromWire(w.header, &t.header);
+    t.child_frame_id = FromCString(w.child_frame_id);
+    const auto& q = w.transform.rotation;
+    t.transform = {w.transform.translation.x, w.transform.translation.y,
+                   wire::YawOf(q.x, q.y, q.z, q.w)};
+  }
+  return true;
+}
+
 // ---- rmw_dds_common ----
 
 namespace {

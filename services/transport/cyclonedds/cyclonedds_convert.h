@@ -28,6 +28,7 @@
 #include "sigmaplan_msgs/msg/RolloutCosts.h"
 #include "sigmaplan_msgs/msg/RolloutRequest.h"
 #include "sigmaplan_msgs/msg/WorkerStatus.h"
+#include "tf2_msgs/msg/TFMessage.h"
 #include "visualization_msgs/msg/MarkerArray.h"
 
 namespace sigmaplan::transport::cyclonedds {

@@ -535,6 +535,38 @@ bool FromWire(const Wire<msgs::AgentStates>::Type& in, msgs::AgentStates* out, s
   return true;
 }
 
+// ---- tf2_msgs ----
+
+void ToWire(const msgs::TfMessage& in, Wire<msgs::TfMessage>::Type* out) {
+  out->transforms().resize(in.transforms.size());
+  for (std::size_t i = 0; i < in.transforms.size(); ++i) {
+    const msgs::TransformStamped& t = in.transforms[i];
+    auto& w = out->transforms()[i];
+    HeaderToWire(t.header, &w.header());
+    w.child_frame_id(t.child_frame_id);
+    w.transform().translation().x(t.transform.x);
+    w.transform().translation().y(t.transform.y);
+    w.transform().translation().z(0.0);
+    w.transform().rotation().x(0.0);
+    w.transform().rotation().y(0.0);
+    w.transform().rotation().z(wire::QuaternionZ(t.transform.yaw));
+    w.transform().rotation().w(wire::QuaternionW(t.transform.yaw));
+  }
+}
+bool FromWire(const Wire<msgs::TfMessage>::Type& in, msgs::TfMessage* out, std::string*) {
+  out->transforms.resize(in.transforms().size());
+  for (std::size_t i = 0; i < in.transforms().size(); ++i) {
+    const auto& w = in.transforms()[i];
+    msgs::TransformStamped& t = out->transforms[i];
+    HeaderFromWire(w.header(), &t.header);
+    t.child_frame_id = w.child_frame_id();
+    const auto& q = w.transform().rotation();
+    t.transform = {w.transform().translation().x(), w.transform().translation().y(),
+                   wire::YawOf(q.x(), q.y(), q.z(), q.w())};
+  }
+  return true;
+}
+
 // ---- rmw_dds_common ----
 
 void ToWire(const msgs::ParticipantEntitiesInfo& in,

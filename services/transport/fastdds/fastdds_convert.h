@@ -23,6 +23,7 @@
 #include "sigmaplan_msgs/msg/RolloutCostsPubSubTypes.h"
 #include "sigmaplan_msgs/msg/RolloutRequestPubSubTypes.h"
 #include "sigmaplan_msgs/msg/WorkerStatusPubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
 #include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace sigmaplan::transport::fastdds {

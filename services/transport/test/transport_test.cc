@@ -105,6 +105,7 @@ class Transport : public testing::TestWithParam<Pair> {
 };
 
 TEST(TransportNames, WireNamesFollowRos2) {
+  EXPECT_STREQ(msgs::MessageTypeOf<msgs::TfMessage>::kDdsName, "tf2_msgs::msg::dds_::TFMessage_");
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::ParticipantEntitiesInfo>::kDdsName,
                "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_");
   EXPECT_STREQ(msgs::MessageTypeOf<msgs::Twist>::kDdsName, "geometry_msgs::msg::dds_::Twist_");
@@ -354,6 +355,29 @@ TEST(TransportErrors, CycloneConfigMissingOrDifferentInOneProcess) {
   o.cyclonedds_config = SIGMAPLAN_CYCLONEDDS_LOOPBACK + std::string(".other");
   EXPECT_NE(ErrorOf([&] { CreateParticipant(o); }).find("already runs here with configuration"),
             std::string::npos);
+}
+
+TEST_P(Transport, TfMessage) {
+  msgs::TfMessage tf;
+  msgs::TransformStamped map_odom;
+  map_odom.header = {5, "map"};
+  map_odom.child_frame_id = "odom";
+  map_odom.transform = {1.0, -2.0, 0.5};
+  msgs::TransformStamped odom_base;
+  odom_base.header = {6, "odom"};
+  odom_base.child_frame_id = "base_link";
+  odom_base.transform = {3.0, 4.0, -3.0};
+  tf.transforms.push_back(map_odom);
+  tf.transforms.push_back(odom_base);
+  const msgs::TfMessage tf2 = RoundTrip("rt/test_tf", tf);
+  ASSERT_EQ(tf2.transforms.size(), 2u);
+  EXPECT_EQ(tf2.transforms[0].header.frame_id, "map");
+  EXPECT_EQ(tf2.transforms[0].child_frame_id, "odom");
+  EXPECT_EQ(tf2.transforms[1].header.stamp_ns, 6);
+  EXPECT_EQ(tf2.transforms[1].transform.x, 3.0);
+  EXPECT_EQ(tf2.transforms[1].transform.y, 4.0);
+  EXPECT_NEAR(tf2.transforms[1].transform.yaw, -3.0, 1e-15);
+  EXPECT_NEAR(tf2.transforms[0].transform.yaw, 0.5, 1e-15);
 }
 
 TEST_P(Transport, ParticipantEntitiesInfo) {
