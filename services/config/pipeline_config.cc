@@ -144,23 +144,35 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   const Checker top(path, p, &tree, "pipeline");
   PipelineConfig c;
   c.source = path;
-  if (!p.has_scenario() || p.scenario().empty()) top.Fail("scenario", "is required");
-  const std::string scenario_path = Resolve(path, p.scenario());
+  // A simulation (scenario) or a real robot (robot file), not both.
+  if (p.has_scenario() && p.has_robot()) {
+    top.Fail("robot",
+             "and scenario are both set: a pipeline runs a simulated world (scenario) "
+             "or a real robot (robot), not both");
+  }
+  c.simulated = !p.has_robot();
+  const char* field = c.simulated ? "scenario" : "robot";
+  const std::string& file = c.simulated ? p.scenario() : p.robot();
+  if (file.empty()) {
+    top.Fail(field,
+             c.simulated ? "is required (or robot: a robot file, for a real robot)" : "is empty");
+  }
+  const std::string scenario_path = Resolve(path, file);
   {
     // Point at the pipeline file's "scenario:" line, not just the missing path.
     std::error_code ec;
     if (std::filesystem::is_directory(scenario_path, ec)) {
-      top.Fail("scenario", "\"" + scenario_path + "\" is a directory");
+      top.Fail(field, "\"" + scenario_path + "\" is a directory");
     }
     errno = 0;
     std::ifstream probe(scenario_path, std::ios::binary);
     if (!probe) {
       const int err = errno;
-      top.Fail("scenario", "cannot open \"" + scenario_path + "\"" +
-                               (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+      top.Fail(field, "cannot open \"" + scenario_path + "\"" +
+                          (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
     }
   }
-  c.scenario = LoadScenarioFile(scenario_path);
+  c.scenario = c.simulated ? LoadScenarioFile(scenario_path) : LoadRobotFile(scenario_path);
   c.params_hash = ScenarioHash(scenario_path);
 
   const Checker transport(path, p.transport(), nested("transport"), "transport");
@@ -242,6 +254,11 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   }
   if (pl.has_evaluate_locally()) c.planner.evaluate_locally = pl.evaluate_locally();
   if (pl.has_goal_from_scenario()) c.planner.goal_from_scenario = pl.goal_from_scenario();
+  if (c.planner.goal_from_scenario && !c.simulated) {
+    planner.Fail("goal_from_scenario",
+                 "needs a scenario: a robot file has no goal (send one on "
+                 "goal_pose or plan)");
+  }
   if (pl.has_max_future_stamp_ms()) {
     c.planner.max_future_stamp_ns =
         planner.NonNegativeMs("max_future_stamp_ms", pl.max_future_stamp_ms());

@@ -68,7 +68,10 @@ struct SimulatorConfig {
 
 struct PipelineConfig {
   std::string source;  ///< the file it came from
+  /// From the scenario file, or with simulated false from the robot file
+  /// (no people, no goal: LoadRobotFile).
   Scenario scenario;
+  bool simulated{true};
   transport::ParticipantOptions transport;
   /// DDS Security: the SROS2 keystore, absolute; empty: none. Each role's
   /// participant takes its enclave from it (nodes::MakeParticipant).

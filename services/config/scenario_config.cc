@@ -709,7 +709,11 @@ Scenario ParseScenarioText(const std::string& text, const std::string& source_na
   return Convert(root, message, source_name);
 }
 
-Scenario LoadScenarioFile(const std::string& path) {
+namespace {
+
+/// The text of a configuration file `what` ("scenario", "robot file"),
+/// refused when it cannot be read or sets nothing.
+std::string ReadConfigText(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ConfigError(path + ": cannot open file: is a directory");
@@ -736,8 +740,36 @@ Scenario LoadScenarioFile(const std::string& path) {
     const auto first = line.find_first_not_of(" \t\r");
     empty = first == std::string::npos || line[first] == '#';
   }
-  if (empty) throw ConfigError(path + ": the scenario is empty (only blanks and comments)");
-  return ParseScenarioText(text, path);
+  if (empty) throw ConfigError(path + ": the " + what + " is empty (only blanks and comments)");
+  return text;
+}
+
+}  // namespace
+
+Scenario LoadScenarioFile(const std::string& path) {
+  return ParseScenarioText(ReadConfigText(path, "scenario"), path);
+}
+
+Scenario ParseRobotText(const std::string& text, const std::string& source_name) {
+  // The robot's fields are the scenario's, so the text is checked against
+  // RobotConfig (a simulation field is an unknown field there) and then
+  // read as a scenario, with every range check and position of one.
+  cfg::RobotConfig message;
+  TextFormatErrors errors(&text, source_name);
+  pb::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &message)) {
+    throw ConfigError(
+        (errors.empty() ? source_name + ": cannot parse the robot file" : errors.Joined()) +
+        " (a robot file holds only name, dt, goal_tolerance, goal_yaw_tolerance, "
+        "world, robot, predictor_model, mppi, cost, prediction and tracker: "
+        "docs/ROBOT.md)");
+  }
+  return ParseScenarioText(text, source_name);
+}
+
+Scenario LoadRobotFile(const std::string& path) {
+  return ParseRobotText(ReadConfigText(path, "robot file"), path);
 }
 
 }  // namespace sigmaplan

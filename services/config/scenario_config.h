@@ -33,6 +33,14 @@ class ConfigError : public std::runtime_error {
 /// Reads and parses a text-format scenario file. Throws ConfigError.
 Scenario LoadScenarioFile(const std::string& path);
 
+/// Reads and parses a robot file (scenario.proto RobotConfig): a scenario's
+/// syntax with only the fields a real robot's planner, estimator and workers
+/// use; any other (agents, truth_model, sensor, goal, episode_steps, ...) is
+/// refused with its place. The Scenario has no people and no goal. Throws
+/// ConfigError.
+Scenario LoadRobotFile(const std::string& path);
+Scenario ParseRobotText(const std::string& text, const std::string& source_name);
+
 /// Parses text-format scenario `text`; `source_name` prefixes error messages
 /// (normally the file name). Throws ConfigError.
 Scenario ParseScenarioText(const std::string& text, const std::string& source_name);

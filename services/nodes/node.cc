@@ -174,6 +174,11 @@ NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
     }
     NodeArgs args;
     args.config = LoadPipelineFile(flags.Get("config"));
+    if (role == "sim" && !args.config.simulated) {
+      throw std::runtime_error(
+          args.config.source +
+          " names a robot file, not a scenario: there is no world to simulate");
+    }
     if (flags.Has("domain")) {
       args.config.transport.domain_id =
           static_cast<int>(tools::ParseInt(flags.Get("domain"), "--domain", 0, 232));

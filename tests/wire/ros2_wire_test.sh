@@ -8,10 +8,11 @@
 #   sim      sigmaplan-sim (+ estimator, + planner until the simulator runs:
 #            it starts stepping once a planner has answered); the fake node
 #            drives it by cmd_vel and checks odom.
-#   planner  sigmaplan-estimator + sigmaplan-planner; the fake node is robot
+#   planner  sigmaplan-estimator + sigmaplan-planner + a worker, on a robot
+#            file (a real robot's configuration); the fake node is robot
 #            (odom), RViz (goal_pose) and a people tracker seeing nobody
 #            (empty sigmaplan/detections: they keep the beliefs fresh), and
-#            checks cmd_vel.
+#            checks cmd_vel; the worker must have evaluated shards.
 #   graph    sigmaplan-estimator + sigmaplan-planner; the fake node reads
 #            ros_discovery_info and DDS discovery, as `ros2 node list` and
 #            `ros2 node info` would, and checks that both announce their ROS 2
@@ -30,7 +31,10 @@ SERVICES="${6:-$4}"
 # The integration tests' harness: PIPELINE_*, fail, logs printed on failure,
 # role_start on this domain with the services' backend.
 source "$2/tests/integration/lib.sh" "$1" "$2" "$3" "${SERVICES}"
-CONFIG="${SOURCE_DIR}/tests/wire/pipeline_wire.pbtxt"
+# The simulated world for sim mode; a real robot's pipeline (a robot file:
+# no people, no goal, no truth model) for the planner and graph modes.
+CONFIG="${SOURCE_DIR}/tests/wire/pipeline_robot.pbtxt"
+[ "${MODE}" = sim ] && CONFIG="${SOURCE_DIR}/tests/wire/pipeline_wire.pbtxt"
 FAKE="${BUILD_DIR}/tests/wire/ros2_wire_${VENDOR}"
 echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}"
 
@@ -62,6 +66,7 @@ wait_log() {
 
 role_start estimator estimator "${CONFIG}"
 role_start planner planner "${CONFIG}"
+[ "${MODE}" = planner ] && role_start w1 predictor "${CONFIG}" --id w1
 if [ "${MODE}" = sim ]; then
   role_start sim sim "${CONFIG}"
   # The simulator steps once it has heard the planner; then the planner
@@ -78,4 +83,10 @@ for name in "${!PIPELINE_PIDS[@]}"; do
   kill -0 "${PIPELINE_PIDS[${name}]}" 2> /dev/null || fail "sigmaplan ${name} died during the test"
 done
 [ "${rc}" -eq 0 ] || fail "the ${VENDOR} fake ROS 2 node against the ${SERVICES} services (exit ${rc})"
+if [ "${MODE}" = planner ]; then
+  # The worker of the robot's pipeline took shards (its round trips timed).
+  pipeline_stop planner
+  grep -q "timings .* shard_round_trip_ms=[0-9]" "${PIPELINE_LOGS}/planner.log" ||
+    fail "the worker w1 evaluated no shard: $(grep timings "${PIPELINE_LOGS}/planner.log")"
+fi
 echo "PASS: ros2_wire ${MODE}, fake node ${VENDOR}, services ${SERVICES}"

@@ -194,6 +194,40 @@ TEST_F(PipelineConfigFiles, SecurityKeystore) {
                 "security)");
 }
 
+// A robot file: the shipped example runs without people or goal; the
+// simulation's fields are refused with their place; a pipeline names a
+// scenario or a robot, and a robot has no scenario goal to start with.
+TEST_F(PipelineConfigFiles, RobotFileInsteadOfAScenario) {
+  File("r.pbtxt", Slurp(kDeployDir + "/robot_case1.pbtxt"));
+  const PipelineConfig c = LoadPipelineFile(File("q.pbtxt", "robot: \"r.pbtxt\"\n"));
+  EXPECT_FALSE(c.simulated);
+  EXPECT_TRUE(c.scenario.agents.empty());
+  EXPECT_EQ(c.scenario.planner.mppi.samples, 500);
+  EXPECT_EQ(c.scenario.tracker.kind, TrackerKind::kKalman);
+  EXPECT_NE(c.params_hash, 0u);
+  EXPECT_TRUE(LoadPipelineFile(File("s.pbtxt", "scenario: \"r.pbtxt\"\n")).simulated);
+
+  File("bad.pbtxt", "dt: 0.05\nagents {\n  start { x: 1 y: 2 }\n}\n");
+  EXPECT_NE(ErrorOf("robot: \"bad.pbtxt\"\n")
+                .find(dir_ + "/bad.pbtxt:2:1: unknown field \"agents\" in "
+                             "sigmaplan.config.RobotConfig (a robot file holds only"),
+            std::string::npos)
+      << ErrorOf("robot: \"bad.pbtxt\"\n");
+  File("bad2.pbtxt", "mppi { samples: -1 }\n");
+  EXPECT_EQ(ErrorOf("robot: \"bad2.pbtxt\"\n"),
+            dir_ + "/bad2.pbtxt:1:8: mppi.samples: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf("scenario: \"r.pbtxt\"\nrobot: \"r.pbtxt\"\n"),
+            dir_ +
+                "/p.pbtxt:2:1: pipeline.robot: and scenario are both set: a pipeline runs a "
+                "simulated world (scenario) or a real robot (robot), not both");
+  EXPECT_EQ(ErrorOf("robot: \"r.pbtxt\"\nplanner { goal_from_scenario: true }\n"),
+            dir_ +
+                "/p.pbtxt:2:11: planner.goal_from_scenario: needs a scenario: a robot file has "
+                "no goal (send one on goal_pose or plan)");
+  EXPECT_NE(ErrorOf("robot: \"none.pbtxt\"\n").find("pipeline.robot: cannot open"),
+            std::string::npos);
+}
+
 TEST_F(PipelineConfigFiles, RosGraphAndNodePrefix) {
   File("s.pbtxt", Slurp(kScenario));
   const PipelineConfig d = LoadPipelineFile(File("d.pbtxt", "scenario: \"s.pbtxt\"\n"));
@@ -405,8 +439,11 @@ TEST_F(PipelineConfigFiles, CycloneBackendAndConfigRelativeToTheFile) {
 TEST_F(PipelineConfigFiles, MissingScenario) {
   // Absent: there is no position to give, but the file and the field.
   EXPECT_EQ(ErrorOf("transport { domain_id: 1 }\n"),
-            dir_ + "/p.pbtxt: pipeline.scenario: is required");
-  EXPECT_EQ(ErrorOf("\n  scenario: \"\"\n"), dir_ + "/p.pbtxt:2:3: pipeline.scenario: is required");
+            dir_ + "/p.pbtxt: pipeline.scenario: is required (or robot: a robot file, for a real "
+                   "robot)");
+  EXPECT_EQ(ErrorOf("\n  scenario: \"\"\n"),
+            dir_ + "/p.pbtxt:2:3: pipeline.scenario: is required (or robot: a robot file, for a "
+                   "real robot)");
 }
 
 TEST_F(PipelineConfigFiles, ScenarioFileThatDoesNotExist) {

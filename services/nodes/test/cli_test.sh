@@ -111,6 +111,11 @@ for role in estimator predictor planner sim; do
     env SIGMAPLAN_DDS_BACKEND=rti "$bin" --config "$config" "${id[@]}" --backend opendds
 done
 
+# A robot file (no simulation) runs every role but the simulator.
+printf 'robot: "%s"\n' "$(dirname "$scenario")/robot_case1.pbtxt" >"$tmp/robot.pbtxt"
+expect_exit 2 "robot.pbtxt names a robot file, not a scenario: there is no world to simulate" -- \
+  "$sim" --config "$tmp/robot.pbtxt"
+
 # The predictor needs --id; the others do not take it.
 expect_exit 2 "missing required flag '--id'" -- "$predictor" --config "$config"
 expect_exit 2 "needs a" -- "$predictor" --config "$config" --id ""
