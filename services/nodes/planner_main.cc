@@ -2,6 +2,7 @@
 // new beliefs message; shards the samples over live workers with a deadline,
 // evaluates its own share and every missing shard itself in the same period.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -36,7 +37,34 @@ struct SampleMarkerFlags {
   int every{5};   ///< iterations between two arrays (5: 4 Hz at 20 Hz)
 };
 
+/// A participant: the 12-byte prefix of its GUIDs; zero: not known.
+using Prefix = std::array<std::uint8_t, 12>;
+
+Prefix ParticipantOf(const transport::SampleInfo& info) {
+  Prefix p;
+  std::copy(info.writer.begin(), info.writer.begin() + p.size(), p.begin());
+  return p;
+}
+
+/// "01.0f.78.fd.0b.22.39.4b.00.00.00.00", as DDS tools print GUID prefixes.
+std::string HexPrefix(const Prefix& p) {
+  std::string s;
+  char byte[4];
+  for (std::uint8_t b : p) {
+    std::snprintf(byte, sizeof byte, "%02x", b);
+    s += (s.empty() ? "" : ".") + std::string(byte);
+  }
+  return s;
+}
+
 struct WorkerEntry {
+  /// Whether a sample from participant `p` may be this worker's: from the
+  /// participant the id is bound to, or with either one unknown (zero).
+  bool IsFrom(const Prefix& p) const {
+    return participant == Prefix{} || p == Prefix{} || p == participant;
+  }
+
+  Prefix participant{};           ///< the one using the id
   std::int64_t last_heard_ns{0};  ///< steady clock
   std::uint64_t params_hash{0};
   msgs::WorkerHealth health;
@@ -99,11 +127,17 @@ class PlannerNode {
     readers_.push_back(participant_->CreateReader<msgs::Path>(
         RosTopic(topics::kGlobalPlan), q, [this](const msgs::Path& m) { OnGlobalPlan(m); },
         error(topics::kGlobalPlan)));
-    readers_.push_back(participant_->CreateReader<msgs::RolloutCosts>(
+    readers_.push_back(participant_->CreateReaderWithInfo<msgs::RolloutCosts>(
         RosTopic(topics::kRolloutCosts), transport::kRollout,
-        [this](const msgs::RolloutCosts& m) { OnCosts(m); }, error(topics::kRolloutCosts)));
-    readers_.push_back(participant_->CreateReader<msgs::WorkerStatus>(
-        RosTopic(topics::kWorkerStatus), q, [this](const msgs::WorkerStatus& m) { OnWorker(m); },
+        [this](const msgs::RolloutCosts& m, const transport::SampleInfo& info) {
+          OnCosts(m, info);
+        },
+        error(topics::kRolloutCosts)));
+    readers_.push_back(participant_->CreateReaderWithInfo<msgs::WorkerStatus>(
+        RosTopic(topics::kWorkerStatus), q,
+        [this](const msgs::WorkerStatus& m, const transport::SampleInfo& info) {
+          OnWorker(m, info);
+        },
         error(topics::kWorkerStatus)));
     // Our own cmd_vel writer matches it: one writer expected.
     cmd_vel_watch_reader_ = participant_->CreateReader<msgs::Twist>(
@@ -283,10 +317,18 @@ class PlannerNode {
     OnGoal(end);
   }
 
-  void OnCosts(const msgs::RolloutCosts& m) {
+  void OnCosts(const msgs::RolloutCosts& m, const transport::SampleInfo& info) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pending_ || m.iteration != pending_->iteration) {
       counters_.Add("costs_for_old_iteration");
+      return;
+    }
+    if (auto w = workers_.find(m.worker_id);
+        w != workers_.end() && !w->second.IsFrom(ParticipantOf(info))) {
+      Reject("rejected_costs_from_other_participant",
+             "costs as worker '" + m.worker_id + "' from participant " +
+                 HexPrefix(ParticipantOf(info)) + ", not from " + HexPrefix(w->second.participant) +
+                 " which uses that id");
       return;
     }
     auto shard = pending_->shards.find(m.begin);
@@ -315,7 +357,7 @@ class PlannerNode {
     cv_.notify_all();
   }
 
-  void OnWorker(const msgs::WorkerStatus& m) {
+  void OnWorker(const msgs::WorkerStatus& m, const transport::SampleInfo& info) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (workers_.size() >= kMaxWorkers && workers_.count(m.worker_id) == 0) {
       // A flood of made-up ids cannot grow the table (nor the status).
@@ -324,7 +366,19 @@ class PlannerNode {
       return;
     }
     WorkerEntry& w = workers_[m.worker_id];
-    w.last_heard_ns = SteadyNs();
+    const Prefix from = ParticipantOf(info);
+    const std::int64_t now = SteadyNs();
+    // An id belongs to the participant that used it first, while it is alive
+    // (heard within worker_timeout): a second worker with the same id, or a
+    // peer posing as one, is refused rather than mixed in.
+    if (!w.IsFrom(from) && now - w.last_heard_ns <= config_.planner.worker_timeout_ns) {
+      Reject("rejected_worker_id_in_use",
+             "worker '" + m.worker_id + "' from participant " + HexPrefix(from) +
+                 ": the id is in use by participant " + HexPrefix(w.participant));
+      return;
+    }
+    if (from != Prefix{}) w.participant = from;
+    w.last_heard_ns = now;
     if (w.params_hash != m.params_hash && m.params_hash != config_.params_hash) {
       Log(kRole, "worker_params_mismatch", m.worker_id + " has other parameters: not used");
     }

@@ -1,6 +1,7 @@
-// The backend-neutral part of a Participant: its announcement as a ROS 2
-// node. Its own library, which every backend links (transport.cc links the
-// backends).
+// The backend-neutral parts of the transport that the backends use: the
+// names of QoS events and policies, and a Participant's announcement as a
+// ROS 2 node. Its own library, which every backend links (transport.cc,
+// which links the backends, cannot be it).
 #include <algorithm>
 #include <iterator>
 #include <stdexcept>

@@ -113,6 +113,11 @@ using Guid = std::array<std::uint8_t, 16>;
 /// The ROS 2 (Humble) GID of an entity: its GUID and 8 zero bytes.
 msgs::Gid GidOf(const Guid& guid);
 
+/// Who sent a received sample.
+struct SampleInfo {
+  Guid writer{};  ///< the DataWriter's GUID; its first 12 bytes are its participant's prefix
+};
+
 /// The DDS topic on which ROS 2 processes announce their nodes.
 inline constexpr const char* kRosDiscoveryTopic = "ros_discovery_info";
 
@@ -184,7 +189,19 @@ class Participant {
   std::unique_ptr<Reader> CreateReader(const std::string& topic, const Qos& qos,
                                        std::function<void(const T&)> on_message,
                                        ErrorCallback on_error = {}) {
-    auto erased = [cb = std::move(on_message)](const void* m) { cb(*static_cast<const T*>(m)); };
+    return CreateReaderWithInfo<T>(
+        topic, qos, [cb = std::move(on_message)](const T& m, const SampleInfo&) { cb(m); },
+        std::move(on_error));
+  }
+
+  /// As CreateReader, with who sent each sample.
+  template <class T>
+  std::unique_ptr<Reader> CreateReaderWithInfo(
+      const std::string& topic, const Qos& qos,
+      std::function<void(const T&, const SampleInfo&)> on_message, ErrorCallback on_error = {}) {
+    auto erased = [cb = std::move(on_message)](const void* m, const SampleInfo& info) {
+      cb(*static_cast<const T*>(m), info);
+    };
     auto raw = CreateRawReader(topic, msgs::MessageTypeOf<T>::kValue, qos, std::move(erased),
                                std::move(on_error));
     AddToRosNode(raw->guid(), /*writer=*/false);
@@ -198,10 +215,9 @@ class Participant {
 
   virtual std::unique_ptr<RawWriter> CreateRawWriter(const std::string& topic,
                                                      msgs::MessageType type, const Qos& qos) = 0;
-  virtual std::unique_ptr<RawReader> CreateRawReader(const std::string& topic,
-                                                     msgs::MessageType type, const Qos& qos,
-                                                     std::function<void(const void*)> on_message,
-                                                     ErrorCallback on_error) = 0;
+  virtual std::unique_ptr<RawReader> CreateRawReader(
+      const std::string& topic, msgs::MessageType type, const Qos& qos,
+      std::function<void(const void*, const SampleInfo&)> on_message, ErrorCallback on_error) = 0;
 
  private:
   /// Lists a new entity in the node and republishes the announcement.

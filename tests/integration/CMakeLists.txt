@@ -74,3 +74,14 @@ add_test(NAME pipeline_tf
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tf_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 127 ${two_hosts_vendors})
 set_tests_properties(pipeline_tf PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# A worker id taken by a second, live worker: refused (the planner on Cyclone
+# DDS where it is built, whose samples name their writer by handle only).
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  set(worker_id_vendors cyclonedds)
+else()
+  set(worker_id_vendors fastdds)
+endif()
+add_test(NAME pipeline_worker_id
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_id_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 128 ${worker_id_vendors})
+set_tests_properties(pipeline_worker_id PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)

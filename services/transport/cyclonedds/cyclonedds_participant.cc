@@ -227,7 +227,8 @@ template <class T>
 class CycloneReader final : public RawReader {
  public:
   CycloneReader(Context* context, const std::string& topic, const Qos& q,
-                std::function<void(const void*)> on_message, ErrorCallback on_error)
+                std::function<void(const void*, const SampleInfo&)> on_message,
+                ErrorCallback on_error)
       : context_(context),
         topic_(topic),
         on_message_(std::move(on_message)),
@@ -291,7 +292,7 @@ class CycloneReader final : public RawReader {
         std::string error;
         if (cdds::FromWire(*static_cast<const typename cdds::Wire<T>::Type*>(samples[i]), &message,
                            &error)) {
-          on_message_(&message);
+          on_message_(&message, SampleInfo{WriterGuid(reader, infos[i].publication_handle)});
         } else if (on_error_) {
           on_error_(topic_ + ": " + error);
         }
@@ -304,9 +305,27 @@ class CycloneReader final : public RawReader {
     context_->Report(kind, topic_, total, policy);
   }
 
+  /// The GUID of the matched writer of `handle` (Cyclone's samples carry
+  /// only its instance handle), looked up once per writer (handles are not
+  /// reused). The cache is bounded: a writer past it is looked up every time.
+  Guid WriterGuid(dds_entity_t reader, dds_instance_handle_t handle) {
+    auto it = writer_guids_.find(handle);
+    if (it != writer_guids_.end()) return it->second;
+    Guid guid{};  // zero: not (or no longer) a matched writer
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, handle);
+    if (e == nullptr) return guid;
+    static_assert(sizeof(e->key.v) == std::tuple_size_v<Guid>);
+    std::memcpy(guid.data(), e->key.v, guid.size());
+    dds_builtintopic_free_endpoint(e);
+    if (writer_guids_.size() < kMaxCachedWriters) writer_guids_[handle] = guid;
+    return guid;
+  }
+  static constexpr std::size_t kMaxCachedWriters = 1024;
+
   Context* context_;
   std::string topic_;
-  std::function<void(const void*)> on_message_;
+  std::map<dds_instance_handle_t, Guid> writer_guids_;  ///< listener thread only
+  std::function<void(const void*, const SampleInfo&)> on_message_;
   ErrorCallback on_error_;
   dds_entity_t reader_{0};
 };
@@ -366,10 +385,10 @@ class CycloneParticipant final : public Participant {
     return MakeForType<CycloneWriter, RawWriter>(type, &context_, topic, qos);
   }
 
-  std::unique_ptr<RawReader> CreateRawReader(const std::string& topic, msgs::MessageType type,
-                                             const Qos& qos,
-                                             std::function<void(const void*)> on_message,
-                                             ErrorCallback on_error) override {
+  std::unique_ptr<RawReader> CreateRawReader(
+      const std::string& topic, msgs::MessageType type, const Qos& qos,
+      std::function<void(const void*, const SampleInfo&)> on_message,
+      ErrorCallback on_error) override {
     return MakeForType<CycloneReader, RawReader>(type, &context_, topic, qos, std::move(on_message),
                                                  std::move(on_error));
   }

@@ -204,7 +204,7 @@ template <class T>
 class FastReader final : public RawReader, private dds::DataReaderListener {
  public:
   FastReader(Context* context, const std::string& topic, const Qos& q,
-             std::function<void(const void*)> on_message, ErrorCallback on_error)
+             std::function<void(const void*, const SampleInfo&)> on_message, ErrorCallback on_error)
       : context_(context),
         topic_(topic),
         on_message_(std::move(on_message)),
@@ -270,7 +270,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
       T message;
       std::string error;
       if (fastdds::FromWire(wire, &message, &error)) {
-        on_message_(&message);
+        on_message_(&message, SampleInfo{GuidOf(info.sample_identity.writer_guid())});
       } else if (on_error_) {
         on_error_(topic_ + ": " + error);
       }
@@ -281,7 +281,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
 
   Context* context_;
   std::string topic_;
-  std::function<void(const void*)> on_message_;
+  std::function<void(const void*, const SampleInfo&)> on_message_;
   ErrorCallback on_error_;
   dds::DataReader* reader_{nullptr};
 };
@@ -363,10 +363,10 @@ class FastParticipant final : public Participant {
     return MakeForType<FastWriter, RawWriter>(type, &context_, topic, qos);
   }
 
-  std::unique_ptr<RawReader> CreateRawReader(const std::string& topic, msgs::MessageType type,
-                                             const Qos& qos,
-                                             std::function<void(const void*)> on_message,
-                                             ErrorCallback on_error) override {
+  std::unique_ptr<RawReader> CreateRawReader(
+      const std::string& topic, msgs::MessageType type, const Qos& qos,
+      std::function<void(const void*, const SampleInfo&)> on_message,
+      ErrorCallback on_error) override {
     return MakeForType<FastReader, RawReader>(type, &context_, topic, qos, std::move(on_message),
                                               std::move(on_error));
   }

@@ -357,6 +357,35 @@ TEST(TransportErrors, CycloneConfigMissingOrDifferentInOneProcess) {
             std::string::npos);
 }
 
+// Each sample names the writer that sent it (Cyclone DDS: looked up from
+// the sample's publication handle).
+TEST_P(Transport, SamplesNameTheirWriter) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::optional<SampleInfo> got;
+  auto reader =
+      Get(GetParam().reader, "b")
+          .CreateReaderWithInfo<msgs::Twist>("rt/test_sample_info", kRos2Default,
+                                             [&](const msgs::Twist&, const SampleInfo& info) {
+                                               std::lock_guard<std::mutex> lock(mutex);
+                                               got = info;
+                                               cv.notify_all();
+                                             });
+  auto writer =
+      Get(GetParam().writer, "a").CreateWriter<msgs::Twist>("rt/test_sample_info", kRos2Default);
+  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
+  while ((writer->matched() < 1 || reader->matched() < 1) &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(writer->Write(msgs::Twist{}));
+  std::unique_lock<std::mutex> lock(mutex);
+  ASSERT_TRUE(cv.wait_until(lock, give_up, [&] { return got.has_value(); }));
+  EXPECT_EQ(got->writer, writer->guid());
+  EXPECT_TRUE(std::equal(got->writer.begin(), got->writer.begin() + 12,
+                         Get(GetParam().writer, "a").guid().begin()));
+}
+
 TEST_P(Transport, TfMessage) {
   msgs::TfMessage tf;
   msgs::TransformStamped map_odom;
