@@ -111,8 +111,8 @@ for id in "${worker_ids[@]}"; do roles+=("worker_${id}"); done
 grants() {
   local pub=() sub=()
   case "$1" in
-    simulator)  # sim_main.cc: the robot (odom, clock) and a people tracker (detections)
-      pub=(rt/odom rt/sigmaplan/detections rt/sigmaplan/ground_truth rt/clock)
+    simulator)  # sim_main.cc: the robot (odom, tf, clock) and a people tracker (detections)
+      pub=(rt/odom rt/tf rt/tf_static rt/sigmaplan/detections rt/sigmaplan/ground_truth rt/clock)
       sub=(rt/cmd_vel rt/sigmaplan/plan rt/sigmaplan/planner_status rt/odom) ;;
     estimator)  # estimator_main.cc
       pub=(rt/sigmaplan/beliefs rt/sigmaplan/estimator_status)
@@ -122,18 +122,18 @@ grants() {
     planner)    # planner_main.cc (sample_markers only with --sample-markers > 0)
       pub=(rt/cmd_vel rt/sigmaplan/plan rt/local_plan rt/sigmaplan/planner_status
            rt/sigmaplan/rollout_request rt/sigmaplan/sample_markers)
-      sub=(rt/sigmaplan/beliefs rt/odom rt/goal_pose rt/plan rt/sigmaplan/rollout_costs
-           rt/sigmaplan/worker_status rt/cmd_vel) ;;
+      sub=(rt/sigmaplan/beliefs rt/odom rt/tf rt/tf_static rt/goal_pose rt/plan
+           rt/sigmaplan/rollout_costs rt/sigmaplan/worker_status rt/cmd_vel) ;;
     worker_*)   # predictor_main.cc
       pub=(rt/sigmaplan/rollout_costs rt/sigmaplan/worker_status rt/sigmaplan/forecast
            rt/sigmaplan/forecast_markers)
       sub=(rt/sigmaplan/rollout_request rt/sigmaplan/plan) ;;
-    robot)      # a real robot's driver in place of the simulator (docs/ROS2.md, "A real robot")
-      pub=(rt/odom)
+    robot)      # a real robot's driver and localiser in place of the simulator (docs/ROBOT.md)
+      pub=(rt/odom rt/tf rt/tf_static)
       sub=(rt/cmd_vel) ;;
     operator)   # goals (RViz "2D Goal Pose", a global planner's plan) and watching
       pub=(rt/goal_pose rt/plan)
-      sub=(rt/odom rt/cmd_vel rt/local_plan rt/clock rt/rosout rt/sigmaplan/detections
+      sub=(rt/odom rt/tf rt/tf_static rt/cmd_vel rt/local_plan rt/clock rt/rosout rt/sigmaplan/detections
            rt/sigmaplan/beliefs rt/sigmaplan/estimator_status rt/sigmaplan/plan
            rt/sigmaplan/planner_status rt/sigmaplan/worker_status rt/sigmaplan/forecast
            rt/sigmaplan/forecast_markers rt/sigmaplan/sample_markers

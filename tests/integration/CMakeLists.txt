@@ -57,10 +57,13 @@ endforeach()
 # Two hosts as network namespaces (Fast DDS: fixed peers and a discovery
 # server; with Cyclone DDS also mixed vendors); skipped (77) where
 # namespaces cannot be made.
+# The worker-id test runs the planner on Cyclone DDS where it is built (its
+# samples name their writer by handle only).
+set(two_hosts_vendors fastdds)
+set(worker_id_vendors fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   set(two_hosts_vendors mixed)
-else()
-  set(two_hosts_vendors fastdds)
+  set(worker_id_vendors cyclonedds)
 endif()
 add_test(NAME pipeline_two_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
@@ -74,13 +77,7 @@ add_test(NAME pipeline_tf
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tf_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 127 ${two_hosts_vendors})
 set_tests_properties(pipeline_tf PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
-# A worker id taken by a second, live worker: refused (the planner on Cyclone
-# DDS where it is built, whose samples name their writer by handle only).
-if(SIGMAPLAN_WITH_CYCLONEDDS)
-  set(worker_id_vendors cyclonedds)
-else()
-  set(worker_id_vendors fastdds)
-endif()
+# A worker id taken by a second, live worker: refused.
 add_test(NAME pipeline_worker_id
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_id_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 128 ${worker_id_vendors})

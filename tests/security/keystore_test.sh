@@ -24,6 +24,8 @@ command -v python3 >/dev/null || { echo "FAIL: python3 not found"; exit 1; }
 expected_grants() {
   cat <<'EOF'
 simulator   publish    rt/odom
+simulator   publish    rt/tf
+simulator   publish    rt/tf_static
 simulator   publish    rt/sigmaplan/detections
 simulator   publish    rt/sigmaplan/ground_truth
 simulator   publish    rt/clock
@@ -43,6 +45,8 @@ planner     publish    rt/sigmaplan/rollout_request
 planner     publish    rt/sigmaplan/sample_markers
 planner     subscribe  rt/sigmaplan/beliefs
 planner     subscribe  rt/odom
+planner     subscribe  rt/tf
+planner     subscribe  rt/tf_static
 planner     subscribe  rt/goal_pose
 planner     subscribe  rt/plan
 planner     subscribe  rt/sigmaplan/rollout_costs
@@ -55,10 +59,14 @@ worker_*    publish    rt/sigmaplan/forecast_markers
 worker_*    subscribe  rt/sigmaplan/rollout_request
 worker_*    subscribe  rt/sigmaplan/plan
 robot       publish    rt/odom
+robot       publish    rt/tf
+robot       publish    rt/tf_static
 robot       subscribe  rt/cmd_vel
 operator    publish    rt/goal_pose
 operator    publish    rt/plan
 operator    subscribe  rt/odom
+operator    subscribe  rt/tf
+operator    subscribe  rt/tf_static
 operator    subscribe  rt/cmd_vel
 operator    subscribe  rt/local_plan
 operator    subscribe  rt/clock
@@ -106,6 +114,8 @@ rt/sigmaplan/rollout_request  planner
 rt/sigmaplan/plan             planner
 rt/sigmaplan/beliefs          estimator
 rt/odom                       simulator robot
+rt/tf                         simulator robot
+rt/tf_static                  simulator robot
 rt/goal_pose                  operator
 EOF
 }
