@@ -319,15 +319,22 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
       }
       const T best = std::sqrt(best2);
       const bool circle = best < radius;
-      T h, gx, gy;
-      map->Away<T>(px[l], py[l], &h, &gx, &gy);
-      const T g = std::sqrt(gx * gx + gy * gy);
-      if (h < radius && (!circle || h < best - orad) && g > T(0)) {
-        const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor));
-        hx[l] += t * (gx / g);
-        hy[l] += t * (gy / g);
-        any_field = true;
-      } else if (circle) {
+      // The walls' direction (four more lookups) only where they count.
+      const T h = map->Lookup<T>(px[l], py[l]);
+      bool wall = false;
+      if (h < radius && (!circle || h < best - orad)) {
+        T gx, gy;
+        map->Gradient<T>(px[l], py[l], &gx, &gy);
+        const T g = std::sqrt(gx * gx + gy * gy);
+        if (g > T(0)) {
+          const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor));
+          hx[l] += t * (gx / g);
+          hy[l] += t * (gy / g);
+          any_field = true;
+          wall = true;
+        }
+      }
+      if (!wall && circle) {
         const T clearance = std::max(best - orad, distance_floor);
         const T t = gain * fast::TanhNonNegative(T(1) / clearance);
         const T inv = T(1) / std::max(best, distance_floor);
@@ -465,8 +472,7 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
 template <typename T>
 void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, const T* ry,
                                           const NominalLanes<T>& nominal, Switching switching,
-                                          int count, long* jittered,
-                                          char* repaired_lanes) const {
+                                          int count, long* jittered, char* repaired_lanes) const {
   constexpr int N = Lane<T>::N;
   const T mean0 = static_cast<T>(weights_.mean0), other = static_cast<T>(weights_.other);
   const T spread = static_cast<T>(weights_.spread);
@@ -502,8 +508,8 @@ void BatchRolloutEvaluator::EcutAgentStep(BatchBlock<T>* b, int a, const T* rx, 
   } else {
     for (int i = 0; i < kSigma2; ++i) {
       Lane<T> vx, vy, var;
-      AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, nominal, vx.v,
-                    vy.v, var.v);
+      AgentVelocity(sx[i].v, sy[i].v, rx, ry, switching != Switching::kNever, nominal, vx.v, vy.v,
+                    var.v);
       for (int l = 0; l < N; ++l) {
         fx[i][l] = sx[i][l] + dt * vx[l];
         fy[i][l] = sy[i][l] + dt * vy[l];

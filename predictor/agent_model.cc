@@ -9,7 +9,6 @@
 namespace sigmaplan {
 namespace {
 
-
 bool ActivationHolds(const Activation& a, const Eigen::Vector2d& p_agent,
                      const Eigen::Vector2d& heading, const Eigen::Vector2d& p_robot) {
   const Eigen::Vector2d to_robot = p_robot - p_agent;
@@ -34,14 +33,14 @@ void ValidateAgentModel(const AgentModelParams& p) {
   RequireParam(p.u_nominal.allFinite(), "agent_model.u_nominal", "finite", p.u_nominal.norm());
   RequireParam(std::isfinite(p.gain) && p.gain >= 0, "agent_model.gain", ">= 0", p.gain);
   RequireParam(std::isfinite(p.influence_radius) && p.influence_radius > 0,
-          "agent_model.influence_radius", "> 0", p.influence_radius);
+               "agent_model.influence_radius", "> 0", p.influence_radius);
   RequireParam(std::isfinite(p.u_max) && p.u_max > 0, "agent_model.u_max", "> 0", p.u_max);
-  RequireParam(std::isfinite(p.noise_alpha) && p.noise_alpha >= 0, "agent_model.noise_alpha", ">= 0",
-          p.noise_alpha);
+  RequireParam(std::isfinite(p.noise_alpha) && p.noise_alpha >= 0, "agent_model.noise_alpha",
+               ">= 0", p.noise_alpha);
   RequireParam(std::isfinite(p.noise_beta) && p.noise_beta > 0, "agent_model.noise_beta", "> 0",
-          p.noise_beta);
+               p.noise_beta);
   RequireParam(std::isfinite(p.noise_constant_variance) && p.noise_constant_variance >= 0,
-          "agent_model.noise_constant_variance", ">= 0", p.noise_constant_variance);
+               "agent_model.noise_constant_variance", ">= 0", p.noise_constant_variance);
   if (p.modes.empty()) throw std::invalid_argument("agent_model.modes must not be empty");
   if (!p.modes.back().activations.empty()) {
     throw std::invalid_argument("agent_model.modes: the last mode ('" + p.modes.back().name +
@@ -50,9 +49,9 @@ void ValidateAgentModel(const AgentModelParams& p) {
   for (const Mode& m : p.modes) {
     for (const Activation& a : m.activations) {
       RequireParam(std::isfinite(a.range) && a.range > 0, "agent_model.modes[" + m.name + "].range",
-              "> 0", a.range);
+                   "> 0", a.range);
       RequireParam(a.half_angle > 0 && a.half_angle <= M_PI,
-              "agent_model.modes[" + m.name + "].half_angle", "in (0, pi]", a.half_angle);
+                   "agent_model.modes[" + m.name + "].half_angle", "in (0, pi]", a.half_angle);
     }
   }
 }
@@ -93,12 +92,16 @@ Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vecto
   }
   const bool circle = nearest != nullptr && best < params.influence_radius;
   if (map != nullptr) {
-    double h, gx, gy;
-    map->Away(p_agent.x(), p_agent.y(), &h, &gx, &gy);
-    const double g = std::sqrt(gx * gx + gy * gy);
-    if (h < params.influence_radius && (!circle || h < best - nearest->radius) && g > 0.0) {
-      return params.gain * std::tanh(1.0 / std::max(h, kDistanceFloor)) *
-             Eigen::Vector2d(gx / g, gy / g);
+    // The direction only where the walls are near and nearer than the circle.
+    const double h = map->Distance(p_agent);
+    if (h < params.influence_radius && (!circle || h < best - nearest->radius)) {
+      double gx, gy;
+      map->Gradient(p_agent.x(), p_agent.y(), &gx, &gy);
+      const double g = std::sqrt(gx * gx + gy * gy);
+      if (g > 0.0) {
+        return params.gain * std::tanh(1.0 / std::max(h, kDistanceFloor)) *
+               Eigen::Vector2d(gx / g, gy / g);
+      }
     }
   }
   if (!circle) return Eigen::Vector2d::Zero();

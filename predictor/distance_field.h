@@ -52,8 +52,15 @@ class DistanceField {
   /// where the field is flat), in T: the people's obstacle field.
   template <typename T>
   void Away(T x, T y, T* distance, T* gx, T* gy) const {
-    const T e = static_cast<T>(0.5 * resolution_);
     *distance = Lookup<T>(x, y);
+    Gradient<T>(x, y, gx, gy);
+  }
+
+  /// Away's direction alone (four lookups): for callers that need it only
+  /// where the distance says a wall is near.
+  template <typename T>
+  void Gradient(T x, T y, T* gx, T* gy) const {
+    const T e = static_cast<T>(0.5 * resolution_);
     *gx = Lookup<T>(x + e, y) - Lookup<T>(x - e, y);
     *gy = Lookup<T>(x, y + e) - Lookup<T>(x, y - e);
   }
