@@ -29,19 +29,29 @@ DEFAULT_VARIANTS = "ecut-aware,ecut-unaware,ecut-mean,const-velocity,mc-20"
 PROPOSED = "ecut-aware"
 
 
-def run_instance(eval_bin, family, profile, seed, variants, out_dir, jobs):
-    """Runs every variant on instance `seed`; returns {variant: metrics dict}."""
+def run_instance(eval_bin, family, profile, seed, variants, out_dir, jobs, reuse=False):
+    """Runs every variant on instance `seed`; returns ({variant: metrics dict},
+    whether an earlier run was reused). With `reuse`, an earlier run of the
+    same scenario file and variants in out_dir is read instead of run again."""
     directory = os.path.join(out_dir, family)
     os.makedirs(directory, exist_ok=True)
     path = os.path.join(directory, f"{seed}.pbtxt")
     precision = "DOUBLE" if "ecut-mean" in variants else "FLOAT"
-    with open(path, "w") as f:
-        f.write(families.scenario_text(family, profile, seed, precision))
+    text = families.scenario_text(family, profile, seed, precision)
     run_dir = os.path.join(directory, str(seed))
-    subprocess.run([eval_bin, "--scenario", path, "--variants", ",".join(variants),
-                    "--episodes", "1", "--seed-base", str(seed), "--jobs", str(jobs),
-                    "--out-dir", run_dir], check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL)
+    steps = os.path.join(run_dir, "steps.csv")
+    reused = False
+    if reuse and os.path.exists(path) and os.path.exists(steps):
+        with open(path) as f:
+            same_file = f.read() == text
+        reused = same_file and {v for v, _ in metrics.read_eval_csv(steps)} == set(variants)
+    if not reused:
+        with open(path, "w") as f:
+            f.write(text)
+        subprocess.run([eval_bin, "--scenario", path, "--variants", ",".join(variants),
+                        "--episodes", "1", "--seed-base", str(seed), "--jobs", str(jobs),
+                        "--out-dir", run_dir], check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
     result = {}
     for (variant, s), rows in metrics.read_eval_csv(os.path.join(run_dir, "steps.csv")).items():
         episode = metrics.Episode(
@@ -53,7 +63,7 @@ def run_instance(eval_bin, family, profile, seed, variants, out_dir, jobs):
         m = metrics.episode_metrics(episode)
         m["planner_ms"] = statistics.mean(r["planner_ms"] for r in rows)
         result[variant] = m
-    return result
+    return result, reused
 
 
 def pct(triple):
@@ -133,6 +143,10 @@ def main():
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                         help="override one of the profile's fields (families.Profile), "
                              "e.g. risk_discount=1 or geodesic=false; repeatable")
+    parser.add_argument("--reuse", action="store_true",
+                        help="read the instances already run in OUT (same scenario file and "
+                             "variants) instead of running them again: resumes a run, or "
+                             "reruns only the instances whose directory was deleted")
     args = parser.parse_args()
     try:
         profile = families.override(families.PROFILES[args.profile], args.set)
@@ -156,13 +170,16 @@ def main():
               f"rest). Collision: a person closer than "
               f"{profile.contact} m (centre to centre).", ""]
     all_rows = {}
+    reused = 0
     with open(os.path.join(args.out, "metrics.csv"), "w", newline="") as f:
         writer = None
         for name in names:
             rows = {}
             for seed in range(args.first_seed, args.first_seed + args.episodes):
-                for v, m in run_instance(eval_bin, name, profile, seed, variants,
-                                         args.out, args.jobs).items():
+                result, was_reused = run_instance(eval_bin, name, profile, seed, variants,
+                                                  args.out, args.jobs, args.reuse)
+                reused += was_reused
+                for v, m in result.items():
                     m = dict(m, family=name, variant=v, seed=seed)
                     rows.setdefault(v, []).append(m)
                     all_rows.setdefault(v, []).append(m)
@@ -175,7 +192,8 @@ def main():
             print(f"run_suite: {name} done after {time.monotonic() - started:.0f} s",
                   file=sys.stderr)
     report += ["## All families", ""] + family_table(all_rows, variants) + [""]
-    report += [f"Wall time {time.monotonic() - started:.0f} s on {args.jobs} jobs.", ""]
+    report += [f"Wall time {time.monotonic() - started:.0f} s on {args.jobs} jobs" +
+               (f" ({reused} instances read from an earlier run)." if reused else "."), ""]
     text = "\n".join(report)
     with open(os.path.join(args.out, "report.md"), "w") as f:
         f.write(text)
