@@ -1,5 +1,6 @@
 #include "services/nodes/tf_buffer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
