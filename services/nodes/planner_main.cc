@@ -259,10 +259,8 @@ class PlannerNode {
                                                      config_.planner.frame_id + "': " + why);
         return;
       }
-      const Transform2 pose =
-          Compose(planning_from_odom, Transform2{m.pose.x, m.pose.y, m.pose.yaw});
       odom.header.frame_id = config_.planner.frame_id;
-      odom.pose = {pose.x, pose.y, pose.yaw};
+      odom.pose = Compose(planning_from_odom, m.pose);
     }
     odom_ = odom;
     odom_rx_ns_ = SteadyNs();

@@ -239,11 +239,10 @@ class SimNode {
     // REP 105: odometry (and odom -> base_link) in the odom frame, whose
     // origin lies at odom_offset in the world frame.
     const Transform2 in_world{world_.robot().x(), world_.robot().y(), world_.robot().z()};
-    const Transform2 in_odom = HasOdomFrame() ? Compose(odom_from_world_, in_world) : in_world;
     msgs::Odometry odom;
     odom.header = {stamp, HasOdomFrame() ? config_.simulator.odom_frame : frame};
     odom.child_frame_id = kBaseLink;
-    odom.pose = {in_odom.x, in_odom.y, in_odom.yaw};
+    odom.pose = HasOdomFrame() ? Compose(odom_from_world_, in_world) : in_world;
     odom.twist = BodyTwist();
     odom_->Write(odom);
     tf_->Write(msgs::TfMessage{{{odom.header, kBaseLink, odom.pose}}});

@@ -59,8 +59,7 @@ bool TfBuffer::Set(const msgs::TransformStamped& t, bool is_static, double max_c
       t.header.stamp_ns < it->second.stamp_ns) {
     return true;  // an older transform than the one kept: late, not wrong
   }
-  frames_[child] = {
-      parent, {t.transform.x, t.transform.y, t.transform.yaw}, t.header.stamp_ns, is_static};
+  frames_[child] = {parent, t.transform, t.header.stamp_ns, is_static};
   return true;
 }
 

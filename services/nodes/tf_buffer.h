@@ -13,11 +13,9 @@
 
 namespace sigmaplan::nodes {
 
-/// A planar rigid transform: a point p of the child frame is R(yaw) p + t in
-/// the parent.
-struct Transform2 {
-  double x{0.0}, y{0.0}, yaw{0.0};
-};
+/// A planar rigid transform is a msgs::Pose2, the pose of the child frame
+/// in the parent: a point p of the child is R(yaw) p + (x, y) in the parent.
+using Transform2 = msgs::Pose2;
 
 /// a ∘ b: b's child frame in a's parent frame (b's parent = a's child).
 Transform2 Compose(const Transform2& a, const Transform2& b);
