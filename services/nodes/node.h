@@ -114,8 +114,9 @@ inline constexpr const char* kBackendEnv = "SIGMAPLAN_DDS_BACKEND";
 
 /// Parses argv for `role`: --config FILE, --domain ID, --backend NAME and
 /// the role's `extra` flags; "sim" also refuses a pipeline file naming a
-/// robot file (there is no world to simulate). On --help prints usage and exits 0; on bad input prints one line
-/// and exits 2. `example_args` completes the usage example.
+/// robot file (there is no world to simulate). On --help prints usage and
+/// exits 0; on bad input prints one line and exits 2. `example_args`
+/// completes the usage example.
 NodeArgs ParseNodeArgs(int argc, char** argv, const std::string& role,
                        const std::string& description,
                        const std::vector<tools::FlagSpec>& extra = {},
