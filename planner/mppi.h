@@ -89,6 +89,9 @@ class MppiPlanner {
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();
   void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }
+  /// The local path of a followed global path (RolloutInput::path; its last
+  /// point should be the goal); empty: none.
+  void SetPath(Eigen::Matrix2Xd path) { path_ = std::move(path); }
   /// Iterations begun so far (the next one's number).
   std::uint32_t iteration() const { return iteration_; }
   const Eigen::Vector2d& goal() const { return goal_; }
@@ -109,6 +112,7 @@ class MppiPlanner {
   Eigen::VectorXd weighted_;  ///< H, scratch of Finish
   std::vector<double> weights_;
   Eigen::Vector2d goal_;
+  Eigen::Matrix2Xd path_;  ///< 2 x 0: none
   std::uint32_t iteration_{0};
 };
 

@@ -94,6 +94,7 @@ void ValidatePlannerParams(const PlannerParams& p) {
                "cost.risk_discount", "in (0, 1]", c.risk_discount);
   RequireParam(Positive(c.geodesic_resolution), "cost.geodesic_resolution", "> 0", c.geodesic_resolution);
   RequireParam(NonNegative(c.geodesic_clearance), "cost.geodesic_clearance", ">= 0", c.geodesic_clearance);
+  ValidatePathFollowingParams(p.path_following);
   RequireParam(NonNegative(c.control_weight), "cost.control_weight", ">= 0", c.control_weight);
   RequireParam(p.robot.u_max.allFinite() && (p.robot.u_max.array() > 0).all(), "robot.u_max",
                "finite and > 0", p.robot.u_max.minCoeff());

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "planner/global_path.h"
 #include "predictor/distance_field.h"
 
 #include "predictor/unscented.h"  // UtParams
@@ -138,6 +139,7 @@ struct PlannerParams {
   CostParams cost{};
   RobotParams robot{};
   PredictionConfig prediction{};
+  PathFollowingParams path_following{};
 };
 /// Upper bounds of the sizes a planner accepts: beyond them a typo (M = 1e9)
 /// would allocate until the process dies or hang its warm-up.

@@ -73,6 +73,35 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
   }
 }
 
+void PathTrackingControls(const PlannerParams& params, const Eigen::Vector3d& robot,
+                          const Eigen::Matrix2Xd& path, int m, ControlSamples* out) {
+  std::vector<Eigen::Vector2d> points(path.cols());
+  for (int i = 0; i < path.cols(); ++i) points[i] = path.col(i);
+  GlobalPath local(std::move(points));
+  const RobotParams& robot_params = params.robot;
+  const double dt = params.mppi.dt;
+  Eigen::Vector3d x = robot;
+  for (int k = 0; k < params.mppi.horizon; ++k) {
+    local.Advance(x.head<2>(), 4.0 * kTrackingLookahead);
+    const Eigen::Vector2d d = local.At(local.progress() + kTrackingLookahead) - x.head<2>();
+    const double dist = d.norm();
+    Eigen::Vector2d u = Eigen::Vector2d::Zero();
+    if (robot_params.kind == RobotKind::kSingleIntegrator) {
+      if (dist > 0.0) u = d * (std::min(robot_params.u_max.minCoeff(), dist / dt) / dist);
+    } else {
+      const double error = std::remainder(std::atan2(d.y(), d.x()) - x(2), 2.0 * M_PI);
+      u.y() = 2.0 * error;  // [1/s]: omega's gain on the heading error
+      u.x() = std::abs(error) < 0.5 * M_PI
+                  ? std::min(robot_params.u_max.x() * std::cos(error), dist / dt)
+                  : 0.0;
+    }
+    u = ClipControl(robot_params, u);
+    out->ux(m, k) = u.x();
+    out->uy(m, k) = u.y();
+    x = RobotStep(robot_params.kind, x, u, dt);
+  }
+}
+
 double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
                    const Eigen::Vector2d* points, const double* weights, int count) {
   constexpr int kMaxStack = 256;
@@ -200,14 +229,20 @@ std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField
   return MakeGoalField(cost, obstacles, goal);
 }
 
-void RolloutEvaluator::SetGoal(const Eigen::Vector2d& goal) {
+void RolloutEvaluator::SetGoal(const Eigen::Vector2d& goal, const Eigen::Matrix2Xd& path) {
   params_.cost.goal = goal;
-  goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, goal);
+  has_path_ = path.cols() > 0;
+  if (has_path_) {
+    path_distance_.Set(path);
+    goal_field_ = nullptr;
+  } else {
+    goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, goal);
+  }
 }
 
 void RolloutEvaluator::SetInput(const RolloutInput& input) {
   input_ = input;
-  SetGoal(input.goal);
+  SetGoal(input.goal, input.path);
   initial_sigma_.clear();
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(
@@ -234,6 +269,8 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
   const bool monte_carlo = pred.variant == PredictionVariant::kMonteCarlo;
   const int particles = pred.mc_particles;
   const auto sample = static_cast<std::uint32_t>(m);
+  const PolylineDistance<double>* path = has_path_ ? &path_distance_ : nullptr;
+  const double path_weight = params_.path_following.weight;
 
   // Per-agent state: sigma points (ECUT and const-velocity) or particles (MC).
   std::vector<Sigma2> sigma = initial_sigma_;
@@ -319,7 +356,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
                     ? DistanceLcb(cost, p_next, cloud[a].data(), particle_weights.data(), particles)
                     : DistanceLcb(cost, p_next, sigma[a].data(), sigma_weights.data(), kSigma2);
     }
-    const double qc = GoalCost(cost, goal_field_.get(), p_next);
+    const double qc = GoalAndPathCost(cost, goal_field_.get(), path_weight, path, p_next);
     const double qh =
         SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next), AgentWeightAt(cost, k));
     const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
@@ -335,7 +372,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
       trace->control_cost += qu;
     }
   }
-  const double terminal = GoalCost(cost, goal_field_.get(), x.head<2>());
+  const double terminal = GoalAndPathCost(cost, goal_field_.get(), path_weight, path, x.head<2>());
   if (trace != nullptr) trace->goal_cost += terminal;
   return total + terminal;
 }

@@ -54,6 +54,16 @@ void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
                     ControlSamples* out);
 
+/// With a local path (RolloutInput::path), the last sample (m = M - 1) is
+/// not drawn: it is the controls of a pure-pursuit tracker of the path from
+/// `robot` (aiming kTrackingLookahead metres past its projection, at full
+/// speed, a unicycle turning first where the aim is behind it), so that a
+/// path through a gap the noisy samples rarely thread is always among the
+/// candidates. Deterministic: every evaluator computes the same controls.
+void PathTrackingControls(const PlannerParams& params, const Eigen::Vector3d& robot,
+                          const Eigen::Matrix2Xd& path, int m, ControlSamples* out);
+inline constexpr double kTrackingLookahead = 0.5;  ///< [m]
+
 /// The switching rule of an ECUT variant (kPerSigmaPoint for the others).
 Switching SwitchingOf(PredictionVariant variant);
 
@@ -104,6 +114,19 @@ std::shared_ptr<const GoalField> MakeGoalField(const CostParams& cost,
 bool GoalFieldFits(const CostParams& cost, const std::vector<Circle>& obstacles,
                    const Eigen::Vector2d& goal);
 
+/// The rollouts' goal term: GoalCost without a local path; with one
+/// (RolloutInput::path), GoalCost's form on D = the distance to the path
+/// plus the length of the path from its nearest point on to its end (the
+/// local goal), plus `path_weight` times the distance to the path.
+inline double GoalAndPathCost(const CostParams& cost, const GoalField* field, double path_weight,
+                              const PolylineDistance<double>* path, const Eigen::Vector2d& p) {
+  if (path == nullptr) return GoalCost(cost, field, p);
+  double to_go;
+  const double off = path->Nearest(p.x(), p.y(), &to_go);
+  const double d = off + to_go;
+  return cost.goal_weight * (cost.linear_goal ? d : d * d) + path_weight * off;
+}
+
 /// `current` if it was made for `goal`, else a new one (MakeGoalField).
 std::shared_ptr<const GoalField> UpdateGoalField(std::shared_ptr<const GoalField> current,
                                                  const CostParams& cost,
@@ -129,6 +152,11 @@ struct RolloutInput {
   Eigen::Vector2d goal{Eigen::Vector2d::Zero()};  ///< [m]
   std::uint64_t seed{0};
   std::uint32_t iteration{0};
+  /// 2 x n local path of a followed global path (GlobalPath::Local), its
+  /// last point the goal; n = 0: none. With one, the goal cost measures the
+  /// way to the goal along the path (GoalAndPathCost; no geodesic field:
+  /// the path goes around the obstacles).
+  Eigen::Matrix2Xd path{2, 0};
 };
 
 /// Per agent of `input` into *predicted: 1 if it is predicted, 0 if it
@@ -147,9 +175,9 @@ class RolloutEvaluator {
   /// Sets the iteration's input and precomputes what all samples share.
   void SetInput(const RolloutInput& input);
 
-  /// Only the goal (and its field) of SetInput: for an evaluator kept for
-  /// traces while another one evaluates the samples.
-  void SetGoal(const Eigen::Vector2d& goal);
+  /// Only the goal (and its field) and the local path of SetInput: for an
+  /// evaluator kept for traces while another one evaluates the samples.
+  void SetGoal(const Eigen::Vector2d& goal, const Eigen::Matrix2Xd& path = {});
 
   /// Cost S_m of sample m; fills *trace if not null. Thread-safe (const).
   double EvaluateSample(const ControlSamples& samples, int m, RolloutTrace* trace,
@@ -180,7 +208,9 @@ class RolloutEvaluator {
   /// the belief's velocity.
   std::vector<AgentModelParams> agent_models_;
   Eigen::Matrix2d noise_inverse_{Eigen::Matrix2d::Identity()};
-  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal
+  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal, no path
+  PolylineDistance<double> path_distance_;       ///< to input.path, if it has points
+  bool has_path_{false};
 };
 
 }  // namespace sigmaplan

@@ -184,7 +184,13 @@ void BatchRolloutEvaluator::SetNominalLane(int l, const Nominal& n, NominalLanes
 void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   input_ = input;
   params_.cost.goal = input.goal;
-  goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, input.goal);
+  if (input.path.cols() > 0) {  // RolloutEvaluator::SetGoal's
+    path_double_.Set(input.path);
+    path_float_.Set(input.path);
+    goal_field_ = nullptr;
+  } else {
+    goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, input.goal);
+  }
   const PredictionConfig& pred = params_.prediction;
   initial_sigma_.clear();
   belief_factor_.clear();
@@ -633,8 +639,23 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const T goal_x = static_cast<T>(cost.goal.x()), goal_y = static_cast<T>(cost.goal.y());
   const GoalField* field = goal_field_.get();
   const bool linear = cost.linear_goal;
-  auto goal_cost = [&](T x, T y) {  // GoalCost's
+  const PolylineDistance<T>* path = nullptr;
+  if (input_.path.cols() > 0) {
+    if constexpr (std::is_same_v<T, float>) {
+      path = &path_float_;
+    } else {
+      path = &path_double_;
+    }
+  }
+  const T path_weight = static_cast<T>(params_.path_following.weight);
+  auto goal_cost = [&](T x, T y) {  // GoalAndPathCost's
     T d2;
+    if (path != nullptr) {
+      T to_go;
+      const T off = path->Nearest(x, y, &to_go);
+      const T d = off + to_go;
+      return goal_weight * (linear ? d : d * d) + path_weight * off;
+    }
     if (field != nullptr) {
       const T d = field->Lookup<T>(x, y);
       d2 = linear ? d : d * d;

@@ -31,9 +31,13 @@ void RolloutWorker::SetInput(const RolloutInput& input, int begin, int end) {
   } else {
     SampleControls(params_, input.nominal, input.seed, input.iteration, begin, end, &samples_);
   }
+  const int tracker = params_.mppi.samples - 1;
+  if (input.path.cols() > 0 && begin <= tracker && tracker < end) {
+    PathTrackingControls(params_, input.robot, input.path, tracker, &samples_);
+  }
   if (batch_) {
     batch_->SetInput(input);
-    evaluator_.SetGoal(input.goal);  // reference(), for traces
+    evaluator_.SetGoal(input.goal, input.path);  // reference(), for traces
   } else {
     evaluator_.SetInput(input);
   }

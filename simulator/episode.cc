@@ -68,6 +68,11 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
 
   GoalChecker goal_checker(scenario.goal_checker);
   const Goal goal{scenario.planner.cost.goal, std::nullopt};
+  // As the planner process with path_following and no global planner: its
+  // own grid path from the start, made at the first period.
+  PathFollower follower(params.path_following, params.cost.robot_radius, scenario.obstacles,
+                        params.cost.map.get());
+  bool path_pending = params.path_following.enabled;
 
   EpisodeResult result = StartEpisode(scenario);
   World world(scenario, options.seed);
@@ -96,6 +101,19 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     double ms = 0.0;
     const GoalState goal_state = goal_checker.Update(params.robot.kind, robot, goal);
     if (goal_state == GoalState::kApproaching) {
+      if (path_pending) {
+        path_pending = false;
+        std::string error;
+        if (!follower.PlanPath(robot.head<2>(), goal.position, &error)) {
+          result.path_error = error;  // then towards the goal alone, as the planner process
+        } else {
+          result.path = follower.path().points();
+        }
+      }
+      const Eigen::Matrix2Xd local = follower.Update(robot.head<2>());
+      planner.SetGoal(local.cols() > 0 ? Eigen::Vector2d(local.col(local.cols() - 1))
+                                       : goal.position);
+      planner.SetPath(local);
       const auto t0 = std::chrono::steady_clock::now();
       PlanResult plan = planner.Plan(robot, beliefs);
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)

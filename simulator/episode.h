@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -58,6 +59,10 @@ struct EpisodeResult {
   EpisodeSummary summary;
   std::vector<Circle> obstacles;
   Eigen::Vector2d goal{Eigen::Vector2d::Zero()};
+  /// With path_following: the grid path followed (empty if none was made,
+  /// and then path_error says why).
+  std::vector<Eigen::Vector2d> path;
+  std::string path_error;
 };
 
 /// An empty result for `scenario` (minimum distances at +inf).

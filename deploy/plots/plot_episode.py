@@ -41,6 +41,11 @@ def plot_trajectory(steps, agents, world, path):
         ax.plot(xs[0], ys[0], "o", color=colour, markersize=5, zorder=3,
                 label="agent start" if n == 0 else None)
 
+    followed = world["kind"] == "path"  # the global path, in order
+    if followed.any():
+        ax.plot(world["x"][followed], world["y"][followed], color="tab:blue", linestyle="--",
+                linewidth=1.2, zorder=3, label="global path")
+
     order = np.argsort(steps["step"], kind="stable")
     ax.plot(steps["robot_x"][order], steps["robot_y"][order], color="green",
             linewidth=2.0, zorder=4, label="robot")

@@ -633,6 +633,15 @@ void ReadPrediction(const Node& node, const cfg::Prediction& p, PredictionConfig
   SP_INT_RANGE(node, p, max_predicted, 0, kMaxTrackedAgents, out->max_predicted);
 }
 
+void ReadPathFollowing(const Node& node, const cfg::PathFollowing& m, PathFollowingParams* out) {
+  out->enabled = true;
+  SP_DOUBLE(node, m, weight, Rule::kNonNegative, out->weight);
+  SP_DOUBLE(node, m, lookahead, Rule::kPositive, out->lookahead);
+  SP_INT_RANGE(node, m, local_points, 2, kMaxLocalPathPoints, out->local_points);
+  SP_DOUBLE(node, m, resolution, Rule::kPositive, out->resolution);
+  SP_DOUBLE(node, m, clearance, Rule::kNonNegative, out->clearance);
+}
+
 Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& source_name) {
   Scenario s;
   if (m.has_name()) {
@@ -685,6 +694,10 @@ Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& so
   }
   if (m.has_prediction()) {
     ReadPrediction(root.Child(m.prediction(), "prediction"), m.prediction(), &s.planner.prediction);
+  }
+  if (m.has_path_following()) {
+    ReadPathFollowing(root.Child(m.path_following(), "path_following"), m.path_following(),
+                      &s.planner.path_following);
   }
   return s;
 }
@@ -762,7 +775,7 @@ Scenario ParseRobotText(const std::string& text, const std::string& source_name)
     throw ConfigError(
         (errors.empty() ? source_name + ": cannot parse the robot file" : errors.Joined()) +
         " (a robot file holds only name, dt, goal_tolerance, goal_yaw_tolerance, "
-        "world, robot, predictor_model, mppi, cost, prediction and tracker: "
+        "world, robot, predictor_model, mppi, cost, prediction, tracker and path_following: "
         "docs/ROBOT.md)");
   }
   return ParseScenarioText(text, source_name);

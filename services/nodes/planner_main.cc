@@ -84,16 +84,26 @@ class PlannerNode {
         planner_(config.scenario.planner, config.scenario.predictor_model,
                  config.scenario.obstacles),
         goal_checker_(config.scenario.goal_checker),
+        path_follower_(config.scenario.planner.path_following,
+                       config.scenario.planner.cost.robot_radius, config.scenario.obstacles,
+                       config.scenario.planner.cost.map.get()),
         verify_seed_(config.planner.verify_seed ? *config.planner.verify_seed
                                                 : std::random_device{}()),
         verify_rng_(verify_seed_),
         participant_(MakeParticipant(config, kRole, &counters_)) {
-    if (config.planner.goal_from_scenario) goal_ = Goal{config.scenario.planner.cost.goal, {}};
+    std::copy_n(participant_->guid().begin(), own_prefix_.size(), own_prefix_.begin());
+    if (config.planner.goal_from_scenario) {
+      goal_ = Goal{config.scenario.planner.cost.goal, {}};
+      own_path_pending_ = following();
+    }
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
     cmd_vel_ = participant_->CreateWriter<msgs::Twist>(RosTopic(topics::kCmdVel), q);
     plan_ = participant_->CreateWriter<msgs::PlanMsg>(RosTopic(topics::kPlan), q);
     local_plan_ = participant_->CreateWriter<msgs::Path>(RosTopic(topics::kLocalPlan), q);
+    if (following()) {
+      global_plan_ = participant_->CreateWriter<msgs::Path>(RosTopic(topics::kGlobalPlan), q);
+    }
     status_ = participant_->CreateWriter<msgs::PlannerStatus>(RosTopic(topics::kPlannerStatus), q);
     request_ = participant_->CreateWriter<msgs::RolloutRequest>(RosTopic(topics::kRolloutRequest),
                                                                 transport::kRollout);
@@ -124,8 +134,9 @@ class PlannerNode {
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
         RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); },
         error(topics::kGoalPose)));
-    readers_.push_back(participant_->CreateReader<msgs::Path>(
-        RosTopic(topics::kGlobalPlan), q, [this](const msgs::Path& m) { OnGlobalPlan(m); },
+    readers_.push_back(participant_->CreateReaderWithInfo<msgs::Path>(
+        RosTopic(topics::kGlobalPlan), q,
+        [this](const msgs::Path& m, const transport::SampleInfo& info) { OnGlobalPlan(m, info); },
         error(topics::kGlobalPlan)));
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::RolloutCosts>(
         RosTopic(topics::kRolloutCosts), transport::kRollout,
@@ -279,9 +290,18 @@ class PlannerNode {
 
   void OnGoal(const msgs::PoseStamped& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (SetGoal(m)) own_path_pending_ = following();
+  }
+
+  /// Whether following a global path is configured (path_following).
+  bool following() const { return config_.scenario.planner.path_following.enabled; }
+
+  /// The goal of a goal_pose or of a global path's end, checked; false
+  /// (counted, logged) if refused. With mutex_ held.
+  bool SetGoal(const msgs::PoseStamped& m) {
     if (!std::isfinite(m.pose.x) || !std::isfinite(m.pose.y)) {
       Reject("rejected_goal_non_finite", "goal is not finite");
-      return;
+      return false;
     }
     const Eigen::Vector2d position(m.pose.x, m.pose.y);
     if (position.cwiseAbs().maxCoeff() > kMaxGoalCoordinate ||
@@ -290,14 +310,14 @@ class PlannerNode {
              "goal (" + std::to_string(m.pose.x) + ", " + std::to_string(m.pose.y) +
                  ") is beyond " + std::to_string(kMaxGoalCoordinate) +
                  " m or too far from the obstacles for the geodesic goal's grid");
-      return;
+      return false;
     }
     // RViz stamps goals with its fixed frame; an empty frame is taken as the
     // planning frame (`ros2 topic pub` without a header).
     if (!m.header.frame_id.empty() && m.header.frame_id != config_.planner.frame_id) {
       Reject("rejected_goal_frame", "goal in frame '" + m.header.frame_id + "', expected '" +
                                         config_.planner.frame_id + "'");
-      return;
+      return false;
     }
     // Starting from rest (no goal, or the last one reached), the warm start
     // is stale: back to the initial guess. A goal changed on the way keeps it.
@@ -306,13 +326,58 @@ class PlannerNode {
     goal_checker_.Reset();
     planner_.SetGoal(goal_->position);
     Log(kRole, "goal", std::to_string(m.pose.x) + " " + std::to_string(m.pose.y));
+    return true;
   }
 
-  void OnGlobalPlan(const msgs::Path& m) {
-    if (m.poses.empty()) return;
-    msgs::PoseStamped end = m.poses.back();  // the local goal: where the global path ends
+  /// A global path: its end is the goal; with path_following, the path is
+  /// followed. Our own path (published on the same topic) is ignored.
+  void OnGlobalPlan(const msgs::Path& m, const transport::SampleInfo& info) {
+    if (ParticipantOf(info) == own_prefix_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.poses.empty()) {
+      Reject("rejected_plan_empty", "global path with no pose");
+      return;
+    }
+    std::vector<Eigen::Vector2d> points;
+    for (const msgs::PoseStamped& p : m.poses) {
+      const Eigen::Vector2d q(p.pose.x, p.pose.y);
+      if (!q.allFinite() || q.cwiseAbs().maxCoeff() > kMaxGoalCoordinate) {
+        Reject("rejected_plan_point", "global path with a pose not finite or beyond " +
+                                          std::to_string(kMaxGoalCoordinate) + " m");
+        return;
+      }
+      points.push_back(q);
+    }
+    msgs::PoseStamped end = m.poses.back();  // the goal: where the global path ends
     if (end.header.frame_id.empty()) end.header.frame_id = m.header.frame_id;
-    OnGoal(end);
+    if (!SetGoal(end) || !following()) return;
+    path_follower_.SetPath(std::move(points));
+    own_path_pending_ = false;
+    Log(kRole, "path", std::to_string(m.poses.size()) + " poses from a global planner, " +
+                           std::to_string(path_follower_.path().length()) + " m");
+  }
+
+  /// Our own path to the goal (path_following without a global planner):
+  /// followed and published on `plan`; if there is none, the goal alone.
+  void PlanOwnPath(const Eigen::Vector2d& robot) {
+    own_path_pending_ = false;
+    std::string error;
+    if (!path_follower_.PlanPath(robot, goal_->position, &error)) {
+      Reject("grid_path_failed", error + "; planning towards the goal alone");
+      return;
+    }
+    const GlobalPath& path = path_follower_.path();
+    msgs::Path m;
+    m.header = {odom_->header.stamp_ns, config_.planner.frame_id};
+    for (std::size_t i = 0; i < path.points().size(); ++i) {
+      const Eigen::Vector2d& p = path.points()[i];
+      const Eigen::Vector2d d = path.points()[std::min(i + 1, path.points().size() - 1)] -
+                                path.points()[i == 0 ? 0 : i - 1];
+      m.poses.push_back({m.header, {p.x(), p.y(), std::atan2(d.y(), d.x())}});
+    }
+    global_plan_->Write(m);
+    Log(kRole, "path", "grid path of " + std::to_string(path.points().size()) + " points, " +
+                           std::to_string(path.length()) + " m");
   }
 
   void OnCosts(const msgs::RolloutCosts& m, const transport::SampleInfo& info) {
@@ -538,6 +603,11 @@ class PlannerNode {
       status_->Write(status);
       return;
     }
+    if (own_path_pending_) PlanOwnPath(robot.head<2>());
+    const Eigen::Matrix2Xd local = path_follower_.Update(robot.head<2>());
+    planner_.SetGoal(local.cols() > 0 ? Eigen::Vector2d(local.col(local.cols() - 1))
+                                      : goal_->position);
+    planner_.SetPath(local);
     Plan(status, lock);
   }
 
@@ -593,6 +663,7 @@ class PlannerNode {
       request.samples = static_cast<std::uint32_t>(mppi.samples);
       request.robot_state = in.robot;
       request.goal = in.goal;
+      request.path = in.path;
       request.nominal = in.nominal;
       request.agents = beliefs.agents;
       pending.sent_ns = SteadyNs();
@@ -842,6 +913,9 @@ class PlannerNode {
   SampleMarkerOptions sample_options_;
   MppiPlanner planner_;
   GoalChecker goal_checker_;
+  PathFollower path_follower_;
+  bool own_path_pending_{false};  ///< path_following: make our path at the next period
+  Prefix own_prefix_{};           ///< our participant's GUID prefix
   std::uint64_t verify_seed_;
   std::mt19937_64 verify_rng_;   ///< which samples of a shard are checked
   std::vector<double> claimed_;  ///< a worker's costs under check
@@ -853,6 +927,7 @@ class PlannerNode {
   std::unique_ptr<transport::Writer<msgs::Twist>> cmd_vel_;
   std::unique_ptr<transport::Writer<msgs::PlanMsg>> plan_;
   std::unique_ptr<transport::Writer<msgs::Path>> local_plan_;
+  std::unique_ptr<transport::Writer<msgs::Path>> global_plan_;  ///< path_following: our own path
   std::unique_ptr<transport::Writer<msgs::PlannerStatus>> status_;
   std::unique_ptr<transport::Writer<msgs::RolloutRequest>> request_;
   std::unique_ptr<transport::Writer<msgs::MarkerArray>> sample_markers_;  ///< null: off

@@ -138,7 +138,13 @@ class WorkerNode {
       Reject("rejected_request_goal", "goal too far from the obstacles for the geodesic grid");
       return;
     }
-    RolloutInput input{r.robot_state, {}, r.nominal, r.goal, r.seed, r.iteration};
+    if (r.path.cols() > kMaxLocalPathPoints || !r.path.allFinite()) {
+      Reject("rejected_request_path", "local path of " + std::to_string(r.path.cols()) +
+                                          " points (at most " +
+                                          std::to_string(kMaxLocalPathPoints) + ", finite)");
+      return;
+    }
+    RolloutInput input{r.robot_state, {}, r.nominal, r.goal, r.seed, r.iteration, r.path};
     for (const msgs::AgentBeliefMsg& b : r.agents) {
       input.agents.push_back({b.position, b.covariance, b.velocity});
     }

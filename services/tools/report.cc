@@ -257,6 +257,9 @@ void WriteWorldCsv(std::ostream& out, const Scenario& scenario, const EpisodeRes
       << CsvNumber(scenario.goal_checker.xy_tolerance) << "\n";
   out << "start," << CsvNumber(scenario.robot_start.x()) << ','
       << CsvNumber(scenario.robot_start.y()) << ",0\n";
+  for (const Eigen::Vector2d& p : result.path) {  // the followed grid path, in order
+    out << "path," << CsvNumber(p.x()) << ',' << CsvNumber(p.y()) << ",0\n";
+  }
 }
 
 std::vector<std::string> WriteEpisodeCsvs(const std::string& dir, const Scenario& scenario,

@@ -180,6 +180,7 @@ struct RolloutRequest {
   Eigen::Matrix2Xd nominal;  ///< 2 x H
   std::vector<AgentBeliefMsg> agents;
   std::vector<RolloutShard> shards;
+  Eigen::Matrix2Xd path;  ///< 2 x n local path to follow (goal its last point); n = 0: none
 };
 
 struct RolloutCosts {

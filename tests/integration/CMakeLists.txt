@@ -8,6 +8,9 @@ target_link_libraries(inject_detections PRIVATE sigmaplan_node)
 add_executable(goal_client goal_client.cc)
 target_compile_options(goal_client PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(goal_client PRIVATE sigmaplan_node)
+add_executable(path_client path_client.cc)
+target_compile_options(path_client PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(path_client PRIVATE sigmaplan_node)
 add_executable(inject_plans inject_plans.cc)
 target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_plans PRIVATE sigmaplan_node)
@@ -82,3 +85,9 @@ add_test(NAME pipeline_worker_id
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_id_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 128 ${worker_id_vendors})
 set_tests_properties(pipeline_worker_id PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# Path following: the planner's own grid path, then a stand-in global
+# planner's path on `plan` (both vendors where built).
+add_test(NAME pipeline_path
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 130 ${two_hosts_vendors})
+set_tests_properties(pipeline_path PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)

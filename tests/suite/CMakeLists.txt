@@ -17,4 +17,9 @@ add_test(NAME hospital_scenario_generated
   COMMAND bash -c "diff <(\"$0\" \"$1\") \"$2\""
           ${SIGMAPLAN_PYTHON3} ${PROJECT_SOURCE_DIR}/deploy/config/hospital/make_scenario.py
           ${PROJECT_SOURCE_DIR}/deploy/config/hospital.pbtxt)
-set_tests_properties(hospital_scenario_generated PROPERTIES LABELS suite TIMEOUT 60)
+add_test(NAME hospital_robot2_scenario_generated
+  COMMAND bash -c "diff <(\"$0\" \"$1\" --name hospital_robot2 --robot robot2 --theta 3.1416 --goal 0 2.2) \"$2\""
+          ${SIGMAPLAN_PYTHON3} ${PROJECT_SOURCE_DIR}/deploy/config/hospital/make_scenario.py
+          ${PROJECT_SOURCE_DIR}/deploy/config/hospital_robot2.pbtxt)
+set_tests_properties(hospital_scenario_generated hospital_robot2_scenario_generated
+                     PROPERTIES LABELS suite TIMEOUT 60)

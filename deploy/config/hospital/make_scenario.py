@@ -3,7 +3,9 @@
 data beside this file: the map (map.yaml), the people's waypoint routes
 (humans_waypoints.yaml) and the robot starts (robots.yaml).
 
-  deploy/config/hospital/make_scenario.py [--robot robot1] [--goal X Y] > deploy/config/hospital.pbtxt
+  deploy/config/hospital/make_scenario.py > deploy/config/hospital.pbtxt
+  deploy/config/hospital/make_scenario.py --name hospital_robot2 --robot robot2 \
+      --theta 3.1416 --goal 0 2.2 > deploy/config/hospital_robot2.pbtxt
 
 Every person starts at the first waypoint of their route and walks it in a
 loop (social-force people, the second case study's ground truth); the
@@ -57,7 +59,7 @@ def read_starts(path):
             read_points(path, r"\s+start:\s*" + POINT, "  start: [x, y]").items()}
 
 
-def scenario(routes, start, goal):
+def scenario(name, routes, start, theta, goal):
     people = "\n".join(
         f"  person {{  # {name}\n    start {{ x: {r[0][0]} y: {r[0][1]} }}\n"
         + "".join(f"    route {{ x: {x} y: {y} }}\n" for x, y in r[1:] + r[:1])
@@ -66,7 +68,7 @@ def scenario(routes, start, goal):
     return f"""# The hospital (second case study): written by
 # deploy/config/hospital/make_scenario.py from the map, the people's routes
 # and the robot starts in deploy/config/hospital/ (regenerate, do not edit).
-name: "hospital"
+name: "{name}"
 dt: 0.05
 episode_steps: 1200            # 60 s
 goal {{ x: {goal[0]} y: {goal[1]} }}
@@ -74,7 +76,7 @@ goal_tolerance: 0.5
 world {{ map: "hospital/map.yaml" }}
 robot {{
   kind: UNICYCLE
-  start {{ x: {start[0]} y: {start[1]} theta: -1.5708 }}
+  start {{ x: {start[0]} y: {start[1]} theta: {theta} }}
   u_max {{ x: 1.0 y: 1.5 }}    # v [m/s], omega [rad/s]
 }}
 agents {{
@@ -104,19 +106,25 @@ cost {{
   robot_radius: 0.3 agent_radius: 0.3 risk_discount: 0.8 barrier_range: 2.0
   geodesic_goal {{ resolution: 0.1 clearance: 0.1 }} linear_goal: true
 }}
+# A global path (the grid planner's, or a nav_msgs/Path on `plan`) followed
+# with a local goal 2 m ahead; the geodesic goal above is used only if no
+# path can be made.
+path_following {{}}
 """
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--name", default="hospital")
     parser.add_argument("--robot", default="robot1")
+    parser.add_argument("--theta", default="-1.5708", help="the robot's start heading [rad]")
     parser.add_argument("--goal", type=float, nargs=2, default=(5.0, -20.0))
     args = parser.parse_args()
     routes = read_routes(os.path.join(HERE, "humans_waypoints.yaml"))
     starts = read_starts(os.path.join(HERE, "robots.yaml"))
     if args.robot not in starts:
         sys.exit(f"no robot {args.robot!r}; robots.yaml has {', '.join(starts)}")
-    sys.stdout.write(scenario(routes, starts[args.robot], args.goal))
+    sys.stdout.write(scenario(args.name, routes, starts[args.robot], args.theta, args.goal))
 
 
 if __name__ == "__main__":

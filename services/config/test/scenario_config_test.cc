@@ -459,6 +459,25 @@ TEST(ScenarioConfig, GeodesicGoal) {
             "t.pbtxt:2:18: cost.geodesic_goal.clearance: must be >= 0, got -1");
 }
 
+TEST(ScenarioConfig, PathFollowing) {
+  EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.path_following.enabled);
+  const Scenario s =
+      ParseScenarioText("path_following { lookahead: 3 local_points: 12 }", "t.pbtxt");
+  const PathFollowingParams& p = s.planner.path_following;
+  EXPECT_TRUE(p.enabled);
+  EXPECT_EQ(p.lookahead, 3.0);
+  EXPECT_EQ(p.local_points, 12);
+  EXPECT_EQ(p.weight, 1.0);  // defaults
+  EXPECT_EQ(p.resolution, 0.1);
+  EXPECT_EQ(p.clearance, 0.1);
+  EXPECT_EQ(ErrorOf("path_following { lookahead: 0 }"),
+            "t.pbtxt:1:18: path_following.lookahead: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("path_following {\n  local_points: 33 }"),
+            "t.pbtxt:2:3: path_following.local_points: must be <= 32, got 33");
+  EXPECT_EQ(ErrorOf("path_following { weight: -1 }"),
+            "t.pbtxt:1:18: path_following.weight: must be >= 0, got -1");
+}
+
 TEST(ScenarioConfig, GoalYawTolerance) {
   EXPECT_LT(ParseScenarioText("", "t.pbtxt").goal_checker.yaw_tolerance,
             0.0);  // heading not checked

@@ -348,6 +348,7 @@ void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* ou
     shards[i].begin = in.shards[i].begin;
     shards[i].end = in.shards[i].end;
   }
+  MatrixToWire<2>(in.path, &out->path, arena);
 }
 bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* out,
               std::string* error) {
@@ -366,7 +367,7 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
     const auto& s = in.shards._buffer[i];
     out->shards[i] = {FromCString(s.worker_id), s.begin, s.end};
   }
-  return true;
+  return MatrixFromWire<2>(in.path, "path", &out->path, error);
 }
 
 void ToWire(const msgs::RolloutCosts& in, Wire<msgs::RolloutCosts>::Type* out, Arena* arena) {

@@ -322,6 +322,7 @@ void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* ou
     out->shards()[i].begin(in.shards[i].begin);
     out->shards()[i].end(in.shards[i].end);
   }
+  out->path(MatrixToSequence<2>(in.path));
 }
 bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* out,
               std::string* error) {
@@ -337,7 +338,7 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
   out->agents = BeliefsFromWire(in.agents());
   out->shards.clear();
   for (const auto& s : in.shards()) out->shards.push_back({s.worker_id(), s.begin(), s.end()});
-  return true;
+  return MatrixFromSequence<2>(in.path(), "path", &out->path, error);
 }
 
 void ToWire(const msgs::RolloutCosts& in, Wire<msgs::RolloutCosts>::Type* out) {

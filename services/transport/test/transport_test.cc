@@ -153,6 +153,7 @@ TEST_P(Transport, RolloutRequestAndCosts) {
   b.last_seen_ns = 120;
   r.agents = {b, b};
   r.shards = {{"w1", 0, 248}, {"w2", 248, 496}};
+  r.path = Eigen::Matrix2Xd::Random(2, 8);
   const msgs::RolloutRequest r2 = RoundTrip("rt/test_request", r);
   ASSERT_EQ(r2.nominal.cols(), r.nominal.cols());
   EXPECT_EQ(r2.seed, r.seed);
@@ -163,6 +164,7 @@ TEST_P(Transport, RolloutRequestAndCosts) {
   ASSERT_EQ(r2.shards.size(), 2u);
   EXPECT_EQ(r2.shards[1].worker_id, "w2");
   EXPECT_EQ(r2.shards[1].end, 496u);
+  EXPECT_EQ(r2.path, r.path);
 
   msgs::RolloutCosts c;
   c.iteration = 7;

@@ -10,3 +10,4 @@ float64[2] goal         # [m]
 float64[] nominal       # 2 x H nominal controls v, column-major (u_x0, u_y0, u_x1, ...)
 AgentBelief[] agents    # the snapshot planned against
 RolloutShard[] shards
+float64[] path          # 2 x n local path to follow, column-major (x0, y0, x1, ...); empty: none
