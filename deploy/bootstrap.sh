@@ -11,6 +11,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy
   libfastrtps-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
+  libsqlite3-dev
   iproute2 clang-format clang-tidy
   "$@"
 )

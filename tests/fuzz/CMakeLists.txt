@@ -36,6 +36,7 @@ endfunction()
 sigmaplan_fuzz(wire fuzz_wire.cc sigmaplan_transport_fastdds)
 sigmaplan_fuzz(scenario fuzz_scenario.cc sigmaplan_config)
 sigmaplan_fuzz(pipeline fuzz_pipeline.cc sigmaplan_config)
+sigmaplan_fuzz(bag_metadata fuzz_bag_metadata.cc sigmaplan_bag)
 foreach(t fuzz_pipeline_corpus fuzz_pipeline)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE

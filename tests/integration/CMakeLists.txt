@@ -91,3 +91,32 @@ add_test(NAME pipeline_path
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 130 ${two_hosts_vendors})
 set_tests_properties(pipeline_path PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# Recording (services/bag): sigmaplan-bag play -> sigmaplan-record of known
+# messages on each backend and across the two; and the real-time pipeline
+# recorded for 3 s.
+set(domain 171)
+set(record_pairs "fastdds fastdds")
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  list(APPEND record_pairs "cyclonedds cyclonedds" "fastdds cyclonedds" "cyclonedds fastdds")
+endif()
+foreach(pair ${record_pairs})
+  separate_arguments(backends UNIX_COMMAND "${pair}")
+  list(GET backends 0 player)
+  list(GET backends 1 recorder)
+  add_test(NAME record_${player}_to_${recorder}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${domain} ${player} ${recorder})
+  set_tests_properties(record_${player}_to_${recorder} PROPERTIES
+    TIMEOUT 120 LABELS integration)
+  math(EXPR domain "${domain} + 1")
+endforeach()
+set(record_pipeline_vendors fastdds)
+set(record_pipeline_recorder fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  set(record_pipeline_vendors mixed)
+  set(record_pipeline_recorder cyclonedds)
+endif()
+add_test(NAME pipeline_record
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_pipeline_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 175 ${record_pipeline_vendors} ${record_pipeline_recorder})
+set_tests_properties(pipeline_record PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)

@@ -376,9 +376,15 @@ class FastParticipant final : public Participant {
 };
 
 template <class T>
-bool Decode(const std::uint8_t* data, std::size_t size, std::string* error) {
-  GuardedPubSub<typename fastdds::Wire<T>::PubSub> pubsub(
-      msgs::MaxSampleBytes(msgs::MessageTypeOf<T>::kValue));
+bool Decode(const std::uint8_t* data, std::size_t size, std::any* message, std::string* error) {
+  const std::uint32_t max_bytes = msgs::MaxSampleBytes(msgs::MessageTypeOf<T>::kValue);
+  // As the type support refuses it, but before the copy (whose length is 32 bits).
+  if (size > max_bytes) {
+    *error = "oversized sample (" + std::to_string(size) + " bytes, at most " +
+             std::to_string(max_bytes) + ")";
+    return false;
+  }
+  GuardedPubSub<typename fastdds::Wire<T>::PubSub> pubsub(max_bytes);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
@@ -387,17 +393,21 @@ bool Decode(const std::uint8_t* data, std::size_t size, std::string* error) {
     *error = t_malformed_what;
     return false;
   }
-  T message;
-  return fastdds::FromWire(wire, &message, error);
+  T out;
+  if (!fastdds::FromWire(wire, &out, error)) return false;
+  if (message != nullptr) *message = std::move(out);
+  return true;
 }
 
 template <class T>
-std::vector<std::uint8_t> Encode() {
+std::vector<std::uint8_t> Encode(const T& message) {
   typename fastdds::Wire<T>::PubSub pubsub;
   typename fastdds::Wire<T>::Type wire;
-  fastdds::ToWire(T{}, &wire);
+  fastdds::ToWire(message, &wire);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(pubsub.getSerializedSizeProvider(&wire)());
-  if (!pubsub.serialize(&wire, &payload)) throw std::runtime_error("cannot serialise");
+  if (!pubsub.serialize(&wire, &payload)) {
+    throw std::runtime_error(std::string("cannot serialise a ") + msgs::MessageTypeOf<T>::kRosName);
+  }
   return {payload.data, payload.data + payload.length};
 }
 
@@ -409,10 +419,15 @@ std::unique_ptr<Participant> CreateFastDdsParticipant(const ParticipantOptions& 
 
 bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::size_t size,
                          std::string* error) {
+  return DecodeFastDdsSample(type, data, size, nullptr, error);
+}
+
+bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::size_t size,
+                         std::any* message, std::string* error) {
   switch (type) {
 #define SIGMAPLAN_CASE(domain, pkg, wire) \
   case msgs::MessageType::k##domain:      \
-    return Decode<msgs::domain>(data, size, error);
+    return Decode<msgs::domain>(data, size, message, error);
     SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
 #undef SIGMAPLAN_CASE
   }
@@ -420,11 +435,22 @@ bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::
   return false;
 }
 
+std::vector<std::uint8_t> EncodeFastDdsSample(msgs::MessageType type, const void* message) {
+  switch (type) {
+#define SIGMAPLAN_CASE(domain, pkg, wire) \
+  case msgs::MessageType::k##domain:      \
+    return Encode(*static_cast<const msgs::domain*>(message));
+    SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
+#undef SIGMAPLAN_CASE
+  }
+  throw std::logic_error("unknown message type");
+}
+
 std::vector<std::uint8_t> EncodeDefaultFastDdsSample(msgs::MessageType type) {
   switch (type) {
 #define SIGMAPLAN_CASE(domain, pkg, wire) \
   case msgs::MessageType::k##domain:      \
-    return Encode<msgs::domain>();
+    return Encode(msgs::domain{});
     SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_CASE)
 #undef SIGMAPLAN_CASE
   }

@@ -1,6 +1,7 @@
 // The Fast DDS backend of the transport layer.
 #pragma once
 
+#include <any>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -21,6 +22,16 @@ std::unique_ptr<Participant> CreateFastDdsParticipant(const ParticipantOptions& 
 /// says why. No participant needed: for the fuzz harnesses and their corpus.
 bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::size_t size,
                          std::string* error);
+
+/// As above; on success *message (when not null) holds the domain message,
+/// a msgs::<domain type of `type`> (e.g. msgs::Twist for kTwist).
+bool DecodeFastDdsSample(msgs::MessageType type, const std::uint8_t* data, std::size_t size,
+                         std::any* message, std::string* error);
+
+/// `message` (a const msgs::<domain type of `type`>*) serialised as a Fast
+/// DDS writer of `type` sends it: the encapsulation header, then XCDR1.
+/// Throws std::runtime_error if the type support refuses it.
+std::vector<std::uint8_t> EncodeFastDdsSample(msgs::MessageType type, const void* message);
 
 /// A valid serialised sample of `type` (a default message), as a writer
 /// sends it: the seeds of the fuzz corpus.
