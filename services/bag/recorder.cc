@@ -82,15 +82,7 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
     }
   } catch (...) {
     // Nothing recorded: the bag directory made above goes again.
-    readers_.clear();
-    participant_.reset();
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    writer_.join();
-    stopped_ = true;
+    StopThreads();
     const std::string directory = bag_->directory();
     bag_.reset();
     std::error_code ec;
@@ -173,8 +165,7 @@ void Recorder::WriterLoop() {
   }
 }
 
-void Recorder::Stop() {
-  if (stopped_) return;
+void Recorder::StopThreads() {
   stopped_ = true;
   // No callback runs once the readers are gone.
   readers_.clear();
@@ -185,6 +176,11 @@ void Recorder::Stop() {
   }
   wake_.notify_all();
   writer_.join();
+}
+
+void Recorder::Stop() {
+  if (stopped_) return;
+  StopThreads();
   bag_->Close();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!error_.empty()) throw BagError(error_);

@@ -70,6 +70,8 @@ class Recorder {
   void Enqueue(std::size_t topic, std::int64_t time_ns, std::vector<std::uint8_t> data);
   void Refused(std::size_t topic, const std::string& what);
   void WriterLoop();
+  /// The readers and the participant go, the writer thread drains and ends.
+  void StopThreads();
 
   RecorderOptions options_;
   std::unique_ptr<BagWriter> bag_;

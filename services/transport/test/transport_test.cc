@@ -17,7 +17,12 @@
 namespace sigmaplan::transport {
 namespace {
 
-constexpr auto kMatchTimeout = std::chrono::seconds(10);
+// Matching a new writer and reader between participants already known to
+// each other takes milliseconds; between Fast DDS and Cyclone DDS on a loaded
+// machine a lost endpoint announcement waits for the next heartbeat (seen
+// once in CI: no match within 10 s).
+constexpr auto kMatchTimeout = std::chrono::seconds(30);
+constexpr auto kReceiveTimeout = std::chrono::seconds(10);
 
 ParticipantOptions Options(const std::string& backend, const std::string& name) {
   ParticipantOptions o;
@@ -68,9 +73,10 @@ T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, con
          std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  EXPECT_TRUE(writer->matched() >= 1 && reader->matched() >= 1) << "no match on " << topic;
   EXPECT_TRUE(writer->Write(message));
   std::unique_lock<std::mutex> lock(mutex);
-  EXPECT_TRUE(cv.wait_until(lock, give_up, [&] { return received.has_value(); }))
+  EXPECT_TRUE(cv.wait_for(lock, kReceiveTimeout, [&] { return received.has_value(); }))
       << "nothing received on " << topic;
   return received.value_or(T{});
 }
