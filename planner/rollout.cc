@@ -233,8 +233,7 @@ void RolloutEvaluator::SetGoal(const Eigen::Vector2d& goal, const Eigen::Matrix2
   params_.cost.goal = goal;
   has_path_ = path.cols() > 0;
   if (has_path_) {
-    path_distance_.Set(path);
-    goal_field_ = nullptr;
+    path_distance_.Set(path);  // the goal field, unused meanwhile, is kept for later goals
   } else {
     goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, goal);
   }

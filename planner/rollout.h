@@ -208,7 +208,7 @@ class RolloutEvaluator {
   /// the belief's velocity.
   std::vector<AgentModelParams> agent_models_;
   Eigen::Matrix2d noise_inverse_{Eigen::Matrix2d::Identity()};
-  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal, no path
+  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal; unused with a path
   PolylineDistance<double> path_distance_;       ///< to input.path, if it has points
   bool has_path_{false};
 };

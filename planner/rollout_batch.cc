@@ -187,7 +187,6 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   if (input.path.cols() > 0) {  // RolloutEvaluator::SetGoal's
     path_double_.Set(input.path);
     path_float_.Set(input.path);
-    goal_field_ = nullptr;
   } else {
     goal_field_ = UpdateGoalField(std::move(goal_field_), params_.cost, obstacles_, input.goal);
   }

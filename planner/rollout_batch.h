@@ -119,7 +119,7 @@ class BatchRolloutEvaluator {
   static void SetNominalLane(int l, const Nominal& n, NominalLanes<T>* out);
   std::vector<Nominal> nominal_;
   Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
-  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal, no path
+  std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal; unused with a path
   PolylineDistance<double> path_double_;         ///< to input.path, if it has points
   PolylineDistance<float> path_float_;
 };

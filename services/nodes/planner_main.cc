@@ -353,8 +353,14 @@ class PlannerNode {
     if (!SetGoal(end) || !following()) return;
     path_follower_.SetPath(std::move(points));
     own_path_pending_ = false;
-    Log(kRole, "path", std::to_string(m.poses.size()) + " poses from a global planner, " +
-                           std::to_string(path_follower_.path().length()) + " m");
+    // Counted; logged the first time and every power of ten (a global
+    // planner may publish a path every second).
+    std::uint64_t n = counters_.Add("global_paths");
+    while (n % 10 == 0) n /= 10;
+    if (n == 1) {
+      Log(kRole, "path", std::to_string(m.poses.size()) + " poses from a global planner, " +
+                             std::to_string(path_follower_.path().length()) + " m");
+    }
   }
 
   /// Our own path to the goal (path_following without a global planner):
