@@ -176,7 +176,7 @@ bool MppiPlanner::Begin(const Eigen::Vector3d& robot, const std::vector<AgentBel
   input_.robot = robot;
   input_.agents = agents;
   input_.nominal = nominal_;
-  input_.goal = goal_;
+  input_.goal = RolloutGoal();
   input_.path = path_;
   input_.seed = mppi.seed;
   input_.iteration = result->iteration;
@@ -226,7 +226,7 @@ RolloutTrace MppiPlanner::Predict(const Eigen::Vector3d& robot,
                                   const std::vector<AgentBelief>& agents,
                                   const Eigen::Matrix2Xd& controls) const {
   RolloutEvaluator evaluator = worker_.reference();
-  evaluator.SetInput({robot, agents, controls, goal_, params_.mppi.seed, iteration_, path_});
+  evaluator.SetInput({robot, agents, controls, RolloutGoal(), params_.mppi.seed, iteration_, path_});
   ControlSamples one;
   one.ux = controls.row(0).array();
   one.uy = controls.row(1).array();

@@ -89,8 +89,9 @@ class MppiPlanner {
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();
   void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }
-  /// The local path of a followed global path (RolloutInput::path; its last
-  /// point should be the goal); empty: none.
+  /// The local path of a followed global path (RolloutInput::path); while
+  /// it has points, the rollouts aim at its last one instead of goal().
+  /// 2 x 0: none.
   void SetPath(Eigen::Matrix2Xd path) { path_ = std::move(path); }
   /// Iterations begun so far (the next one's number).
   std::uint32_t iteration() const { return iteration_; }
@@ -104,6 +105,11 @@ class MppiPlanner {
   bool batched() const { return worker_.batched(); }
 
  private:
+  /// The goal of the rollouts: the local path's end, or goal_.
+  Eigen::Vector2d RolloutGoal() const {
+    return path_.cols() > 0 ? Eigen::Vector2d(path_.col(path_.cols() - 1)) : goal_;
+  }
+
   PlannerParams params_;
   RolloutWorker worker_;
   RolloutInput input_;

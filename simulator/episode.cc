@@ -110,10 +110,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
           result.path = follower.path().points();
         }
       }
-      const Eigen::Matrix2Xd local = follower.Update(robot.head<2>());
-      planner.SetGoal(local.cols() > 0 ? Eigen::Vector2d(local.col(local.cols() - 1))
-                                       : goal.position);
-      planner.SetPath(local);
+      planner.SetPath(follower.Update(robot.head<2>()));
       const auto t0 = std::chrono::steady_clock::now();
       PlanResult plan = planner.Plan(robot, beliefs);
       ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)

@@ -68,9 +68,7 @@ std::uint64_t Counters::Add(const std::string& name, std::uint64_t n) {
 void CountRejection(const std::string& role, Counters* counters, const std::string& counter,
                     const std::string& what) {
   const std::uint64_t count = counters->Add(counter);
-  std::uint64_t n = count;
-  while (n % 10 == 0) n /= 10;
-  if (n != 1) return;  // not a power of ten
+  if (!IsPowerOfTen(count)) return;
   Log(role, "rejected",
       counter + ": " + what + (count > 1 ? " (" + std::to_string(count) + " so far)" : ""));
 }
@@ -104,9 +102,7 @@ transport::QosEventCallback QosEventCounter(const std::string& role, Counters* c
     const std::uint64_t count = counters->Add(name + ":" + e.topic);
     // Each incompatible peer is one event: the first ten are logged, then
     // every power of ten (a peer that keeps rejoining cannot flood the log).
-    std::uint64_t n = count;
-    while (n % 10 == 0) n /= 10;
-    if (count > 10 && n != 1) return;
+    if (count > 10 && !IsPowerOfTen(count)) return;
     Log(role, name,
         e.topic + (e.policy.empty() ? std::string() : " policy=" + e.policy) +
             " total=" + std::to_string(e.total) + ": " + QosEventHint(e.kind));

@@ -89,6 +89,13 @@ class WriterWatch {
   int reported_{0};  ///< the count last logged as too high; 0: none
 };
 
+/// Whether `count` is 1, 10, 100, ...: the counts at which a repeated event
+/// is logged, so that one that keeps coming cannot flood the log.
+inline bool IsPowerOfTen(std::uint64_t count) {
+  while (count >= 10 && count % 10 == 0) count /= 10;
+  return count == 1;
+}
+
 /// Counts a rejected input under `counter` and logs it ("rejected counter:
 /// what") the 1st, 10th, 100th, ... time, so a source that keeps sending bad
 /// data cannot flood the log; the count is in the role's status message.

@@ -355,9 +355,7 @@ class PlannerNode {
     own_path_pending_ = false;
     // Counted; logged the first time and every power of ten (a global
     // planner may publish a path every second).
-    std::uint64_t n = counters_.Add("global_paths");
-    while (n % 10 == 0) n /= 10;
-    if (n == 1) {
+    if (IsPowerOfTen(counters_.Add("global_paths"))) {
       Log(kRole, "path", std::to_string(m.poses.size()) + " poses from a global planner, " +
                              std::to_string(path_follower_.path().length()) + " m");
     }
@@ -610,10 +608,7 @@ class PlannerNode {
       return;
     }
     if (own_path_pending_) PlanOwnPath(robot.head<2>());
-    const Eigen::Matrix2Xd local = path_follower_.Update(robot.head<2>());
-    planner_.SetGoal(local.cols() > 0 ? Eigen::Vector2d(local.col(local.cols() - 1))
-                                      : goal_->position);
-    planner_.SetPath(local);
+    planner_.SetPath(path_follower_.Update(robot.head<2>()));
     Plan(status, lock);
   }
 
