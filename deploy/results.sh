@@ -8,6 +8,8 @@
 #        settings and for case 1 at 70 steps; EPISODES_MC (10) for
 #        mc-20 in the authors' profile; OUT (out/results). Parts already in
 #        OUT are kept: delete it to start over. SIGMAPLAN_BUILD_DIR (build).
+#        ANIMATIONS=1: also one GIF per suite family, OUT/animations/FAMILY.gif
+#        (deploy/plots/animate_episode.py; about 15 s each, not in RESULTS.md).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
@@ -61,6 +63,26 @@ suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity plain \
   --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0 \
   --set linear_goal=false --set goal_weight=2 --set noise_correlation=0
 suite paper "${episodes}" ecut-aware,ecut-unaware,const-velocity main
+
+# animations: ecut-aware on the first instance of each family of the
+# realistic suite (the same episode as the suite's), every third step
+# (kept if already in OUT).
+animations() {
+  local suite_dir="${out}/suite_realistic_main" anim_dir="${out}/animations" scenario family
+  mkdir -p "${anim_dir}"
+  for scenario in "${suite_dir}"/*/1.pbtxt; do
+    family=$(basename "$(dirname "${scenario}")")
+    [ -s "${anim_dir}/${family}.gif" ] && continue
+    "${build_dir}/services/tools/sigmaplan-episode" --scenario "${scenario}" --variant ecut-aware \
+      --seed 1 --out-dir "${anim_dir}/${family}" --animation-data --quiet > /dev/null
+    /usr/bin/python3 deploy/plots/animate_episode.py "${anim_dir}/${family}" --every 3 \
+      --out "${anim_dir}/${family}.gif" > /dev/null
+  done
+  echo "wrote $(ls "${anim_dir}"/*.gif | wc -l) animations in ${anim_dir}"
+}
+if [ "${ANIMATIONS:-0}" = 1 ]; then
+  animations
+fi
 minutes=$(( ($(date +%s) - started + 59) / 60 ))
 
 # body FILE: a generated markdown file without its first heading.

@@ -6,9 +6,68 @@
 #include <limits>
 
 #include "planner/mppi.h"
+#include "planner/robot_model.h"
 #include "predictor/agent_tracker.h"
 
 namespace sigmaplan {
+namespace {
+
+/// What the planner foresaw this step (EpisodeOptions::record_forecasts),
+/// from the trace of its plan and, if `sampled` (the iteration ran), its
+/// samples and costs: read only, the planner is left as it was.
+StepForecast Foresee(const MppiPlanner& planner, const Eigen::Vector3d& robot,
+                     const std::vector<AgentBelief>& beliefs,
+                     const std::vector<std::uint32_t>& belief_ids, const RolloutTrace& trace,
+                     bool sampled, int recorded_samples) {
+  const PlannerParams& params = planner.params();
+  const int horizon = params.mppi.horizon;
+  StepForecast f;
+  f.plan.resize(2, horizon + 1);
+  for (int k = 0; k <= horizon; ++k) f.plan.col(k) = trace.robot[k].head<2>();
+  f.plan_cost = trace.goal_cost + trace.safety_cost + trace.control_cost;
+
+  RolloutInput input;
+  input.robot = robot;
+  input.agents = beliefs;
+  std::vector<std::size_t> order;
+  std::vector<char> predicted;
+  PredictedAgents(input, params.prediction.max_predicted, &order, &predicted);
+  f.moments.resize(horizon + 1);
+  for (std::size_t a = 0; a < beliefs.size(); ++a) {
+    if (!predicted[a]) continue;
+    f.predicted_ids.push_back(belief_ids[a]);
+    f.moments[0].push_back({beliefs[a].mean, beliefs[a].cov});
+    for (int k = 1; k <= horizon; ++k) f.moments[k].push_back(trace.agents[k - 1][a]);
+  }
+  if (!sampled) return f;
+
+  const int total = params.mppi.samples;
+  const int count = std::min(recorded_samples, total);
+  const std::vector<double>& costs = planner.costs();
+  std::vector<double> weights;
+  const double sum = MppiWeights(params.mppi, costs, &weights);
+  const ControlSamples& samples = planner.samples();
+  for (int i = 0; i < count; ++i) {
+    // Evenly spread, the first and the last (with a path, its tracker) included.
+    const int m =
+        count == 1 ? 0 : static_cast<int>(static_cast<long long>(i) * (total - 1) / (count - 1));
+    Eigen::Matrix2Xd positions(2, horizon + 1);
+    Eigen::Vector3d x = robot;
+    positions.col(0) = x.head<2>();
+    for (int k = 0; k < horizon; ++k) {
+      x = RobotStep(params.robot.kind, x, samples.At(m, k), params.mppi.dt);
+      positions.col(k + 1) = x.head<2>();
+    }
+    f.sample_index.push_back(m);
+    f.sample_cost.push_back(costs[m]);
+    f.sample_weight.push_back(sum > 0.0 ? weights[m] / sum
+                                        : std::numeric_limits<double>::quiet_NaN());
+    f.samples.push_back(std::move(positions));
+  }
+  return f;
+}
+
+}  // namespace
 
 EpisodeResult StartEpisode(const Scenario& scenario) {
   EpisodeResult result;
@@ -78,6 +137,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
   World world(scenario, options.seed);
   AgentTracker tracker(scenario.tracker);
   std::vector<AgentBelief> beliefs;
+  std::vector<std::uint32_t> belief_ids;  // with record_forecasts
   for (int step = 0; step < scenario.episode_steps; ++step) {
     // The planner sees the people through the sensor and the tracker; with
     // the defaults (exact sensor, direct tracker) that is the paper's
@@ -86,12 +146,14 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     const std::int64_t stamp_ns = world.stamp_ns();
     tracker.Update(stamp_ns, world.Detections());
     beliefs.clear();
+    belief_ids.clear();
     for (const TrackedBelief& t : tracker.Beliefs(stamp_ns)) {
       AgentBelief b;
       b.mean = t.mean;
       b.cov = t.cov;
       b.velocity = t.velocity;
       beliefs.push_back(b);
+      if (options.record_forecasts) belief_ids.push_back(t.id);
     }
     const Eigen::Vector3d robot = world.robot();
     // As the planner process: MPPI until the goal checker says arrived,
@@ -99,6 +161,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     Eigen::Vector2d command = Eigen::Vector2d::Zero();
     Eigen::Matrix2Xd controls = Eigen::Matrix2Xd::Zero(2, params.mppi.horizon);
     double ms = 0.0;
+    bool sampled = false;  // an MPPI iteration ran and planned
     const GoalState goal_state = goal_checker.Update(params.robot.kind, robot, goal);
     if (goal_state == GoalState::kApproaching) {
       if (path_pending) {
@@ -117,11 +180,17 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
                .count();
       command = plan.command;
       controls = std::move(plan.plan);
+      sampled = plan.status == PlanStatus::kOk;
     } else if (goal_state == GoalState::kTurning) {
       command = goal_checker.TurnCommand(params.robot, robot, goal);
       controls.colwise() = command;
     }
     const RolloutTrace forecast = planner.Predict(robot, beliefs, controls);
+    if (options.record_forecasts) {
+      StepForecast& f = result.forecasts.emplace_back(Foresee(
+          planner, robot, beliefs, belief_ids, forecast, sampled, options.recorded_samples));
+      f.truth = world.agents().Present(&f.truth_ids);
+    }
 
     const Eigen::Vector2d u = world.Step(command);
     const StepMetrics& m = RecordStep(world, u, ms,

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "predictor/ecut.h"
 #include "simulator/scenario.h"
 #include "simulator/world.h"
 
@@ -52,6 +53,34 @@ struct EpisodeSummary {
 struct EpisodeOptions {
   PredictionConfig prediction{};   ///< variant to plan with
   std::uint64_t seed{1};           ///< drives planner samples and agent noise
+  /// Record what the planner foresaw at every step (EpisodeResult::forecasts,
+  /// for animations), with `recorded_samples` of the M sampled trajectories.
+  /// Off, nothing of it is computed; on or off, the episode is the same.
+  bool record_forecasts{false};
+  int recorded_samples{20};
+};
+
+/// What the planner foresaw at one step, from the state it planned on.
+struct StepForecast {
+  /// The true positions of the people present then (scenario indices).
+  std::vector<std::uint32_t> truth_ids;
+  std::vector<Eigen::Vector2d> truth;
+  /// Robot positions along the plan it chose (its first control the one
+  /// applied), 2 x (H + 1) from the robot's position; its cost.
+  Eigen::Matrix2Xd plan;
+  double plan_cost{0.0};
+  /// The people it predicted (all, or the nearest prediction.max_predicted)
+  /// by tracker id, and their moments along the plan: moments[k][i] for
+  /// person predicted_ids[i] at horizon step k = 0..H (0: the belief).
+  std::vector<std::uint32_t> predicted_ids;
+  std::vector<std::vector<AgentMoments>> moments;
+  /// Sampled trajectories (none at a step that ran no MPPI iteration):
+  /// indices evenly spread over [0, M), their costs S_m, their weights (of
+  /// all M summing to 1) and robot positions, 2 x (H + 1) each.
+  std::vector<int> sample_index;
+  std::vector<double> sample_cost;
+  std::vector<double> sample_weight;
+  std::vector<Eigen::Matrix2Xd> samples;
 };
 
 struct EpisodeResult {
@@ -63,6 +92,8 @@ struct EpisodeResult {
   /// and then path_error says why).
   std::vector<Eigen::Vector2d> path;
   std::string path_error;
+  /// Per step, with EpisodeOptions::record_forecasts (else empty).
+  std::vector<StepForecast> forecasts;
 };
 
 /// An empty result for `scenario` (minimum distances at +inf).

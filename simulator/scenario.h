@@ -12,6 +12,7 @@
 #include "planner/rollout.h"
 #include "predictor/agent_model.h"
 #include "predictor/agent_tracker.h"
+#include "predictor/walls.h"
 
 namespace sigmaplan {
 
@@ -71,6 +72,11 @@ struct Scenario {
   Eigen::Vector3d robot_start{2.7, 1.3, 0.0};  ///< [x m, y m, theta rad]
   GoalCheckerParams goal_checker{};  ///< when the robot has arrived (and stops)
   std::vector<Circle> obstacles;
+  /// The world's walls and map file as the scenario file names them (the
+  /// map's path resolved against the file's folder; empty: none). The
+  /// planner sees both through planner.cost.map; these are for drawing.
+  std::vector<Wall> walls;
+  std::string map_file;
   std::vector<AgentStart> agents;
   AgentModelParams predictor_model{};  ///< what the planner believes
   TruthParams truth{};                 ///< how the agents really move

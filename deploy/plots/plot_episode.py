@@ -21,7 +21,7 @@ STEPS_HEADER = ("step", "t", "robot_x", "robot_y", "robot_theta", "cmd_x", "cmd_
                 "min_obstacle_dist", "planner_ms")
 AGENTS_HEADER = ("step", "agent", "x", "y")
 WORLD_HEADER = ("kind", "x", "y", "r")
-WORLD_KINDS = ("obstacle", "goal", "start")
+WORLD_KINDS = ("obstacle", "goal", "start", "path")
 
 
 def plot_trajectory(steps, agents, world, path):

@@ -266,6 +266,7 @@ void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_
     if (w.map().empty()) node.Fail("map", "must name a map_server YAML file");
     std::filesystem::path path = w.map();
     if (path.is_relative()) path = std::filesystem::path(source_name).parent_path() / path;
+    s->map_file = path.string();
     try {
       grid = LoadMapFile(path.string());
     } catch (const std::invalid_argument& e) {
@@ -306,6 +307,7 @@ void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_
     DrawWalls(walls, &*grid);
     s->planner.cost.map = std::make_shared<const DistanceField>(*grid);
   }
+  s->walls = std::move(walls);
   if (w.obstacles_size() == 0) {
     return;
   }

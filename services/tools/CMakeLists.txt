@@ -28,4 +28,10 @@ if(SIGMAPLAN_BUILD_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.sh
             $<TARGET_FILE:sigmaplan-episode> $<TARGET_FILE:sigmaplan-eval> ${PROJECT_SOURCE_DIR})
   set_tests_properties(tools_cli_test PROPERTIES TIMEOUT 600)
+  # --animation-data and deploy/plots/animate_episode.py: short episodes, GIFs, errors
+  # (skipped without Debian's python3-matplotlib).
+  add_test(NAME tools_animation_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/animation_test.sh
+            $<TARGET_FILE:sigmaplan-episode> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools_animation_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()

@@ -4,6 +4,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "planner/params.h"
 #include "services/config/recording.h"
@@ -16,6 +18,8 @@ namespace sigmaplan::tools {
 namespace {
 
 constexpr char kProgram[] = "sigmaplan-episode";
+/// Sampled trajectories per step in samples.csv (--animation-data).
+constexpr int kAnimationSamples = 20;
 
 FlagParser MakeParser() {
   FlagParser p(kProgram,
@@ -34,6 +38,11 @@ FlagParser MakeParser() {
   p.Add({"out-dir", "DIR", "write DIR/steps.csv, DIR/agents.csv, DIR/world.csv", "none", false});
   p.Add(
       {"plots", "", "run deploy/plots/plot_episode.py on --out-dir (needs --out-dir)", "", false});
+  p.Add({"animation-data", "",
+         "also write each step's forecasts along the plan and 20 sampled trajectories for "
+         "deploy/plots/animate_episode.py: forecasts.csv, samples.csv, people.csv, walls.csv, "
+         "episode.txt (needs --out-dir)",
+         "", false});
   p.Add({"record", "FILE", "write a length-delimited protobuf recording of the episode", "none",
          false});
   p.Add({"quiet", "", "no progress lines on stderr", "", false});
@@ -49,6 +58,10 @@ int Main(int argc, const char* const* argv) {
   }
   const std::string out_dir = flags.Get("out-dir");
   if (flags.Has("plots") && out_dir.empty()) throw UsageError("--plots needs --out-dir DIR");
+  const bool animation_data = flags.Has("animation-data");
+  if (animation_data && out_dir.empty()) {
+    throw UsageError("--animation-data needs --out-dir DIR");
+  }
   const std::uint64_t seed = ParseUint64(flags.Get("seed", "1"), "--seed");
   std::optional<PredictionConfig> variant_flag;
   if (flags.Has("variant")) variant_flag = ParseVariant(flags.Get("variant"), "--variant");
@@ -57,6 +70,8 @@ int Main(int argc, const char* const* argv) {
   EpisodeOptions options;
   options.prediction = variant_flag.value_or(scenario.planner.prediction);
   options.seed = seed;
+  options.record_forecasts = animation_data;
+  options.recorded_samples = kAnimationSamples;
   const std::string variant = VariantName(options.prediction);
   if (!out_dir.empty()) EnsureOutputDir(out_dir, "--out-dir");
   if (flags.Has("plots")) PlotScriptPath("plot_episode.py");
@@ -89,11 +104,17 @@ int Main(int argc, const char* const* argv) {
   });
   if (recording) recording->Close();
 
-  std::cout << FormatEpisodeSummary({scenario.name, scenario_path, variant, seed, scenario.dt},
-                                    result);
+  const EpisodeInfo info{scenario.name, scenario_path, variant, seed, scenario.dt};
+  std::cout << FormatEpisodeSummary(info, result);
   if (recording) std::cout << "recording:             " << recording->path() << "\n";
   if (!out_dir.empty()) {
-    for (const std::string& path : WriteEpisodeCsvs(out_dir, scenario, result)) {
+    std::vector<std::string> paths = WriteEpisodeCsvs(out_dir, scenario, result);
+    if (animation_data) {
+      for (std::string& path : WriteAnimationFiles(out_dir, info, scenario, result)) {
+        paths.push_back(std::move(path));
+      }
+    }
+    for (const std::string& path : paths) {
       std::cout << "wrote:                 " << path << "\n";
     }
   }

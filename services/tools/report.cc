@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -274,6 +276,106 @@ std::vector<std::string> WriteEpisodeCsvs(const std::string& dir, const Scenario
   for (const auto& [name, text] : {std::pair<const char*, std::string>{"steps.csv", steps.str()},
                                    {"agents.csv", agents.str()},
                                    {"world.csv", world.str()}}) {
+    paths.push_back(dir + "/" + name);
+    WriteTextFile(paths.back(), text);
+  }
+  return paths;
+}
+
+void WritePeopleCsv(std::ostream& out, const std::vector<StepForecast>& forecasts) {
+  out << kPeopleCsvHeader << "\n";
+  for (std::size_t step = 0; step < forecasts.size(); ++step) {
+    const StepForecast& f = forecasts[step];
+    for (std::size_t a = 0; a < f.truth.size(); ++a) {
+      out << step << ',' << f.truth_ids[a] << ',' << CsvNumber(f.truth[a].x()) << ','
+          << CsvNumber(f.truth[a].y()) << "\n";
+    }
+  }
+}
+
+void WriteForecastsCsv(std::ostream& out, const std::vector<StepForecast>& forecasts) {
+  out << kForecastsCsvHeader << "\n";
+  for (std::size_t step = 0; step < forecasts.size(); ++step) {
+    const StepForecast& f = forecasts[step];
+    const int horizon = static_cast<int>(f.moments.size()) - 1;
+    for (int k = 0; k <= horizon; ++k) {
+      if (k % kForecastStride != 0 && k != horizon) continue;
+      for (std::size_t i = 0; i < f.predicted_ids.size(); ++i) {
+        const AgentMoments& m = f.moments[k][i];
+        out << step << ',' << f.predicted_ids[i] << ',' << k << ',' << CsvNumber(m.mean.x()) << ','
+            << CsvNumber(m.mean.y()) << ',' << CsvNumber(m.cov(0, 0)) << ','
+            << CsvNumber(m.cov(0, 1)) << ',' << CsvNumber(m.cov(1, 1)) << "\n";
+      }
+    }
+  }
+}
+
+void WriteSamplesCsv(std::ostream& out, const std::vector<StepForecast>& forecasts) {
+  out << kSamplesCsvHeader << "\n";
+  const auto rows = [&out](std::size_t step, int sample, double cost, double weight,
+                           const Eigen::Matrix2Xd& positions) {
+    for (int k = 0; k < positions.cols(); ++k) {
+      out << step << ',' << sample << ',' << CsvNumber(cost) << ',' << CsvNumber(weight) << ',' << k
+          << ',' << CsvNumber(positions(0, k)) << ',' << CsvNumber(positions(1, k)) << "\n";
+    }
+  };
+  for (std::size_t step = 0; step < forecasts.size(); ++step) {
+    const StepForecast& f = forecasts[step];
+    rows(step, -1, f.plan_cost, std::numeric_limits<double>::quiet_NaN(), f.plan);
+    for (std::size_t i = 0; i < f.samples.size(); ++i) {
+      rows(step, f.sample_index[i], f.sample_cost[i], f.sample_weight[i], f.samples[i]);
+    }
+  }
+}
+
+void WriteWallsCsv(std::ostream& out, const std::vector<Wall>& walls) {
+  out << kWallsCsvHeader << "\n";
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    for (const Eigen::Vector2d& p : walls[w].points) {
+      out << w << ',' << (walls[w].closed ? 1 : 0) << ',' << CsvNumber(walls[w].thickness) << ','
+          << CsvNumber(p.x()) << ',' << CsvNumber(p.y()) << "\n";
+    }
+  }
+}
+
+std::string FormatEpisodeHeader(const EpisodeInfo& info, const Scenario& scenario,
+                                const EpisodeResult& result) {
+  std::ostringstream os;
+  os << "scenario: " << info.scenario_name << "\n";
+  os << "scenario_file: " << info.scenario_path << "\n";
+  os << "variant: " << info.variant << "\n";
+  os << "seed: " << info.seed << "\n";
+  os << "dt: " << CsvNumber(info.dt) << "\n";
+  os << "steps: " << result.steps.size() << "\n";
+  os << "horizon: " << scenario.planner.mppi.horizon << "\n";
+  os << "samples: " << scenario.planner.mppi.samples << "\n";
+  os << "robot_radius: " << CsvNumber(scenario.planner.cost.robot_radius) << "\n";
+  os << "agent_radius: " << CsvNumber(scenario.planner.cost.agent_radius) << "\n";
+  if (!scenario.map_file.empty()) {
+    os << "map: " << std::filesystem::absolute(scenario.map_file).lexically_normal().string()
+       << "\n";
+  }
+  return os.str();
+}
+
+std::vector<std::string> WriteAnimationFiles(const std::string& dir, const EpisodeInfo& info,
+                                             const Scenario& scenario,
+                                             const EpisodeResult& result) {
+  std::vector<std::string> paths;
+  std::ostringstream people;
+  std::ostringstream forecasts;
+  std::ostringstream samples;
+  std::ostringstream walls;
+  WritePeopleCsv(people, result.forecasts);
+  WriteForecastsCsv(forecasts, result.forecasts);
+  WriteSamplesCsv(samples, result.forecasts);
+  WriteWallsCsv(walls, scenario.walls);
+  for (const auto& [name, text] : {std::pair<const char*, std::string>{
+                                       "episode.txt", FormatEpisodeHeader(info, scenario, result)},
+                                   {"people.csv", people.str()},
+                                   {"forecasts.csv", forecasts.str()},
+                                   {"samples.csv", samples.str()},
+                                   {"walls.csv", walls.str()}}) {
     paths.push_back(dir + "/" + name);
     WriteTextFile(paths.back(), text);
   }

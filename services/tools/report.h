@@ -110,6 +110,40 @@ void WriteWorldCsv(std::ostream& out, const Scenario& scenario, const EpisodeRes
 std::vector<std::string> WriteEpisodeCsvs(const std::string& dir, const Scenario& scenario,
                                           const EpisodeResult& result);
 
+// The animation files of sigmaplan-episode --animation-data (headers as
+// deploy/plots/animate_episode.py expects); their rows need
+// EpisodeResult::forecasts (EpisodeOptions::record_forecasts).
+inline constexpr char kPeopleCsvHeader[] = "step,agent,x,y";
+inline constexpr char kForecastsCsvHeader[] = "step,agent,k,x,y,cxx,cxy,cyy";
+inline constexpr char kSamplesCsvHeader[] = "step,sample,cost,weight,k,x,y";
+inline constexpr char kWallsCsvHeader[] = "wall,closed,thickness,x,y";
+/// forecasts.csv has the horizon steps 0, kForecastStride, 2 kForecastStride, ... and H.
+inline constexpr int kForecastStride = 10;
+
+/// people.csv: per step, the true positions of the people present when the
+/// planner planned it (before the step; agents.csv has them after it).
+void WritePeopleCsv(std::ostream& out, const std::vector<StepForecast>& forecasts);
+/// forecasts.csv: per step and predicted person (by tracker id, which is the
+/// scenario index), the planner's mean and covariance along its plan at the
+/// horizon steps of kForecastStride (k = 0: its belief).
+void WriteForecastsCsv(std::ostream& out, const std::vector<StepForecast>& forecasts);
+/// samples.csv: per step, the robot positions at k = 0..H of the plan
+/// (sample -1, the cost of its trace, weight nan) and of the recorded samples
+/// (their index, cost S_m and weight).
+void WriteSamplesCsv(std::ostream& out, const std::vector<StepForecast>& forecasts);
+/// walls.csv: one row per point of each wall (numbered from 0), in order.
+void WriteWallsCsv(std::ostream& out, const std::vector<Wall>& walls);
+/// episode.txt: "key: value" lines: scenario, scenario_file, variant, seed,
+/// dt, steps, horizon, samples, robot_radius, agent_radius and, if the
+/// scenario has one, map (the map_server YAML file, an absolute path).
+std::string FormatEpisodeHeader(const EpisodeInfo& info, const Scenario& scenario,
+                                const EpisodeResult& result);
+
+/// Writes DIR/episode.txt, people.csv, forecasts.csv, samples.csv and
+/// walls.csv; returns their paths. Throws std::runtime_error on an I/O error.
+std::vector<std::string> WriteAnimationFiles(const std::string& dir, const EpisodeInfo& info,
+                                             const Scenario& scenario, const EpisodeResult& result);
+
 /// Rows of the evaluation CSV for one episode (no header).
 void WriteEvalCsvRows(std::ostream& out, const std::string& variant, int episode,
                       std::uint64_t seed, const std::vector<StepMetrics>& steps);

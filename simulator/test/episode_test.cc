@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "simulator/test/small_case1.h"
 
@@ -64,6 +67,64 @@ TEST(Episode, StopsAtTheGoal) {
     EXPECT_EQ(r.steps[i].command, Eigen::Vector2d::Zero()) << "step " << i;
     EXPECT_EQ(r.steps[i].planner_ms, 0.0) << "step " << i;
     EXPECT_EQ(r.steps[i].robot, r.steps[reached].robot) << "step " << i;
+  }
+}
+
+TEST(Episode, RecordedForecastsReadThePlannerAndChangeNothing) {
+  Scenario s = SmallCase1();
+  s.planner.prediction.max_predicted = 3;  // the nearest three of the ten people
+  EpisodeOptions o;
+  o.seed = 3;
+  const EpisodeResult plain = RunEpisode(s, o);
+  o.record_forecasts = true;
+  o.recorded_samples = 5;
+  const EpisodeResult r = RunEpisode(s, o);
+  EXPECT_TRUE(plain.forecasts.empty());
+  ASSERT_EQ(r.steps.size(), plain.steps.size());
+  ASSERT_EQ(r.forecasts.size(), r.steps.size());
+  const int h = s.planner.mppi.horizon;
+  for (size_t i = 0; i < r.steps.size(); ++i) {
+    SCOPED_TRACE("step " + std::to_string(i));
+    EXPECT_EQ(r.steps[i].robot, plain.steps[i].robot);
+    EXPECT_EQ(r.steps[i].command, plain.steps[i].command);
+    EXPECT_EQ(r.steps[i].agents, plain.steps[i].agents);
+    EXPECT_EQ(r.steps[i].predicted_min_lcb, plain.steps[i].predicted_min_lcb);
+    const StepForecast& f = r.forecasts[i];
+    const Eigen::Vector2d robot =
+        i == 0 ? Eigen::Vector2d(s.robot_start.head<2>()) : r.steps[i - 1].robot.head<2>();
+    // The people as the planner planned: where the previous step left them.
+    if (i > 0) {
+      EXPECT_EQ(f.truth, r.steps[i - 1].agents);
+    }
+    EXPECT_EQ(f.truth.size(), f.truth_ids.size());
+    ASSERT_EQ(f.plan.cols(), h + 1);
+    EXPECT_EQ(Eigen::Vector2d(f.plan.col(0)), robot);
+    // The nearest three (exact sensor, direct tracker: beliefs at the true positions).
+    ASSERT_EQ(f.predicted_ids.size(), 3u);
+    ASSERT_EQ(f.moments.size(), static_cast<size_t>(h + 1));
+    for (const std::vector<AgentMoments>& at_k : f.moments) ASSERT_EQ(at_k.size(), 3u);
+    double farthest = 0.0;
+    for (const AgentMoments& m : f.moments[0]) {
+      farthest = std::max(farthest, (m.mean - robot).norm());
+      EXPECT_EQ(m.cov, s.tracker.belief_variance * Eigen::Matrix2d::Identity());
+    }
+    for (size_t a = 0; a < f.truth.size(); ++a) {
+      const bool predicted =
+          std::count(f.predicted_ids.begin(), f.predicted_ids.end(), f.truth_ids[a]) > 0;
+      if (!predicted) {
+        EXPECT_GE((f.truth[a] - robot).norm(), farthest);
+      }
+    }
+    // Five of M = 48, evenly spread, each from the robot.
+    EXPECT_EQ(f.sample_index, (std::vector<int>{0, 11, 23, 35, 47}));
+    ASSERT_EQ(f.samples.size(), 5u);
+    for (size_t j = 0; j < f.samples.size(); ++j) {
+      ASSERT_EQ(f.samples[j].cols(), h + 1);
+      EXPECT_EQ(Eigen::Vector2d(f.samples[j].col(0)), robot);
+      EXPECT_TRUE(std::isfinite(f.sample_cost[j]));
+      EXPECT_GE(f.sample_weight[j], 0.0);
+      EXPECT_LE(f.sample_weight[j], 1.0);
+    }
   }
 }
 

@@ -133,6 +133,11 @@ TEST(HospitalScenario, WallsAreDrawnIntoTheMap) {
       map + "walls { points { x: 0 y: 1 } points { x: 1 y: 1 } } }", kDeployDir + "/x.pbtxt");
   EXPECT_FALSE(plain.planner.cost.map->Occupied({0.5, 1.0}));
   EXPECT_TRUE(walled.planner.cost.map->Occupied({0.5, 1.0}));
+  // Both kept as given, for drawing: the map resolved against the file's folder.
+  EXPECT_EQ(plain.map_file, kDeployDir + "/hospital/map.yaml");
+  EXPECT_TRUE(plain.walls.empty());
+  ASSERT_EQ(walled.walls.size(), 1u);
+  EXPECT_EQ(walled.walls[0].points.size(), 2u);
   EXPECT_EQ(walled.planner.cost.map->lo(), plain.planner.cost.map->lo());
   for (const std::string& extra :
        {std::string("walls { points { x: 0 y: 1 } points { x: 100 y: 1 } } }"),

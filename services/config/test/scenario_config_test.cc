@@ -87,6 +87,13 @@ TEST(ScenarioConfig, WallsAsSegmentsAndPolygons) {
   EXPECT_FALSE(s.planner.cost.map->Occupied({1.5, 0.0}));
   EXPECT_NEAR(s.planner.cost.map->Distance({1.0, 0.0}), 0.9, 0.075);
   EXPECT_NEAR(s.planner.cost.map->resolution(), 0.05, 1e-12);
+  // Kept as given, for drawing; no map file.
+  ASSERT_EQ(s.walls.size(), 2u);
+  EXPECT_EQ(s.walls[0].points, (std::vector<Eigen::Vector2d>{{0.0, -1.0}, {0.0, 1.0}}));
+  EXPECT_EQ(s.walls[0].thickness, 0.2);
+  EXPECT_FALSE(s.walls[0].closed);
+  EXPECT_TRUE(s.walls[1].closed);
+  EXPECT_TRUE(s.map_file.empty());
   // 3 m around the walls.
   EXPECT_LE(s.planner.cost.map->lo().x(), -3.1);
   EXPECT_GE(s.planner.cost.map->hi().x(), 7.0);

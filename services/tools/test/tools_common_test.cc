@@ -281,6 +281,46 @@ TEST(FormatTest, CsvRows) {
   EXPECT_EQ(present.str(), std::string(kAgentsCsvHeader) + "\n4,2,3,4\n4,7,5,6\n");
 }
 
+TEST(FormatTest, AnimationFiles) {
+  // One step, H = 25: forecasts at k = 0, 10, 20 and 25; the plan and one sample.
+  StepForecast f;
+  f.truth_ids = {3};
+  f.truth = {Eigen::Vector2d(1, 2)};
+  f.predicted_ids = {3};
+  for (int k = 0; k <= 25; ++k) {
+    AgentMoments m;
+    m.mean = Eigen::Vector2d(k, 0);
+    m.cov << 0.5, 0.25, 0.25, 1;
+    f.moments.push_back({m});
+  }
+  f.plan = Eigen::Matrix2Xd::Zero(2, 2);
+  f.plan(0, 1) = 1;
+  f.plan_cost = 7;
+  f.sample_index = {4};
+  f.sample_cost = {8};
+  f.sample_weight = {0.5};
+  f.samples = {Eigen::Matrix2Xd::Ones(2, 2)};
+  std::ostringstream people;
+  std::ostringstream forecasts;
+  std::ostringstream samples;
+  std::ostringstream walls;
+  WritePeopleCsv(people, {f});
+  WriteForecastsCsv(forecasts, {f});
+  WriteSamplesCsv(samples, {f});
+  Wall wall;
+  wall.points = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0)};
+  wall.thickness = 0.2;
+  WriteWallsCsv(walls, {wall});
+  EXPECT_EQ(people.str(), std::string(kPeopleCsvHeader) + "\n0,3,1,2\n");
+  EXPECT_EQ(forecasts.str(), std::string(kForecastsCsvHeader) +
+                                 "\n0,3,0,0,0,0.5,0.25,1\n0,3,10,10,0,0.5,0.25,1\n"
+                                 "0,3,20,20,0,0.5,0.25,1\n0,3,25,25,0,0.5,0.25,1\n");
+  EXPECT_EQ(samples.str(), std::string(kSamplesCsvHeader) +
+                               "\n0,-1,7,nan,0,0,0\n0,-1,7,nan,1,1,0\n0,4,8,0.5,0,1,1\n"
+                               "0,4,8,0.5,1,1,1\n");
+  EXPECT_EQ(walls.str(), std::string(kWallsCsvHeader) + "\n0,0,0.2,0,0\n0,0,0.2,1,0\n");
+}
+
 TEST(OneLineTest, JoinsLines) {
   EXPECT_EQ(OneLine("a:1:1: x\nb:2:2: y\n"), "a:1:1: x; b:2:2: y");
   EXPECT_EQ(OneLine("plain"), "plain");
