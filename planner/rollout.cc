@@ -41,6 +41,14 @@ AgentMoments ConstVelocityMoments(const AgentBelief& belief, int steps, double d
           belief.cov + steps * prediction.cv_variance_per_step * Eigen::Matrix2d::Identity()};
 }
 
+AgentBelief PredictedBelief(const AgentBelief& belief, double seconds, double dt,
+                            const PredictionConfig& prediction) {
+  AgentBelief b = belief;
+  b.mean += seconds * belief.velocity;
+  b.cov += (seconds / dt) * prediction.cv_variance_per_step * Eigen::Matrix2d::Identity();
+  return b;
+}
+
 void SampleControls(const PlannerParams& params, const Eigen::Matrix2Xd& nominal,
                     std::uint64_t seed, std::uint32_t iteration, int begin, int end,
                     ControlSamples* out) {

@@ -35,6 +35,12 @@ Sigma2 BeliefSigmaPoints(const AgentBelief& belief, const UtWeights& weights, bo
 AgentMoments ConstVelocityMoments(const AgentBelief& belief, int steps, double dt,
                                   const PredictionConfig& prediction);
 
+/// The belief `seconds` later under the same const-velocity model (a
+/// fraction of a step allowed): mean + seconds v, covariance +
+/// (seconds / dt) cv_variance_per_step I. Bridges a late belief.
+AgentBelief PredictedBelief(const AgentBelief& belief, double seconds, double dt,
+                            const PredictionConfig& prediction);
+
 /// Sampled control sequences, SoA over samples: u(m, k).
 struct ControlSamples {
   Eigen::ArrayXXd ux;  ///< M x H

@@ -18,6 +18,30 @@ namespace {
 using testing::Case1Problem;
 using testing::MakeSamples;
 
+// A late belief carried forward: the const-velocity forecast, to a fraction
+// of a step; a whole number of steps is ConstVelocityMoments' forecast.
+TEST(PredictedBelief, ConstVelocityToAFractionOfAStep) {
+  constexpr double kTol = 1e-15;
+  AgentBelief b;
+  b.mean = {1.0, -2.0};
+  b.velocity = {0.5, 1.5};
+  b.cov << 0.2, 0.05, 0.05, 0.1;
+  PredictionConfig prediction;
+  prediction.cv_variance_per_step = 0.01;
+  const double dt = 0.05;
+  const AgentBelief p = PredictedBelief(b, 0.075, dt, prediction);  // 1.5 steps
+  EXPECT_NEAR(p.mean.x(), 1.0 + 0.075 * 0.5, kTol);
+  EXPECT_NEAR(p.mean.y(), -2.0 + 0.075 * 1.5, kTol);
+  EXPECT_NEAR(p.cov(0, 0), 0.2 + 1.5 * 0.01, kTol);
+  EXPECT_NEAR(p.cov(1, 1), 0.1 + 1.5 * 0.01, kTol);
+  EXPECT_NEAR(p.cov(0, 1), 0.05, kTol);
+  EXPECT_EQ(p.velocity, b.velocity);
+  const AgentBelief two = PredictedBelief(b, 2 * dt, dt, prediction);
+  const AgentMoments m = ConstVelocityMoments(b, 2, dt, prediction);
+  EXPECT_LT((two.mean - m.mean).norm(), kTol);
+  EXPECT_LT((two.cov - m.cov).norm(), kTol);
+}
+
 TEST(DistanceLcb, WeightedMeanMinusAlphaStd) {
   CostParams cost;
   cost.risk_alpha = 2.0;

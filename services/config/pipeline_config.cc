@@ -286,6 +286,15 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
   if (pl.has_max_stamp_age_ms()) {
     c.planner.max_stamp_age_ns = planner.NonNegativeMs("max_stamp_age_ms", pl.max_stamp_age_ms());
   }
+  if (pl.has_cmd_vel_repeat_ms()) {
+    c.planner.cmd_vel_repeat_ns =
+        planner.NonNegativeMs("cmd_vel_repeat_ms", pl.cmd_vel_repeat_ms());
+    if (c.planner.cmd_vel_repeat_ns >= c.scenario.planner.mppi.dt * 1e9) {
+      planner.Fail("cmd_vel_repeat_ms", "must be below the period (mppi.dt = " +
+                                            std::to_string(c.scenario.planner.mppi.dt * 1e3) +
+                                            " ms), got " + std::to_string(pl.cmd_vel_repeat_ms()));
+    }
+  }
 
   const Checker worker(path, p.worker(), nested("worker"), "worker");
   if (p.worker().has_threads()) {

@@ -49,6 +49,9 @@ struct PlannerServiceConfig {
   std::int64_t max_stamp_age_ns{300'000'000};
   /// Dynamic transforms taking odometry into frame_id: stamped within this of it.
   std::int64_t transform_tolerance_ns{500'000'000};
+  /// > 0: each cmd_vel is sent again this long after it unless a newer one
+  /// went out first (lossy links); below the period. 0: off.
+  std::int64_t cmd_vel_repeat_ns{0};
 };
 
 struct WorkerConfig {

@@ -38,6 +38,33 @@ std::int64_t SteadyNs() {
       .count();
 }
 
+namespace {
+/// The most of an event's detail a log line shows.
+constexpr std::size_t kMaxLogDetail = 1024;
+
+/// `text` as one log line shows it: a control byte (a newline would start a
+/// forged line, an escape sequence would drive the terminal) as \xHH, and
+/// at most kMaxLogDetail bytes of it. Details carry what peers sent (frame
+/// ids, worker ids).
+std::string Printable(const std::string& text) {
+  std::string out;
+  const std::size_t n = std::min(text.size(), kMaxLogDetail);
+  out.reserve(n + 32);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += text[i];
+    }
+  }
+  if (text.size() > n) out += "... (" + std::to_string(text.size()) + " bytes in all)";
+  return out;
+}
+}  // namespace
+
 void Log(const std::string& role, const std::string& event, const std::string& detail) {
   const std::int64_t ns = WallNs();
   const std::time_t sec = static_cast<std::time_t>(ns / 1'000'000'000);
@@ -49,8 +76,8 @@ void Log(const std::string& role, const std::string& event, const std::string& d
   std::snprintf(line, sizeof line, "%s.%03dZ", when, static_cast<int>((ns / 1'000'000) % 1000));
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
-  std::cerr << line << ' ' << role << ' ' << event << (detail.empty() ? "" : " ") << detail
-            << std::endl;
+  std::cerr << line << ' ' << role << ' ' << event << (detail.empty() ? "" : " ")
+            << Printable(detail) << std::endl;
 }
 
 double Percentile(std::vector<double> values, double q) {
@@ -268,6 +295,14 @@ std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& co
           (keystore.empty() ? std::string(" security=off")
                             : " security=on enclave=" + options.security_enclave));
   return participant;
+}
+
+Eigen::Vector3d ExtrapolatedPose(const msgs::Odometry& odom, double seconds) {
+  const double c = std::cos(odom.pose.yaw), s = std::sin(odom.pose.yaw);
+  const Eigen::Vector3d& v = odom.twist.linear;
+  return {odom.pose.x + seconds * (c * v.x() - s * v.y()),
+          odom.pose.y + seconds * (s * v.x() + c * v.y()),
+          odom.pose.yaw + seconds * odom.twist.angular.z()};
 }
 
 }  // namespace sigmaplan::nodes

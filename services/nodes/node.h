@@ -28,7 +28,10 @@ std::int64_t WallNs();
 /// Monotonic clock [ns]: ages and periods within one process.
 std::int64_t SteadyNs();
 
-/// One event per line on stderr: "<UTC time> <role> <event> <detail>".
+/// One event per line on stderr: "<UTC time> <role> <event> <detail>"; in
+/// the detail, control bytes are written as \xHH (a peer's frame or worker
+/// id cannot start a line of its own) and only the first 1024 bytes are
+/// shown.
 void Log(const std::string& role, const std::string& event, const std::string& detail = "");
 
 /// The q-quantile (0 < q <= 1) of `values`, nearest rank; NaN if empty.
@@ -88,6 +91,11 @@ class WriterWatch {
   int expected_;
   int reported_{0};  ///< the count last logged as too high; 0: none
 };
+
+/// The pose (x, y, yaw) of `odom` `seconds` after its stamp, moving at its
+/// twist (given in the robot's frame) all the while: the pose to plan from
+/// when odometry is late.
+Eigen::Vector3d ExtrapolatedPose(const msgs::Odometry& odom, double seconds);
 
 /// Whether `count` is 1, 10, 100, ...: the counts at which a repeated event
 /// is logged, so that one that keeps coming cannot flood the log.

@@ -117,9 +117,12 @@ class PlannerNode {
           1'000'000'000, 3 * static_cast<std::int64_t>(sample_flags_.every) * period_ns_);
     }
     auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
+    // Best effort, like odometry: only the newest beliefs matter, and a
+    // reliable reader would hold every later sample back while a lost one
+    // is sent again (docs/FAULTS.md, lossy links). Matches any writer.
     readers_.push_back(participant_->CreateReader<msgs::AgentBeliefs>(
-        RosTopic(topics::kBeliefs), q, [this](const msgs::AgentBeliefs& m) { OnBeliefs(m); },
-        error(topics::kBeliefs)));
+        RosTopic(topics::kBeliefs), transport::kSensorData,
+        [this](const msgs::AgentBeliefs& m) { OnBeliefs(m); }, error(topics::kBeliefs)));
     // Best effort: matches the reliable and the best-effort odometry of
     // robot drivers (docs/ROS2.md, QoS).
     readers_.push_back(participant_->CreateReader<msgs::Odometry>(
@@ -193,10 +196,16 @@ class PlannerNode {
       std::int64_t wake = now + (stopped_ ? period_ns_ : max_age);
       if (!stopped_ && beliefs_rx_ns_ > 0) {
         wake = std::min(wake, std::min(beliefs_rx_ns_, odom_rx_ns_) + max_age + 1);
+        if (!config_.simulator.lockstep) wake = std::min(wake, last_plan_ns_ + LateAfterNs());
       }
+      if (repeat_) wake = std::min(wake, repeat_->first);
       cv_.wait_for(lock, std::chrono::nanoseconds(std::max<std::int64_t>(wake - now, 0)),
                    [this] { return new_beliefs_ || g_stop.load(); });
       if (g_stop.load()) break;
+      if (repeat_ && SteadyNs() >= repeat_->first) {
+        cmd_vel_->Write(repeat_->second);
+        repeat_.reset();
+      }
       const bool triggered = new_beliefs_;
       new_beliefs_ = false;
       Step(triggered, &lock);
@@ -514,6 +523,14 @@ class PlannerNode {
     return true;
   }
 
+  /// cmd_vel, and with planner.cmd_vel_repeat_ns its copy due then.
+  void SendCommand(const msgs::Twist& twist) {
+    cmd_vel_->Write(twist);
+    if (config_.planner.cmd_vel_repeat_ns > 0) {
+      repeat_ = {SteadyNs() + config_.planner.cmd_vel_repeat_ns, twist};
+    }
+  }
+
   /// Zero command and a status saying why; logged and counted (stop:<cause>)
   /// when the cause changes (`cause`: the reason without its changing numbers).
   void PublishStop(msgs::PlannerStatus status, const std::string& reason, std::uint8_t state,
@@ -530,7 +547,7 @@ class PlannerNode {
     }
     stopped_ = true;
     stop_cause_ = cause;
-    cmd_vel_->Write(msgs::Twist{});
+    SendCommand(msgs::Twist{});
     status_->Write(status);
   }
 
@@ -567,7 +584,13 @@ class PlannerNode {
       return;
     }
     if (StoppedOnOldStamps(status)) return;
-    if (!triggered) return;
+    // No new beliefs a period and a half after the last plan (lost or late
+    // on the link): plan on the last ones predicted forward, until they are
+    // max_input_age old. Not in lockstep, where every plan answers a step.
+    const bool late = !triggered && !config_.simulator.lockstep && !stopped_ &&
+                      now - last_plan_ns_ >= LateAfterNs();
+    if (!triggered && !late) return;
+    last_plan_ns_ = now;
     if (config_.simulator.lockstep && odom_->header.stamp_ns != beliefs_->header.stamp_ns) {
       // Lockstep: plan on the odometry of the beliefs' step, which the
       // simulator sent first; wait for it.
@@ -609,14 +632,39 @@ class PlannerNode {
     }
     if (own_path_pending_) PlanOwnPath(robot.head<2>());
     planner_.SetPath(path_follower_.Update(robot.head<2>()));
-    Plan(status, lock);
+    Plan(status, late, lock);
   }
 
-  void Plan(msgs::PlannerStatus status, std::unique_lock<std::mutex>* lock) {
+  /// Beliefs are late this long after the last plan: 1.5 periods.
+  std::int64_t LateAfterNs() const { return period_ns_ + period_ns_ / 2; }
+
+  /// One MPPI iteration on the newest beliefs and odometry, or with
+  /// `predicted` on both carried forward to now: people at their belief's
+  /// velocity with the const-velocity variance growth (PredictedBelief),
+  /// the robot at its odometry's twist. The shards' requests carry the
+  /// same predicted beliefs, so the workers' costs stay the planner's.
+  void Plan(msgs::PlannerStatus status, bool predicted, std::unique_lock<std::mutex>* lock) {
     const std::int64_t t0 = SteadyNs();
     const MppiParams& mppi = config_.scenario.planner.mppi;
-    const msgs::AgentBeliefs beliefs = *beliefs_;
-    const Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
+    msgs::AgentBeliefs beliefs = *beliefs_;
+    Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
+    if (predicted) {
+      const double belief_age = (t0 - beliefs_rx_ns_) * 1e-9;
+      for (msgs::AgentBeliefMsg& b : beliefs.agents) {
+        const AgentBelief p = PredictedBelief({b.position, b.covariance, b.velocity}, belief_age,
+                                              mppi.dt, config_.scenario.planner.prediction);
+        b.position = p.mean;
+        b.covariance = p.cov;
+      }
+      robot = ExtrapolatedPose(*odom_, (t0 - odom_rx_ns_) * 1e-9);
+      const std::uint64_t n = counters_.Add("plans_on_predicted_beliefs");
+      if (IsPowerOfTen(n)) {
+        Log(kRole, "predicted_beliefs",
+            "no new beliefs for " + std::to_string((t0 - beliefs_rx_ns_) / 1'000'000) +
+                " ms: planned on the last ones predicted forward (" + std::to_string(n) +
+                " times so far)");
+      }
+    }
     const std::int64_t odom_stamp = odom_->header.stamp_ns;
     std::vector<AgentBelief> agents;
     for (const msgs::AgentBeliefMsg& b : beliefs.agents) {
@@ -773,7 +821,7 @@ class PlannerNode {
     const RobotParams& robot_params = config_.scenario.planner.robot;
     const MppiParams& mppi = config_.scenario.planner.mppi;
     const Eigen::Vector2d u = ClipControl(robot_params, controls.col(0));
-    cmd_vel_->Write(CommandTwist(robot_params.kind, u, robot.z()));
+    SendCommand(CommandTwist(robot_params.kind, u, robot.z()));
     msgs::PlanMsg& plan = last_plan_;
     plan.header = {WallNs(), config_.planner.frame_id};
     plan.iteration = iteration;
@@ -946,6 +994,9 @@ class PlannerNode {
   TfBuffer tf_;
   std::int64_t beliefs_rx_ns_{0};
   std::int64_t odom_rx_ns_{0};
+  std::int64_t last_plan_ns_{0};  ///< steady clock: the last answer's (plan or turn) start
+  /// The last cmd_vel, to be sent again at this steady time (cmd_vel_repeat).
+  std::optional<std::pair<std::int64_t, msgs::Twist>> repeat_;
   bool new_beliefs_{false};
   std::optional<Pending> pending_;
   std::map<std::string, WorkerEntry> workers_;

@@ -10,6 +10,7 @@
 #include <deque>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -53,8 +54,12 @@ class SimNode {
                                           {o.x(), o.y(), o.z()}}}});
     }
     auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
+    // Best effort, as a robot driver's: the newest command is all that
+    // matters, and a reliable reader holds every later command back while a
+    // lost one is sent again (over a lossy link, for hundreds of ms). It
+    // matches reliable writers too.
     readers_.push_back(participant_->CreateReader<msgs::Twist>(
-        RosTopic(topics::kCmdVel), q,
+        RosTopic(topics::kCmdVel), transport::kSensorData,
         [this](const msgs::Twist& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!m.linear.allFinite() || !m.angular.allFinite()) {
@@ -79,13 +84,17 @@ class SimNode {
           cv_.notify_all();
         },
         error(topics::kPlan)));
+    // In real time only the newest status matters (best effort, as cmd_vel);
+    // in lockstep every status answers a step: reliable.
     readers_.push_back(participant_->CreateReader<msgs::PlannerStatus>(
-        RosTopic(topics::kPlannerStatus), q,
+        RosTopic(topics::kPlannerStatus), config_.simulator.lockstep ? q : transport::kSensorData,
         [this](const msgs::PlannerStatus& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           status_ = m;
           answered_stamp_ = m.detection_stamp_ns;
           if (m.state == msgs::PlannerStatus::kPlanning) {
+            if (!first_planning_) first_planning_ = {SteadyNs(), m.iteration};
+            last_planning_ = {SteadyNs(), m.iteration};
             samples_total_ += m.samples;
             samples_remote_ += m.samples_remote;
             missed_periods_ = m.missed_periods;
@@ -143,6 +152,7 @@ class SimNode {
         }
       }
       fresh_commands += CommandCount() > cmds_before;
+      CountStoppedStep(s.dt);
       if (k % 20 == 0) {
         for (WriterWatch& w : watches_) w.Check(kRole, &counters_);
       }
@@ -292,9 +302,26 @@ class SimNode {
     return cv_.wait_for(lock, timeout, [&] { return find(u) || g_stop.load(); }) && !g_stop.load();
   }
 
+  /// Steps during which the planner said it had stopped the robot (not at
+  /// its goal, not waiting): how many, and the longest run of them.
+  void CountStoppedStep(double dt) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status_ && status_->state == msgs::PlannerStatus::kStopped) {
+      ++stopped_steps_;
+      stopped_run_s_ += dt;
+      longest_stop_s_ = std::max(longest_stop_s_, stopped_run_s_);
+    } else {
+      stopped_run_s_ = 0.0;
+    }
+  }
+
   /// Detection -> cmd_vel latency: a plan names the detections it used and
   /// its first control is the cmd_vel it sent; pair each plan with the
-  /// arrival of that cmd_vel (bit-equal values).
+  /// arrival of that cmd_vel's first copy (bit-equal values). The first
+  /// plan on a batch of detections answers it; later ones on the same batch
+  /// (a planner going on with beliefs predicted forward while new ones are
+  /// late) answer no new detections and are not counted. A plan whose
+  /// command never arrived counts as lost.
   void MatchLatencies() {
     std::lock_guard<std::mutex> lock(mutex_);
     while (!plans_.empty()) {
@@ -304,12 +331,18 @@ class SimNode {
       for (const auto& [stamp, at] : sent_) {
         if (stamp == p.detection_stamp_ns) sent = at;
       }
-      std::optional<std::int64_t> arrived;
+      std::optional<std::int64_t> arrived;  // its first copy after the detections
       for (const auto& [at, v] : cmd_log_) {
-        if (IsCommand(v, c)) arrived = at;
+        if ((!sent || at >= *sent) && IsCommand(v, c)) {
+          arrived = at;
+          break;
+        }
       }
       if (!arrived && WallNs() - p.header.stamp_ns < 200'000'000) break;  // not here yet
-      if (sent && arrived && *arrived >= *sent) latencies_ms_.push_back((*arrived - *sent) * 1e-6);
+      if (sent) {
+        latency_ms_of_.emplace(p.detection_stamp_ns,
+                               arrived ? (*arrived - *sent) * 1e-6 : std::nan(""));
+      }
       plans_.pop_front();
     }
   }
@@ -335,9 +368,12 @@ class SimNode {
         s.agent_steps_below[1], kViolationThresholds[1], s.obstacle_steps_below[0]);
     std::printf("control rate:          %.1f Hz (%d of %d steps had a new cmd_vel; %.1f s wall)\n",
                 fresh_commands / std::max(wall_s, 1e-9), fresh_commands, steps, wall_s);
-    if (!latencies_ms_.empty()) {
-      std::snprintf(line, sizeof line, "%.2f / %.2f ms (%zu plans)", Percentile(latencies_ms_, 0.5),
-                    Percentile(latencies_ms_, 0.99), latencies_ms_.size());
+    const std::vector<double> latencies = Latencies();
+    if (!latencies.empty()) {
+      std::snprintf(line, sizeof line,
+                    "%.2f / %.2f ms (%zu plans; %zu more whose command was lost)",
+                    Percentile(latencies, 0.5), Percentile(latencies, 0.99), latencies.size(),
+                    latency_ms_of_.size() - latencies.size());
       std::printf("detection->cmd_vel:    p50 / p99 %s\n", line);
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -345,6 +381,16 @@ class SimNode {
                 samples_total_ ? 100.0 * samples_remote_ / samples_total_ : 0.0,
                 static_cast<unsigned long long>(samples_remote_),
                 static_cast<unsigned long long>(samples_total_));
+    if (first_planning_ && last_planning_->first > first_planning_->first) {
+      std::printf(
+          "planning rate:         %.1f Hz (%llu iterations while planning)\n",
+          (last_planning_->second - first_planning_->second) /
+              ((last_planning_->first - first_planning_->first) * 1e-9),
+          static_cast<unsigned long long>(last_planning_->second - first_planning_->second));
+    }
+    std::printf(
+        "planner stopped:       %d steps, longest %.0f ms (the robot stopped, not at the goal)\n",
+        stopped_steps_, longest_stop_s_ * 1e3);
     std::printf("missed periods:        %llu (planner iterations longer than dt)\n",
                 static_cast<unsigned long long>(missed_periods_));
     if (status_) {
@@ -378,7 +424,7 @@ class SimNode {
     }
     std::ofstream lat(out_dir_ + "/latency.csv");
     lat << "latency_ms\n";
-    for (double l : latencies_ms_) lat << l << '\n';
+    for (double l : Latencies()) lat << l << '\n';
   }
 
   PipelineConfig config_;
@@ -414,7 +460,20 @@ class SimNode {
   std::uint64_t samples_total_{0};
   std::uint64_t samples_remote_{0};
   std::uint64_t missed_periods_{0};
-  std::vector<double> latencies_ms_;
+  /// Detection stamp -> latency of its plan's command; NaN: the command was lost.
+  std::map<std::int64_t, double> latency_ms_of_;
+  std::vector<double> Latencies() const {
+    std::vector<double> v;
+    for (const auto& [stamp, ms] : latency_ms_of_) {
+      if (!std::isnan(ms)) v.push_back(ms);
+    }
+    return v;
+  }
+  /// (steady clock, iteration) of the first and the last planning status.
+  std::optional<std::pair<std::int64_t, std::uint64_t>> first_planning_, last_planning_;
+  int stopped_steps_{0};
+  double stopped_run_s_{0.0};
+  double longest_stop_s_{0.0};
 };
 
 }  // namespace

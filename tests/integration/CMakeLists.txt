@@ -20,6 +20,8 @@ target_link_libraries(flood PRIVATE sigmaplan_node)
 add_executable(security_probe security_probe.cc)
 target_compile_options(security_probe PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(security_probe PRIVATE sigmaplan_node)
+add_executable(lossy_link lossy_link.cc)
+target_compile_options(lossy_link PRIVATE ${SIGMAPLAN_WARNINGS})
 add_executable(lying_worker lying_worker.cc)
 target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
@@ -72,6 +74,13 @@ add_test(NAME pipeline_two_hosts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 129 ${two_hosts_vendors})
 set_tests_properties(pipeline_two_hosts PROPERTIES
+  TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+# A lossy, delaying link (tests/integration/lossy_link.cc) between the
+# perception host and the planning host; skipped (77) like the above.
+add_test(NAME pipeline_lossy_link
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lossy_link_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 178 fastdds)
+set_tests_properties(pipeline_lossy_link PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
 # tf: odometry in an odom frame offset from the world, taken back through
 # /tf_static by the planner (the simulator on one vendor, the planner on the

@@ -380,6 +380,23 @@ TEST_F(PipelineConfigFiles, MaxStampAge) {
       0);
 }
 
+TEST_F(PipelineConfigFiles, CmdVelRepeatBelowThePeriod) {
+  File("s.pbtxt", Slurp(kScenario));
+  EXPECT_EQ(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\n")).planner.cmd_vel_repeat_ns,
+            0);
+  EXPECT_EQ(LoadPipelineFile(
+                File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { cmd_vel_repeat_ms: 25 }\n"))
+                .planner.cmd_vel_repeat_ns,
+            25'000'000);
+  EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { cmd_vel_repeat_ms: 50 }\n")
+                .find("planner.cmd_vel_repeat_ms: must be below the period (mppi.dt = 50.000000 "
+                      "ms), got 50"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { cmd_vel_repeat_ms: -1 }\n")
+                .find("planner.cmd_vel_repeat_ms: must be a duration"),
+            std::string::npos);
+}
+
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {
   const std::string e = ErrorOf("scenario: \"s.pbtxt\"\nplanner { max_input_age_ms: -1 }\n");
   EXPECT_NE(

@@ -67,6 +67,21 @@ TEST(Security, KeystoreFromTheEnvironmentAsRos2DoesElseTheFile) {
 }
 
 // Nearest rank: the q-quantile of n values is the ceil(q n)-th smallest.
+// Late odometry carried forward at its body-frame twist: worked by hand.
+TEST(ExtrapolatedPose, MovesAtTheTwistTurnedIntoTheWorld) {
+  constexpr double kTol = 1e-12;
+  msgs::Odometry odom;
+  odom.pose = {1.0, 2.0, M_PI / 2};     // facing +y
+  odom.twist.linear = {1.0, 0.5, 0.0};  // forward 1 m/s, left 0.5 m/s
+  odom.twist.angular = {0.0, 0.0, 0.2};
+  const Eigen::Vector3d p = ExtrapolatedPose(odom, 0.1);
+  EXPECT_NEAR(p.x(), 1.0 - 0.05, kTol);  // left of a robot facing +y is -x
+  EXPECT_NEAR(p.y(), 2.0 + 0.1, kTol);
+  EXPECT_NEAR(p.z(), M_PI / 2 + 0.02, kTol);
+  const Eigen::Vector3d same = ExtrapolatedPose(odom, 0.0);
+  EXPECT_EQ(same, Eigen::Vector3d(1.0, 2.0, M_PI / 2));
+}
+
 TEST(Percentile, NearestRank) {
   const std::vector<double> v{5.0, 1.0, 4.0, 2.0, 3.0};
   EXPECT_EQ(Percentile(v, 0.5), 3.0);   // ceil(2.5) = 3rd
@@ -109,6 +124,22 @@ TEST(CountRejection, CountsAllLogsPowersOfTen) {
   EXPECT_NE(log.find("planner rejected rejected_frame: in 'odom'\n"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (10 so far)"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_frame: in 'odom' (100 so far)"), std::string::npos) << log;
+}
+
+// What a peer sent cannot forge a log line or drive the terminal, and a
+// long detail is cut.
+TEST(Log, OneLineWhateverTheDetail) {
+  testing::internal::CaptureStderr();
+  Log("planner", "worker_params_mismatch", "raw_\n00:00:00.000Z planner goal 1 1\x1b[2J has");
+  Log("estimator", "rejected", std::string(5000, 'x'));
+  const std::string log = testing::internal::GetCapturedStderr();
+  size_t lines = 0;
+  for (char c : log) lines += c == '\n';
+  EXPECT_EQ(lines, 2u) << log;
+  EXPECT_NE(log.find("raw_\\x0a00:00:00.000Z planner goal 1 1\\x1b[2J has\n"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find(std::string(1024, 'x') + "... (5000 bytes in all)\n"), std::string::npos);
+  EXPECT_EQ(log.find(std::string(1025, 'x')), std::string::npos);
 }
 
 // A timing window keeps its capacity's most recent values and counts all.
