@@ -1,6 +1,6 @@
 # The processes: estimator, predictor (rollout worker), planner, simulator.
 sigmaplan_add_library(sigmaplan_node
-  SOURCES node.cc tf_buffer.cc
+  SOURCES node.cc shard_coordinator.cc tf_buffer.cc
   DEPS sigmaplan_transport sigmaplan_config sigmaplan_tools_common sigmaplan_planner)
 
 # RViz markers of the planner and the predictor (pure functions, unit-tested).
@@ -26,7 +26,7 @@ if(SIGMAPLAN_BUILD_TESTS)
 endif()
 
 sigmaplan_add_test(node_test
-  SOURCES test/node_test.cc test/tf_buffer_test.cc
+  SOURCES test/node_test.cc test/shard_coordinator_test.cc test/tf_buffer_test.cc
   DEPS sigmaplan_node)
 
 sigmaplan_add_test(markers_test

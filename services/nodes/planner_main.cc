@@ -17,6 +17,7 @@
 #include "planner/robot_model.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
+#include "services/nodes/shard_coordinator.h"
 #include "services/nodes/stamp_guard.h"
 #include "services/nodes/tf_buffer.h"
 #include "simulator/scenario.h"
@@ -37,17 +38,14 @@ struct SampleMarkerFlags {
   int every{5};   ///< iterations between two arrays (5: 4 Hz at 20 Hz)
 };
 
-/// A participant: the 12-byte prefix of its GUIDs; zero: not known.
-using Prefix = std::array<std::uint8_t, 12>;
-
-Prefix ParticipantOf(const transport::SampleInfo& info) {
-  Prefix p;
+ParticipantId ParticipantOf(const transport::SampleInfo& info) {
+  ParticipantId p;
   std::copy(info.writer.begin(), info.writer.begin() + p.size(), p.begin());
   return p;
 }
 
 /// "01.0f.78.fd.0b.22.39.4b.00.00.00.00", as DDS tools print GUID prefixes.
-std::string HexPrefix(const Prefix& p) {
+std::string HexPrefix(const ParticipantId& p) {
   std::string s;
   char byte[4];
   for (std::uint8_t b : p) {
@@ -56,22 +54,6 @@ std::string HexPrefix(const Prefix& p) {
   }
   return s;
 }
-
-struct WorkerEntry {
-  /// Whether a sample from participant `p` may be this worker's: from the
-  /// participant the id is bound to, or with either one unknown (zero).
-  bool IsFrom(const Prefix& p) const {
-    return participant == Prefix{} || p == Prefix{} || p == participant;
-  }
-
-  Prefix participant{};           ///< the one using the id
-  std::int64_t last_heard_ns{0};  ///< steady clock
-  std::uint64_t params_hash{0};
-  msgs::WorkerHealth health;
-  bool alive{false};
-  double round_trip_ns{0.0};          ///< moving average of its shards' round trips
-  std::int64_t excluded_until_ns{0};  ///< steady clock: its costs differed from ours
-};
 
 /// Whether two costs are the same bits (NaN included).
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -395,71 +377,63 @@ class PlannerNode {
 
   void OnCosts(const msgs::RolloutCosts& m, const transport::SampleInfo& info) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!pending_ || m.iteration != pending_->iteration) {
-      counters_.Add("costs_for_old_iteration");
-      return;
+    const ParticipantId from = ParticipantOf(info);
+    std::int64_t round_trip_ns = 0;
+    switch (shards_.OnCosts(m.iteration, m.worker_id, from, m.params_hash, m.begin, m.end,
+                            m.costs.size(), SteadyNs(), &round_trip_ns)) {
+      case ShardCoordinator::CostsVerdict::kOldIteration:
+        counters_.Add("costs_for_old_iteration");
+        return;
+      case ShardCoordinator::CostsVerdict::kOtherParticipant:
+        Reject("rejected_costs_from_other_participant",
+               "costs as worker '" + m.worker_id + "' from participant " + HexPrefix(from) +
+                   ", not from " + HexPrefix(shards_.OwnerOf(m.worker_id)) +
+                   " which uses that id");
+        return;
+      case ShardCoordinator::CostsVerdict::kMismatch:
+        Reject("rejected_costs", "costs from " + m.worker_id + " for [" + std::to_string(m.begin) +
+                                     ", " + std::to_string(m.end) +
+                                     ") do not match the request");
+        return;
+      case ShardCoordinator::CostsVerdict::kTaken:
+        counters_.Add("costs_after_local_evaluation");  // late: the planner took the shard
+        return;
+      case ShardCoordinator::CostsVerdict::kAccepted:
+        break;
     }
-    if (auto w = workers_.find(m.worker_id);
-        w != workers_.end() && !w->second.IsFrom(ParticipantOf(info))) {
-      Reject("rejected_costs_from_other_participant",
-             "costs as worker '" + m.worker_id + "' from participant " +
-                 HexPrefix(ParticipantOf(info)) + ", not from " + HexPrefix(w->second.participant) +
-                 " which uses that id");
-      return;
-    }
-    auto shard = pending_->shards.find(m.begin);
-    if (m.params_hash != config_.params_hash || shard == pending_->shards.end() ||
-        shard->second.end != m.end || shard->second.worker_id != m.worker_id ||
-        m.costs.size() != m.end - m.begin) {
-      Reject("rejected_costs", "costs from " + m.worker_id + " for [" + std::to_string(m.begin) +
-                                   ", " + std::to_string(m.end) + ") do not match the request");
-      return;
-    }
-    if (shard->second.done || shard->second.local) {
-      counters_.Add("costs_after_local_evaluation");  // late: the planner took the shard
-      return;
-    }
-    const double round_trip_ms = (SteadyNs() - pending_->sent_ns) * 1e-6;
+    const double round_trip_ms = round_trip_ns * 1e-6;
     round_trip_ms_.push_back(round_trip_ms);
     transport_ms_.push_back(round_trip_ms - m.compute_ns * 1e-6);
     worker_ms_per_sample_.push_back(m.compute_ns * 1e-6 / static_cast<double>(m.end - m.begin));
-    double& average = workers_[m.worker_id].round_trip_ns;
-    average = average > 0.0
-                  ? (1.0 - kAverageWeight) * average + kAverageWeight * round_trip_ms * 1e6
-                  : round_trip_ms * 1e6;
     planner_.SetCosts(static_cast<int>(m.begin), static_cast<int>(m.end), m.costs.data());
-    shard->second.done = true;
-    ++pending_->returned;
     cv_.notify_all();
   }
 
   void OnWorker(const msgs::WorkerStatus& m, const transport::SampleInfo& info) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (workers_.size() >= kMaxWorkers && workers_.count(m.worker_id) == 0) {
-      // A flood of made-up ids cannot grow the table (nor the status).
-      Reject("rejected_worker_table_full", "worker '" + m.worker_id + "': already " +
-                                               std::to_string(kMaxWorkers) + " workers known");
-      return;
+    const ParticipantId from = ParticipantOf(info);
+    const ParticipantId owner = shards_.OwnerOf(m.worker_id);
+    const std::optional<std::uint64_t> before = shards_.ParamsHashOf(m.worker_id);
+    switch (shards_.OnStatus(m.worker_id, from, m.params_hash, SteadyNs())) {
+      case ShardCoordinator::StatusVerdict::kTableFull:
+        // A flood of made-up ids cannot grow the table (nor the status).
+        Reject("rejected_worker_table_full",
+               "worker '" + m.worker_id + "': already " +
+                   std::to_string(ShardCoordinator::kMaxWorkers) + " workers known");
+        return;
+      case ShardCoordinator::StatusVerdict::kIdInUse:
+        // A second worker with the same id, or a peer posing as one.
+        Reject("rejected_worker_id_in_use", "worker '" + m.worker_id + "' from participant " +
+                                                HexPrefix(from) +
+                                                ": the id is in use by participant " +
+                                                HexPrefix(owner));
+        return;
+      case ShardCoordinator::StatusVerdict::kAccepted:
+        break;
     }
-    WorkerEntry& w = workers_[m.worker_id];
-    const Prefix from = ParticipantOf(info);
-    const std::int64_t now = SteadyNs();
-    // An id belongs to the participant that used it first, while it is alive
-    // (heard within worker_timeout): a second worker with the same id, or a
-    // peer posing as one, is refused rather than mixed in.
-    if (!w.IsFrom(from) && now - w.last_heard_ns <= config_.planner.worker_timeout_ns) {
-      Reject("rejected_worker_id_in_use",
-             "worker '" + m.worker_id + "' from participant " + HexPrefix(from) +
-                 ": the id is in use by participant " + HexPrefix(w.participant));
-      return;
-    }
-    if (from != Prefix{}) w.participant = from;
-    w.last_heard_ns = now;
-    if (w.params_hash != m.params_hash && m.params_hash != config_.params_hash) {
+    if (before != m.params_hash && m.params_hash != config_.params_hash) {
       Log(kRole, "worker_params_mismatch", m.worker_id + " has other parameters: not used");
     }
-    w.params_hash = m.params_hash;
-    w.health.worker_id = m.worker_id;
   }
 
   void Reject(const std::string& counter, const std::string& what) {
@@ -468,35 +442,9 @@ class PlannerNode {
 
   // ---- the loop (main thread, mutex held except while evaluating) ----
 
-  struct Shard {
-    std::string worker_id;
-    std::uint32_t end{0};
-    bool done{false};   ///< its costs arrived and were used
-    bool local{false};  ///< the planner evaluates it (late); later costs are dropped
-  };
-  struct Pending {
-    std::uint32_t iteration{0};
-    std::map<std::uint32_t, Shard> shards;  ///< remote shards by begin
-    int returned{0};
-    std::int64_t sent_ns{0};  ///< steady clock
-  };
-
   void UpdateWorkers(std::int64_t now) {
-    // Workers silent for kForgetTimeouts timeouts leave the table.
-    for (auto it = workers_.begin(); it != workers_.end();) {
-      const bool forgotten =
-          !it->second.alive &&
-          now - it->second.last_heard_ns > kForgetTimeouts * config_.planner.worker_timeout_ns;
-      it = forgotten ? workers_.erase(it) : std::next(it);
-    }
-    for (auto& [id, w] : workers_) {
-      const bool alive = now - w.last_heard_ns <= config_.planner.worker_timeout_ns &&
-                         w.params_hash == config_.params_hash;
-      if (alive != w.alive) {
-        Log(kRole, alive ? "worker_up" : "worker_lost", id);
-        w.alive = alive;
-      }
-      w.health.alive = alive;
+    for (const ShardCoordinator::Change& c : shards_.Update(now)) {
+      Log(kRole, c.alive ? "worker_up" : "worker_lost", c.id);
     }
   }
 
@@ -558,7 +506,9 @@ class PlannerNode {
     s.iteration = planner_.iteration();
     s.samples = static_cast<std::uint32_t>(config_.scenario.planner.mppi.samples);
     s.missed_periods = missed_periods_;
-    for (const auto& [id, w] : workers_) s.workers.push_back(w.health);
+    for (const WorkerRecord& w : shards_.Workers()) {
+      s.workers.push_back({w.id, w.alive, w.shards_assigned, w.shards_returned, w.shards_late});
+    }
     s.counters = counters_.Snapshot();
     return s;
   }
@@ -681,28 +631,15 @@ class PlannerNode {
     }
 
     // Shards: one per live worker, plus the planner's own share.
-    std::vector<std::string> live;
-    for (const auto& [id, w] : workers_) {
-      if (w.alive && t0 >= w.excluded_until_ns) live.push_back(id);
-    }
-    const int shares =
-        static_cast<int>(live.size()) + (config_.planner.evaluate_locally || live.empty());
-    const int per = ChunkSize(mppi.samples, shares, BatchRolloutEvaluator::kLanes);
-    msgs::RolloutRequest request;
-    Pending pending;
-    pending.iteration = result.iteration;
-    int begin = 0;
-    for (const std::string& id : live) {
-      const int end = std::min(begin + per, mppi.samples);
-      if (begin >= end) break;
-      request.shards.push_back(
-          {id, static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(end)});
-      pending.shards[begin] = {id, static_cast<std::uint32_t>(end), false};
-      workers_[id].health.shards_assigned++;
-      begin = end;
-    }
-    const int local_begin = begin;
-    if (!request.shards.empty()) {
+    const std::vector<ShardAssignment> assigned =
+        shards_.Assign(result.iteration, mppi.samples, SteadyNs());
+    const int local_begin = shards_.local_begin();
+    if (!assigned.empty()) {
+      msgs::RolloutRequest request;
+      for (const ShardAssignment& a : assigned) {
+        request.shards.push_back({a.worker_id, static_cast<std::uint32_t>(a.begin),
+                                  static_cast<std::uint32_t>(a.end)});
+      }
       const RolloutInput& in = planner_.input();
       request.header = {WallNs(), config_.planner.frame_id};
       request.iteration = in.iteration;
@@ -715,11 +652,8 @@ class PlannerNode {
       request.path = in.path;
       request.nominal = in.nominal;
       request.agents = beliefs.agents;
-      pending.sent_ns = SteadyNs();
-      pending_ = pending;
       request_->Write(request);
     }
-    const std::int64_t deadline = t0 + config_.planner.shard_deadline_ns;
 
     lock->unlock();  // costs arrive meanwhile
     if (local_begin < mppi.samples) {
@@ -734,47 +668,37 @@ class PlannerNode {
     }
     lock->lock();
     int remote = 0;
-    if (pending_) {
+    if (shards_.pending()) {
       cv_.wait_for(*lock,
-                   std::chrono::nanoseconds(std::max<std::int64_t>(deadline - SteadyNs(), 0)),
-                   [&] { return pending_->returned == static_cast<int>(pending_->shards.size()); });
-      // Past the deadline, a missing shard is waited for if its live worker
-      // usually answers (round trip average + 25 %) before this process
-      // could evaluate it; otherwise it is evaluated here. One that arrives
-      // meanwhile is used as it is (the same bits). A worker with no round
-      // trip yet (the first iterations) is expected to take what this
-      // process takes for as many samples.
-      for (auto& [b, shard] : pending_->shards) {
-        const auto worker = workers_.find(shard.worker_id);
-        if (!shard.done && worker != workers_.end() && worker->second.alive) {
-          const std::int64_t now = SteadyNs();
-          const double round_trip = worker->second.round_trip_ns > 0.0
-                                        ? worker->second.round_trip_ns
-                                        : local_ns_per_sample_ * (shard.end - b);
-          const auto expected = pending_->sent_ns + static_cast<std::int64_t>(1.25 * round_trip);
-          const auto local_done =
-              now + static_cast<std::int64_t>(local_ns_per_sample_ * (shard.end - b));
-          if (expected < local_done) {
-            cv_.wait_for(*lock, std::chrono::nanoseconds(std::max<std::int64_t>(expected - now, 0)),
-                         [&] { return shard.done; });
-          }
+                   std::chrono::nanoseconds(
+                       std::max<std::int64_t>(shards_.deadline_ns() - SteadyNs(), 0)),
+                   [&] { return shards_.all_returned(); });
+      // Past the deadline, a missing shard is waited for while its worker
+      // usually answers before this process could evaluate it
+      // (ShardCoordinator::WaitUntil); otherwise it is evaluated here. One
+      // that arrives meanwhile is used as it is (the same bits).
+      for (const auto& [b, shard] : shards_.shards()) {
+        const std::optional<std::int64_t> until =
+            shards_.WaitUntil(b, local_ns_per_sample_, SteadyNs());
+        if (until) {
+          cv_.wait_for(*lock,
+                       std::chrono::nanoseconds(std::max<std::int64_t>(*until - SteadyNs(), 0)),
+                       [&, begin = b] { return shards_.done(begin); });
         }
-        WorkerHealth(shard.worker_id, shard.done);
-        if (shard.done) {
-          remote += static_cast<int>(shard.end - b);
+        if (shards_.Close(b)) {
+          remote += shard.end - b;
           continue;
         }
-        shard.local = true;
         counters_.Add("shards_evaluated_locally");
         Log(kRole, "shard_late",
             shard.worker_id + " [" + std::to_string(b) + ", " + std::to_string(shard.end) +
                 ") evaluated locally");
         lock->unlock();
-        planner_.EvaluateLocal(static_cast<int>(b), static_cast<int>(shard.end), &result);
+        planner_.EvaluateLocal(b, shard.end, &result);
         lock->lock();
       }
       remote -= VerifyShards(&result, lock);
-      pending_.reset();
+      shards_.Finish();
     }
     planner_.Finish(&result);
     if (result.status != PlanStatus::kOk) {
@@ -919,9 +843,9 @@ class PlannerNode {
       }
       return Difference{};
     };
-    for (auto& [b, shard] : pending_->shards) {
+    for (const auto& [begin, shard] : shards_.shards()) {
       if (!shard.done) continue;
-      const int begin = static_cast<int>(b), end = static_cast<int>(shard.end);
+      const int end = shard.end;
       int lowest = begin;
       for (int m = begin + 1; m < end; ++m) {
         if (costs[m] < costs[lowest] || std::isnan(costs[lowest])) lowest = m;
@@ -934,10 +858,7 @@ class PlannerNode {
         counters_.Add("samples_verified", static_cast<std::uint64_t>(1 + n));
         continue;
       }
-      auto worker = workers_.find(shard.worker_id);
-      if (worker != workers_.end()) {
-        worker->second.excluded_until_ns = SteadyNs() + config_.planner.worker_backoff_ns;
-      }
+      shards_.Exclude(shard.worker_id, SteadyNs());
       Reject("rejected_worker_costs",
              shard.worker_id + " sent " + std::to_string(d.claimed) + " for sample " +
                  std::to_string(d.sample) + ", evaluated here " + std::to_string(costs[d.sample]) +
@@ -951,12 +872,6 @@ class PlannerNode {
     return taken_back;
   }
 
-  void WorkerHealth(const std::string& id, bool returned) {
-    auto it = workers_.find(id);
-    if (it == workers_.end()) return;
-    (returned ? it->second.health.shards_returned : it->second.health.shards_late)++;
-  }
-
   PipelineConfig config_;
   SampleMarkerFlags sample_flags_;
   SampleMarkerOptions sample_options_;
@@ -964,7 +879,7 @@ class PlannerNode {
   GoalChecker goal_checker_;
   PathFollower path_follower_;
   bool own_path_pending_{false};  ///< path_following: make our path at the next period
-  Prefix own_prefix_{};           ///< our participant's GUID prefix
+  ParticipantId own_prefix_{};    ///< our participant's GUID prefix
   std::uint64_t verify_seed_;
   std::mt19937_64 verify_rng_;   ///< which samples of a shard are checked
   std::vector<double> claimed_;  ///< a worker's costs under check
@@ -998,17 +913,15 @@ class PlannerNode {
   /// The last cmd_vel, to be sent again at this steady time (cmd_vel_repeat).
   std::optional<std::pair<std::int64_t, msgs::Twist>> repeat_;
   bool new_beliefs_{false};
-  std::optional<Pending> pending_;
-  std::map<std::string, WorkerEntry> workers_;
+  ShardCoordinator shards_{{config_.planner.worker_timeout_ns, config_.planner.shard_deadline_ns,
+                            config_.planner.worker_backoff_ns, config_.planner.evaluate_locally,
+                            config_.params_hash, BatchRolloutEvaluator::kLanes}};
   bool stopped_{true};
   std::string stop_cause_;
   const std::int64_t period_ns_{
       static_cast<std::int64_t>(std::llround(config_.scenario.planner.mppi.dt * 1e9))};
   std::uint64_t missed_periods_{0};
-  static constexpr double kAverageWeight = 0.2;   ///< of the newest value in moving averages
-  static constexpr std::size_t kMaxWorkers = 64;  ///< known workers (live or not) at most
-  static constexpr std::int64_t kForgetTimeouts =
-      20;                            ///< silent this many worker timeouts: forgotten
+  static constexpr double kAverageWeight = 0.2;  ///< of the newest value in moving averages
   double local_ns_per_sample_{0.0};  ///< moving average, local evaluation
   // Timings of the last RecentValues::kCapacity events (percentiles at exit).
   RecentValues iteration_ms_, round_trip_ms_, transport_ms_;
