@@ -95,10 +95,11 @@ std::string CheckInput(const Eigen::Vector3d& robot, const std::vector<AgentBeli
   }
   for (size_t a = 0; a < agents.size(); ++a) {
     const AgentBelief& b = agents[a];
-    const char* what = !b.mean.allFinite()       ? "mean"
-                       : !b.cov.allFinite()      ? "covariance"
-                       : !b.velocity.allFinite() ? "velocity"
-                                                 : nullptr;
+    const char* what = !b.mean.allFinite()        ? "mean"
+                       : !b.cov.allFinite()       ? "covariance"
+                       : !b.velocity.allFinite()  ? "velocity"
+                       : !std::isfinite(b.radius) ? "radius"
+                                                  : nullptr;
     if (what != nullptr) {
       *status = PlanStatus::kInvalidBelief;
       return "agents[" + std::to_string(a) + "]." + what + " is not finite";

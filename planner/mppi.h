@@ -22,7 +22,7 @@ namespace sigmaplan {
 enum class PlanStatus {
   kOk,
   kInvalidRobotState,  ///< robot state not finite
-  kInvalidBelief,      ///< an agent belief has a non-finite mean, covariance or velocity
+  kInvalidBelief,      ///< an agent belief has a non-finite mean, covariance, velocity or radius
   kNoFiniteCost,       ///< every sampled cost was NaN or infinite
 };
 const char* PlanStatusName(PlanStatus status);

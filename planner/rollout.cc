@@ -110,7 +110,7 @@ void PathTrackingControls(const PlannerParams& params, const Eigen::Vector3d& ro
   }
 }
 
-double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
+double DistanceLcb(const CostParams& cost, double agent_radius, const Eigen::Vector2d& p_robot,
                    const Eigen::Vector2d* points, const double* weights, int count) {
   constexpr int kMaxStack = 256;
   double stack[kMaxStack];
@@ -120,7 +120,7 @@ double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
     heap.resize(count);
     d = heap.data();
   }
-  const double radii = cost.robot_radius + cost.agent_radius;
+  const double radii = cost.robot_radius + agent_radius;
   double mu = 0.0;
   for (int i = 0; i < count; ++i) {
     d[i] = (p_robot - points[i]).norm() - radii;
@@ -359,9 +359,11 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
     x = RobotStep(params_.robot.kind, x, u, dt);
     const Eigen::Vector2d p_next = x.head<2>();
     for (int a = 0; a < agents; ++a) {
-      lcbs[a] = monte_carlo
-                    ? DistanceLcb(cost, p_next, cloud[a].data(), particle_weights.data(), particles)
-                    : DistanceLcb(cost, p_next, sigma[a].data(), sigma_weights.data(), kSigma2);
+      const double radius = AgentRadius(cost, input_.agents[a]);
+      lcbs[a] = monte_carlo ? DistanceLcb(cost, radius, p_next, cloud[a].data(),
+                                          particle_weights.data(), particles)
+                            : DistanceLcb(cost, radius, p_next, sigma[a].data(),
+                                          sigma_weights.data(), kSigma2);
     }
     const double qc = GoalAndPathCost(cost, goal_field_.get(), path_weight, path, p_next);
     const double qh =

@@ -25,7 +25,15 @@ struct AgentBelief {
   Eigen::Vector2d mean{Eigen::Vector2d::Zero()};      ///< [m]
   Eigen::Matrix2d cov{Eigen::Matrix2d::Identity()};   ///< [m²]
   Eigen::Vector2d velocity{Eigen::Vector2d::Zero()};  ///< [m/s], used by const-velocity
+  /// [m] >= 0: this agent's body radius; negative (the default): the
+  /// planner's cost.agent_radius (AgentRadius). Must not be NaN or infinite.
+  double radius{-1.0};
 };
+
+/// The body radius [m] the planner gives `belief`: its own, else cost.agent_radius.
+inline double AgentRadius(const CostParams& cost, const AgentBelief& belief) {
+  return belief.radius >= 0.0 ? belief.radius : cost.agent_radius;
+}
 
 /// Sigma points of a belief (off-diagonal dropped if `diagonal`).
 Sigma2 BeliefSigmaPoints(const AgentBelief& belief, const UtWeights& weights, bool diagonal);
@@ -79,9 +87,16 @@ Switching SwitchingOf(PredictionVariant variant);
 inline int ParticleIndicesPerAgent(int particles) { return (2 * particles + 3) / 4; }
 
 /// Lower confidence bound of the robot-agent distance from weighted points:
-/// mu - alpha * sigma of d_i = ||p_robot - p_i|| - radii.
-double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
+/// mu - alpha * sigma of d_i = ||p_robot - p_i|| - (robot_radius + agent_radius),
+/// agent_radius the agent's body radius [m] (AgentRadius).
+double DistanceLcb(const CostParams& cost, double agent_radius, const Eigen::Vector2d& p_robot,
                    const Eigen::Vector2d* points, const double* weights, int count);
+
+/// The same with agent_radius = cost.agent_radius.
+inline double DistanceLcb(const CostParams& cost, const Eigen::Vector2d& p_robot,
+                          const Eigen::Vector2d* points, const double* weights, int count) {
+  return DistanceLcb(cost, cost.agent_radius, p_robot, points, weights, count);
+}
 
 /// Smallest distance from p to an obstacle boundary (or centre, if so
 /// configured), minus the robot radius; +inf without obstacles.

@@ -192,11 +192,13 @@ void BatchRolloutEvaluator::SetInput(const RolloutInput& input) {
   }
   const PredictionConfig& pred = params_.prediction;
   initial_sigma_.clear();
+  radii_.clear();
   belief_factor_.clear();
   nominal_.clear();
   PredictedAgents(input_, pred.max_predicted, &order_, &predicted_);
   for (const AgentBelief& b : input_.agents) {
     initial_sigma_.push_back(BeliefSigmaPoints(b, weights_, pred.diagonal_covariance));
+    radii_.push_back(params_.cost.robot_radius + AgentRadius(params_.cost, b));
     belief_factor_.push_back(RobustCholesky2(b.cov, nullptr));
     const Eigen::Vector2d& u = pred.nominal_from_belief ? b.velocity : model_.u_nominal;
     nominal_.push_back(single() ? NominalOf<float>(model_, u) : NominalOf<double>(model_, u));
@@ -625,7 +627,6 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   const auto sample0 = static_cast<std::uint32_t>(m0);
   const int ipa = ParticleIndicesPerAgent(particles);
   // Cost parameters in T.
-  const T radii = static_cast<T>(cost.robot_radius + cost.agent_radius);
   const T risk_alpha = static_cast<T>(cost.risk_alpha);
   const T barrier_floor = static_cast<T>(cost.barrier_floor);
   const T inv_range = static_cast<T>(1.0 / cost.barrier_range);
@@ -780,6 +781,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     // Stage cost at the new state.
     for (int a = 0; a < agents; ++a) {
       LaneT& lcb = b->lcb[a];
+      const T radii = static_cast<T>(radii_[a]);  // DistanceLcb's robot_radius + agent radius
       if (monte_carlo) {
         const T wk = T(1) / static_cast<T>(particles);
         LaneT mu = Broadcast(T(0)), var = Broadcast(T(0));

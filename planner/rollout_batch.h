@@ -88,6 +88,7 @@ class BatchRolloutEvaluator {
   UtWeights weights_;
   RolloutInput input_;
   std::vector<Sigma2> initial_sigma_;           ///< per agent
+  std::vector<double> radii_;                   ///< per agent: robot_radius + AgentRadius
   std::vector<char> predicted_;                 ///< per agent (PredictedAgents)
   std::vector<std::size_t> order_;              ///< its scratch
   std::vector<std::vector<Sigma2>> cv_sigma_;   ///< [step][agent], const-velocity

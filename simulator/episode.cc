@@ -74,6 +74,7 @@ EpisodeResult StartEpisode(const Scenario& scenario) {
   result.obstacles = scenario.obstacles;
   result.goal = scenario.planner.cost.goal;
   result.summary.min_agent_distance = std::numeric_limits<double>::infinity();
+  result.summary.min_agent_clearance = std::numeric_limits<double>::infinity();
   result.summary.min_obstacle_distance = std::numeric_limits<double>::infinity();
   return result;
 }
@@ -91,15 +92,21 @@ const StepMetrics& RecordStep(const World& world, const Eigen::Vector2d& u, doub
   m.command = u;
   m.agents = world.agents().Present(&m.agent_ids);
   const std::vector<Eigen::Vector2d>& agents = m.agents;
-  TrueStageCost(cost, scenario.obstacles, p_robot, agents, &m.stage_cost, &m.stage_qc);
+  std::vector<double> radii;  // of the people present, each their own
+  radii.reserve(agents.size());
+  for (std::uint32_t id : m.agent_ids) radii.push_back(PersonRadius(scenario, scenario.agents[id]));
+  TrueStageCost(cost, scenario.obstacles, p_robot, agents, &m.stage_cost, &m.stage_qc, &radii);
   m.cumulative_cost = summary.cumulative_cost += m.stage_cost;
   m.cumulative_qc = summary.cumulative_qc += m.stage_qc;
   m.min_agent_distance = MinAgentDistance(p_robot, agents);
+  m.min_agent_clearance = MinAgentClearance(p_robot, cost.robot_radius, agents, radii);
   m.min_obstacle_distance = MinObstacleDistance(p_robot, scenario.obstacles, cost.map.get());
   m.planner_ms = planner_ms;
   m.predicted_min_lcb = predicted_min_lcb;
 
   summary.min_agent_distance = std::min(summary.min_agent_distance, m.min_agent_distance);
+  summary.min_agent_clearance = std::min(summary.min_agent_clearance, m.min_agent_clearance);
+  summary.contact_steps += m.min_agent_clearance < 0.0;
   summary.min_obstacle_distance = std::min(summary.min_obstacle_distance, m.min_obstacle_distance);
   for (size_t i = 0; i < kViolationThresholds.size(); ++i) {
     summary.agent_steps_below[i] += m.min_agent_distance < kViolationThresholds[i];
@@ -152,6 +159,9 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
       b.mean = t.mean;
       b.cov = t.cov;
       b.velocity = t.velocity;
+      // Track ids are the scenario's indices (World::Detections): the planner
+      // knows each person's body radius, as it knows cost.agent_radius.
+      if (t.id < scenario.agents.size()) b.radius = PersonRadius(scenario, scenario.agents[t.id]);
       beliefs.push_back(b);
       if (options.record_forecasts) belief_ids.push_back(t.id);
     }

@@ -28,6 +28,10 @@ struct StepMetrics {
   double cumulative_cost{0.0};
   double cumulative_qc{0.0};
   double min_agent_distance{0.0};     ///< [m] centre to centre
+  /// [m] between the bodies: min over the people of the centre distance
+  /// minus cost.robot_radius and their radius (PersonRadius); negative: a
+  /// contact (bodies overlap); inf if nobody is there.
+  double min_agent_clearance{0.0};
   double min_obstacle_distance{0.0};  ///< [m] to the boundary (negative inside)
   double planner_ms{0.0};             ///< wall time of the planner call
   double predicted_min_lcb{0.0};      ///< planner's LCB along its chosen plan [m]
@@ -40,6 +44,10 @@ struct EpisodeSummary {
   bool goal_reached{false};
   double time_to_goal{0.0};  ///< [s]; valid when goal_reached
   double min_agent_distance{0.0};
+  double min_agent_clearance{0.0};  ///< [m] the steps' smallest StepMetrics::min_agent_clearance
+  /// Steps with a contact: some person's body overlaps the robot's
+  /// (min_agent_clearance < 0, each person with their own radius).
+  int contact_steps{0};
   double min_obstacle_distance{0.0};
   /// Steps whose agent (obstacle) distance is below kViolationThresholds[i].
   std::array<int, 3> agent_steps_below{};

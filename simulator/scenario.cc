@@ -60,6 +60,9 @@ void ValidateScenario(const Scenario& s) {
     }
     RequireParam(std::isfinite(a.enter_time) && a.enter_time >= 0, name + ".enter_time", ">= 0",
                  a.enter_time);
+    if (a.radius) {
+      RequireParam(std::isfinite(*a.radius) && *a.radius > 0, name + ".radius", "> 0", *a.radius);
+    }
     if (a.modes) {
       AgentModelParams own = s.truth.model;
       own.modes = *a.modes;
@@ -94,6 +97,7 @@ std::vector<AgentBelief> StartBeliefs(const Scenario& scenario) {
     b.mean = a.position;
     b.cov = scenario.tracker.belief_variance * Eigen::Matrix2d::Identity();
     b.velocity = scenario.predictor_model.u_nominal;
+    b.radius = PersonRadius(scenario, a);
     agents.push_back(b);
   }
   return agents;

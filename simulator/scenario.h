@@ -34,6 +34,10 @@ struct AgentStart {
   double enter_time{0.0};
   /// This person's modes, replacing truth.model.modes (potential-field truth only).
   std::optional<std::vector<Mode>> modes;
+  /// [m] > 0: this person's body radius (their contacts with the robot, and
+  /// the planner's belief in the in-process episode); unset:
+  /// planner.cost.agent_radius (PersonRadius).
+  std::optional<double> radius;
 };
 
 /// Social-force agents (Helbing & Molnar 1995) with circular potentials: a
@@ -89,11 +93,17 @@ struct Scenario {
   TrackerParams tracker{};
 };
 
+/// Person a's body radius [m]: their own, else planner.cost.agent_radius.
+inline double PersonRadius(const Scenario& scenario, const AgentStart& a) {
+  return a.radius ? *a.radius : scenario.planner.cost.agent_radius;
+}
+
 /// The built-in case-1 scenario with the paper's values.
 Scenario Case1PaperScenario();
 
 /// Beliefs as the tracker gives them at the start: each agent at its start,
-/// with the tracker's belief variance and the nominal velocity.
+/// with the tracker's belief variance, the nominal velocity and their
+/// radius (PersonRadius).
 std::vector<AgentBelief> StartBeliefs(const Scenario& scenario);
 
 /// An MPPI iteration's input at the scenario's start (iteration 0): what a

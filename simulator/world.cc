@@ -144,11 +144,14 @@ std::int64_t StepStampNs(double dt, int step) {
 
 void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
                    const Eigen::Vector2d& p_robot, const std::vector<Eigen::Vector2d>& agents,
-                   double* total, double* qc) {
+                   double* total, double* qc, const std::vector<double>* radii) {
   std::vector<double> lcbs;
   lcbs.reserve(agents.size());
   const double one = 1.0;
-  for (const auto& a : agents) lcbs.push_back(DistanceLcb(cost, p_robot, &a, &one, 1));
+  for (size_t i = 0; i < agents.size(); ++i) {
+    const double radius = radii != nullptr ? (*radii)[i] : cost.agent_radius;
+    lcbs.push_back(DistanceLcb(cost, radius, p_robot, &agents[i], &one, 1));
+  }
   *qc = GoalCost(cost, nullptr, p_robot);  // the paper's Q_c, whatever the planner uses
   *total = *qc + SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles, p_robot),
                             cost.agent_weight);
@@ -157,6 +160,16 @@ void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
 double MinAgentDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& agents) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& a : agents) best = std::min(best, (p - a).norm());
+  return best;
+}
+
+double MinAgentClearance(const Eigen::Vector2d& p, double robot_radius,
+                         const std::vector<Eigen::Vector2d>& agents,
+                         const std::vector<double>& radii) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < agents.size(); ++i) {
+    best = std::min(best, (p - agents[i]).norm() - (robot_radius + radii[i]));
+  }
   return best;
 }
 

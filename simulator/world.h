@@ -48,13 +48,21 @@ void StepTruthAgents(const Scenario& scenario, std::uint64_t seed, int step,
 std::int64_t StepStampNs(double dt, int step);
 
 /// Cost of the true state, agents as points (sigma = 0, so LCB = distance):
-/// *total = Q_c + Q_h, *qc = Q_c.
+/// *total = Q_c + Q_h, *qc = Q_c. radii (optional, one per agent): their
+/// body radii [m] in the distance; null: cost.agent_radius for everybody.
 void TrueStageCost(const CostParams& cost, const std::vector<Circle>& obstacles,
                    const Eigen::Vector2d& p_robot, const std::vector<Eigen::Vector2d>& agents,
-                   double* total, double* qc);
+                   double* total, double* qc, const std::vector<double>* radii = nullptr);
 
 /// Smallest centre-to-centre distance [m] from p to an agent (inf if none).
 double MinAgentDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& agents);
+
+/// Smallest distance between the bodies [m] of a robot of robot_radius at p
+/// and the agents, each of radii[i]: min_i ||p - agents[i]|| - (robot_radius
+/// + radii[i]), negative where they overlap (a contact); inf if none.
+double MinAgentClearance(const Eigen::Vector2d& p, double robot_radius,
+                         const std::vector<Eigen::Vector2d>& agents,
+                         const std::vector<double>& radii);
 
 /// Smallest distance [m] from p to an obstacle boundary or a wall of `map`
 /// (may be null), negative inside (inf if none).

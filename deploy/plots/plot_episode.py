@@ -18,7 +18,7 @@ from plotlib import die, read_csv, save, zero_line
 
 STEPS_HEADER = ("step", "t", "robot_x", "robot_y", "robot_theta", "cmd_x", "cmd_y",
                 "stage_cost", "cum_cost", "cum_qc", "min_agent_dist",
-                "min_obstacle_dist", "planner_ms")
+                "min_obstacle_dist", "planner_ms", "min_agent_clearance")
 AGENTS_HEADER = ("step", "agent", "x", "y")
 WORLD_HEADER = ("kind", "x", "y", "r")
 WORLD_KINDS = ("obstacle", "goal", "start", "path")

@@ -19,7 +19,8 @@ import numpy as np
 from plotlib import die, read_csv, save, zero_line
 
 HEADER = ("variant", "episode", "seed", "step", "t", "cum_cost", "cum_qc",
-          "min_agent_dist", "min_obstacle_dist", "planner_ms", "robot_x", "robot_y")
+          "min_agent_dist", "min_obstacle_dist", "planner_ms", "robot_x", "robot_y",
+          "min_agent_clearance")
 
 # Fixed colours so a variant looks the same in every figure; others get the fallbacks.
 VARIANT_COLOURS = {

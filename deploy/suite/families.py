@@ -48,11 +48,18 @@ class Profile:
     # Social-force instances: the predictor's gain fitted to how little
     # social-force people yield (social_force_gain) instead of `gain`.
     fit_social_force: bool = False
+    # People's body radii [m] drawn per person from [min, max] (scenario.proto
+    # Person.radius: their contacts, and the planner's risk term in sigmaplan-eval);
+    # max 0: everybody `radius`. Not with margin > 0 (the planner measures each
+    # person with their own radius, without the margin).
+    person_radius_min: float = 0.0
+    person_radius_max: float = 0.0
 
 
 PROFILES = {
     # People walk 1.0-1.5 m/s with modest, speed-dependent noise, step aside
-    # gently (g = 1 m/s), bodies of 0.3 m; the robot is as fast as a person.
+    # gently (g = 1 m/s), bodies of 0.2-0.35 m (drawn per person; the robot's
+    # 0.3 m); the robot is as fast as a person.
     # Planner: the risk of horizon step k weighs 0.8^k, the temperature
     # keeps 5 % of the samples effective, the goal cost is linear in the
     # distance around the obstacles (weight 20 per metre), every barrier
@@ -60,13 +67,36 @@ PROFILES = {
     # correlated over the horizon (rho = 0.95) (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
                          1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 20.0, 15.0, True, 2.0, 0.0,
-                         linear_goal=True, fit_social_force=True, noise_correlation=0.95),
+                         linear_goal=True, fit_social_force=True, noise_correlation=0.95,
+                         person_radius_min=0.2, person_radius_max=0.35),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
     "paper": Profile("paper", (3.0, 3.0), "state_dependent { alpha: 80.0 beta: 1.0 }",
                      2.0, 4.0, 4.0, 0.0, 0.3, 4.0, 1.0, 0.0, 2.0, 6.0, False, 0.0, 0.0),
 }
+
+
+def contact_margin(profile):
+    """[m] The body clearance (centre distance minus the robot's and the person's
+    radius) below which the suite counts a collision: contact - 2 radius, 0 for bodies
+    that touch (realistic: 0.6 m centre to centre for two bodies of 0.3 m), 0.3 m for
+    the paper's point bodies."""
+    return profile.contact - 2.0 * profile.radius
+
+
+def collision_rule(profile):
+    """The suite report's words for what counts as a collision under `profile`."""
+    margin = contact_margin(profile)
+    if profile.person_radius_max > 0:
+        bodies = (f"bodies of {profile.person_radius_min}-{profile.person_radius_max} m "
+                  f"(each person's own) and {profile.radius} m (the robot)")
+    else:
+        bodies = f"bodies of {profile.radius} m"
+    if margin == 0:
+        return f"the robot's body touches a person's ({bodies})"
+    return (f"the bodies closer than {margin:g} m ({bodies}; {profile.contact} m centre to "
+            f"centre at the profile's radius)")
 
 
 def social_force_gain(tau=0.5, strength=2.1, sigma=0.3, near=0.5, far=1.5):
@@ -294,8 +324,20 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
          for x, y, r in inst.obstacles]
         + ["  walls { " + "".join(f"points {{ x: {x:.4f} y: {y:.4f} }} " for x, y in wall)
            + "thickness: 0.2 }" for wall in inst.walls or []])
-    if inst.routes is None:
+    radii = [""] * len(inst.people)
+    if profile.person_radius_max > 0:
+        if profile.margin > 0:
+            raise ValueError("margin > 0 needs person_radius_max=0: the planner measures each "
+                             "person with their own radius")
+        # Their own generator: the rest of the instance is what it is without radii.
+        draw = random.Random(f"{family}/{seed}/radius")
+        radii = [f" radius: {draw.uniform(profile.person_radius_min, profile.person_radius_max):.4f}"
+                 for _ in inst.people]
+    if inst.routes is None and profile.person_radius_max <= 0:
         people = "\n".join(f"  start {{ x: {x:.4f} y: {y:.4f} }}" for x, y in inst.people)
+    elif inst.routes is None:
+        people = "\n".join(f"  person {{ start {{ x: {x:.4f} y: {y:.4f} }}{r} }}"
+                            for (x, y), r in zip(inst.people, radii))
     else:
         enter = inst.enter or [0.0] * len(inst.people)
         distracted = inst.distracted or [False] * len(inst.people)
@@ -304,8 +346,9 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
             + "".join(f"route {{ x: {wx:.4f} y: {wy:.4f} }} " for wx, wy in route)
             + f"speed: {rng.uniform(*profile.speed) * inst.speed_scale:.4f}"
             + (f" enter_time: {t}" if t > 0 else "")
-            + (' modes { name: "distracted" attentive: false }' if away else "") + " }"
-            for (x, y), route, t, away in zip(inst.people, inst.routes, enter, distracted))
+            + (' modes { name: "distracted" attentive: false }' if away else "") + r + " }"
+            for (x, y), route, t, away, r in zip(inst.people, inst.routes, enter, distracted,
+                                                 radii))
     perception = ("sensor { position_std: 0.05 }\ntracker { kind: KALMAN measurement_std: 0.05 "
                   "max_agents: 256 }\ntruth_social_force {}" if inst.social_force
                   else "tracker { kind: DIRECT max_agents: 256 }")

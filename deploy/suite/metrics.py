@@ -16,6 +16,8 @@ FREEZE_SPEED = 0.05  # [m/s] a step slower than this counts as freezing
 
 EVAL_CSV_HEADER = ("variant", "episode", "seed", "step", "t", "cum_cost", "cum_qc",
                    "min_agent_dist", "min_obstacle_dist", "planner_ms", "robot_x", "robot_y")
+# Optional: read when present (CSVs written before it lack it).
+EVAL_CSV_OPTIONAL_COLUMNS = ("min_agent_clearance",)
 EVAL_CSV_TEXT_COLUMNS = ("variant",)
 EVAL_CSV_INT_COLUMNS = ("episode", "seed", "step")
 
@@ -36,6 +38,13 @@ class Episode:
     goal_tolerance: float  # [m]
     contact_distance: float  # [m] robot radius + person radius: closer is a collision
     episode_time: float  # [s] the episode's length (timeout)
+    # [m] per step, between the bodies: min over the people of the centre distance minus
+    # the robot's and that person's radius (steps.csv min_agent_clearance; inf if nobody).
+    # Given, a step is a collision where it is below contact_margin (each person with
+    # their own radius) and contact_distance is unused; None (CSVs from before the
+    # column): the centre-to-centre min_agent_dist < contact_distance.
+    min_agent_clearance: list[float] | None = None
+    contact_margin: float = 0.0  # [m] clearance below which the bodies count as touching
 
 
 def goal_step(e: Episode) -> int | None:
@@ -80,7 +89,8 @@ def episode_metrics(e: Episode) -> dict:
     """The metrics of one episode (floats or bools):
 
     success        goal reached and no collision at or before the goal step
-    collision      some step with min_agent_dist < contact_distance
+    collision      some step with min_agent_clearance < contact_margin (each person's own
+                   radius), or without clearances min_agent_dist < contact_distance
     timeout        neither success nor collision
     time_to_goal   [s] first t with the robot within goal_tolerance (nan if never)
     path_length    [m] start -> robot[0] -> ... up to the goal step if reached, else all
@@ -91,13 +101,19 @@ def episode_metrics(e: Episode) -> dict:
     """
     if not len(e.t) == len(e.robot) == len(e.min_agent_dist):
         raise ValueError("t, robot and min_agent_dist must have the same length")
+    if e.min_agent_clearance is not None and len(e.min_agent_clearance) != len(e.t):
+        raise ValueError("min_agent_clearance must have one value per step")
     reached = goal_step(e)
     last = len(e.robot) - 1 if reached is None else reached  # last step that counts
     path = [tuple(e.start)] + [tuple(p) for p in e.robot[:last + 1]]
     distances = e.min_agent_dist[:last + 1]
 
-    collision = any(d < e.contact_distance for d in e.min_agent_dist)
-    success = reached is not None and all(d >= e.contact_distance for d in distances)
+    if e.min_agent_clearance is None:
+        touching = [d < e.contact_distance for d in e.min_agent_dist]
+    else:
+        touching = [c < e.contact_margin for c in e.min_agent_clearance]
+    collision = any(touching)
+    success = reached is not None and not any(touching[:last + 1])
     metrics = {
         "success": success,
         "collision": collision,
@@ -169,9 +185,12 @@ def paired_difference(a: dict[int, float], b: dict[int, float], resamples=2000,
 
 
 def convert_row(row: dict) -> dict:
-    """One eval CSV row with its values converted: ints for episode, seed, step; floats else."""
+    """One eval CSV row with its values converted: ints for episode, seed, step; floats else
+    (an optional column only where the row has it)."""
     converted = {}
-    for column in EVAL_CSV_HEADER:
+    for column in EVAL_CSV_HEADER + EVAL_CSV_OPTIONAL_COLUMNS:
+        if column not in EVAL_CSV_HEADER and row.get(column) is None:
+            continue
         text = row[column]
         if column in EVAL_CSV_TEXT_COLUMNS:
             converted[column] = text

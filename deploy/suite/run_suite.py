@@ -59,7 +59,10 @@ def run_instance(eval_bin, family, profile, seed, variants, out_dir, jobs, reuse
             robot=[(r["robot_x"], r["robot_y"]) for r in rows],
             min_agent_dist=[r["min_agent_dist"] for r in rows], start=families.START,
             goal=families.GOAL, goal_tolerance=0.3, contact_distance=profile.contact,
-            episode_time=profile.seconds)
+            episode_time=profile.seconds,
+            min_agent_clearance=([r["min_agent_clearance"] for r in rows]
+                                 if all("min_agent_clearance" in r for r in rows) else None),
+            contact_margin=families.contact_margin(profile))
         m = metrics.episode_metrics(episode)
         m["planner_ms"] = statistics.mean(r["planner_ms"] for r in rows)
         result[variant] = m
@@ -167,8 +170,7 @@ def main():
               f"{args.episodes} instances per family (seeds {args.first_seed} to "
               f"{args.first_seed + args.episodes - 1}), the same instance and seed for every "
               f"variant. Intervals: 95 % (Wilson for rates, percentile bootstrap for the "
-              f"rest). Collision: a person closer than "
-              f"{profile.contact} m (centre to centre).", ""]
+              f"rest). Collision: {families.collision_rule(profile)}.", ""]
     all_rows = {}
     reused = 0
     with open(os.path.join(args.out, "metrics.csv"), "w", newline="") as f:

@@ -4,6 +4,7 @@ and its draws within the family's constraints."""
 import math
 import os
 import random
+import re
 import sys
 import unittest
 
@@ -90,6 +91,32 @@ class FamiliesTest(unittest.TestCase):
         self.assertNotIn("geodesic_goal", paper)
         self.assertNotIn("barrier_range", paper)
         self.assertNotIn("linear_goal", paper)
+
+    def test_realistic_people_have_radii_of_their_own(self):
+        realistic = families.PROFILES["realistic"]
+        plain = families.override(realistic, ["person_radius_max=0"])
+        for name in families.FAMILIES:
+            text = families.scenario_text(name, realistic, 4)
+            agents = text.split("agents {")[1].split("belief_variance")[0]
+            self.assertNotIn("  start {", agents, name)  # everybody a person, with a radius
+            radii = re.findall(r"person \{.* radius: ([0-9.]+) \}", agents)
+            self.assertEqual(len(radii), agents.count("person {"), name)
+            self.assertGreater(len(radii), 0, name)
+            for r in map(float, radii):
+                self.assertTrue(0.2 <= r <= 0.35, (name, r))
+            self.assertGreater(len(set(radii)), 1, name)
+            # The same instance otherwise: only the radii (and start -> person) differ.
+            base = families.scenario_text(name, plain, 4)
+            strip = lambda t: re.sub(r"person \{ (.*?) radius: [0-9.]+ \}", r"person { \1 }", t)
+            unwrap = lambda t: re.sub(r"\n  start \{ (.*?) \}", r"\n  person { start { \1 } }", t)
+            self.assertEqual(strip(text), unwrap(base).replace(
+                "\n  person { start { x: -5.0 y: 0.0 } }", "\n  start { x: -5.0 y: 0.0 }"), name)
+        self.assertEqual(families.contact_margin(realistic), 0.0)
+        self.assertAlmostEqual(families.contact_margin(families.PROFILES["paper"]), 0.3)
+        with self.assertRaises(ValueError):
+            families.scenario_text("crowd20", families.override(realistic, ["margin=0.1"]), 1)
+        self.assertNotIn("radius: 0.", families.scenario_text(
+            "crowd20", families.PROFILES["paper"], 1).split("cost {")[0].split("agents {")[1])
 
     def test_override_parses_each_field_type_and_names_bad_ones(self):
         base = families.PROFILES["realistic"]

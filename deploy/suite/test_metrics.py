@@ -71,6 +71,34 @@ class EpisodeMetricsTest(unittest.TestCase):
         self.assertTrue(m["success"])
         self.assertFalse(m["collision"])
 
+    def test_collision_with_each_persons_radius(self):
+        # Per-person bodies (steps.csv min_agent_clearance), by hand: robot radius 0.3.
+        # Step 1: the nearest person is 0.5 m away centre to centre (not closer than
+        # CONTACT = 0.25) but has a radius of 0.25: clearance 0.5 - (0.3 + 0.25) = -0.05
+        # < 0, a collision the centre distance misses.
+        e = make_episode([0.25, 0.5, 0.75, 1.0], [FAR, 0.5, FAR, FAR])
+        self.assertFalse(episode_metrics(e)["collision"])  # centre to centre: 0.5 >= 0.25
+        e.min_agent_clearance = [FAR, 0.5 - (0.3 + 0.25), FAR, FAR]
+        m = episode_metrics(e)
+        self.assertTrue(m["collision"])
+        self.assertFalse(m["success"])
+        self.assertFalse(m["timeout"])
+        # A small person instead (radius 0.125): 0.5 - 0.425 = 0.075 m apart, no contact,
+        # though 0.5 m is closer than the 0.6 m of two bodies of 0.3 m.
+        e.min_agent_clearance = [FAR, 0.5 - (0.3 + 0.125), FAR, FAR]
+        e.contact_distance = 0.6
+        m = episode_metrics(e)
+        self.assertFalse(m["collision"])
+        self.assertTrue(m["success"])
+        # Exactly touching is no collision ("closer than"); a margin moves the line.
+        e.min_agent_clearance = [FAR, 0.0, FAR, FAR]
+        self.assertFalse(episode_metrics(e)["collision"])
+        e.contact_margin = 0.25
+        self.assertTrue(episode_metrics(e)["collision"])
+        e.min_agent_clearance = [FAR]
+        with self.assertRaises(ValueError):
+            episode_metrics(e)
+
     def test_collision_after_the_goal_keeps_the_success(self):
         # The goal is reached at step 3; the contact at step 4 comes after it.
         e = make_episode([0.25, 0.5, 0.75, 1.0, 1.0], [FAR, FAR, FAR, FAR, 0.1])
@@ -201,6 +229,13 @@ class PairedDifferenceTest(unittest.TestCase):
         self.assertTrue(math.isnan(mean) and math.isnan(low) and math.isnan(high))
 
 
+def convert_row_of(text):
+    """The first data row of CSV text, converted (metrics.convert_row)."""
+    import csv
+    import io
+    return metrics.convert_row(next(csv.DictReader(io.StringIO(text))))
+
+
 class ReadEvalCsvTest(unittest.TestCase):
     CSV = """\
 variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,robot_x,robot_y
@@ -228,6 +263,17 @@ mc-20,1,3,0,0.1,1.5,0.5,0.75,-0.25,12,0.25,0.125
         self.assertIsInstance(aware[0]["episode"], int)
         self.assertIsInstance(aware[0]["cum_cost"], float)
         self.assertEqual(groups[("mc-20", 3)][0]["min_obstacle_dist"], -0.25)
+
+    def test_optional_clearance_column(self):
+        with open(self.path, "w") as f:
+            f.write(self.CSV.replace("robot_y\n", "robot_y,min_agent_clearance\n", 1)
+                    .replace("0.5,0\n", "0.5,0,inf\n").replace("0.25,0\n", "0.25,0,2.25\n")
+                    .replace("0.25,0.125\n", "0.25,0.125,-0.125\n"))
+        groups = read_eval_csv(self.path)
+        aware = groups[("ecut-aware", 3)]
+        self.assertEqual([r["min_agent_clearance"] for r in aware], [2.25, math.inf])
+        self.assertEqual(groups[("mc-20", 3)][0]["min_agent_clearance"], -0.125)
+        self.assertNotIn("min_agent_clearance", convert_row_of(self.CSV))
 
     def test_missing_column_is_rejected(self):
         with open(self.path, "w") as f:

@@ -331,6 +331,10 @@ TEST(MppiPlanner, RefusesNonFiniteInputAndRecovers) {
   agents[0].cov(0, 1) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(planner.Plan(Eigen::Vector3d::Zero(), agents).message,
             "agents[0].covariance is not finite");
+  agents[0].cov(0, 1) = 0.0;
+  agents[1].radius = std::nan("");
+  EXPECT_EQ(planner.Plan(Eigen::Vector3d::Zero(), agents).message,
+            "agents[1].radius is not finite");
   r = planner.Plan(Eigen::Vector3d(std::nan(""), 0.0, 0.0), {});
   EXPECT_EQ(r.status, PlanStatus::kInvalidRobotState);
   EXPECT_STREQ(PlanStatusName(r.status), "invalid_robot_state");

@@ -52,6 +52,12 @@ TEST(DistanceLcb, WeightedMeanMinusAlphaStd) {
   const Eigen::Vector2d pts[2] = {{1.0, 0.0}, {0.0, 3.0}};
   const double w[2] = {0.5, 0.5};
   EXPECT_NEAR(DistanceLcb(cost, Eigen::Vector2d::Zero(), pts, w, 2), -0.3, 1e-15);
+  // An agent's own radius in place of cost.agent_radius: 0.2 m more.
+  EXPECT_NEAR(DistanceLcb(cost, 0.4, Eigen::Vector2d::Zero(), pts, w, 2), -0.5, 1e-15);
+  AgentBelief b;
+  EXPECT_EQ(AgentRadius(cost, b), 0.2);  // unset: cost.agent_radius
+  b.radius = 0.0;
+  EXPECT_EQ(AgentRadius(cost, b), 0.0);
 }
 
 TEST(SafetyCost, MinAndSumFormsWithFloors) {
@@ -452,6 +458,59 @@ TEST(RolloutEvaluator, NominalVelocityFromEachBelief) {
   for (int k : {0, 9, 39}) {
     const Eigen::Vector2d want = in.agents[0].mean + (k + 1) * dt * in.agents[0].velocity;
     EXPECT_LT((trace.agents[k][0].mean - want).norm(), 1e-12) << "step " << k;
+  }
+}
+
+// Each agent's own body radius (AgentBelief::radius) in the risk term.
+// Every agent given cost.agent_radius as their own gives the same bits as
+// none given, and every agent given one radius the same bits as that
+// radius as cost.agent_radius, on both paths; with radii that differ per
+// agent the two paths agree with each other, and the costs change.
+TEST(RolloutEvaluator, PerAgentRadii) {
+  for (const RolloutPrecision precision : {RolloutPrecision::kDouble, RolloutPrecision::kFloat}) {
+    for (const char* variant :
+         {"ecut-aware", "ecut-mean", "ecut-unaware", "mc-4", "const-velocity"}) {
+      if (!Supported(BatchCase{"", variant, Paper}, precision)) continue;
+      Case1Problem problem;
+      problem.robot = {-1.0, 0.3, 0.0};  // next to the crowd
+      problem.params.mppi.samples = 96;
+      problem.params.mppi.precision = precision;
+      problem.params.prediction = ParsePredictionVariant(variant);
+      problem.params.cost.robot_radius = 0.2;
+      problem.params.cost.agent_radius = 0.25;
+      const RolloutInput unset = problem.Input(5, 1);
+      const BothEvaluators base = EvaluateBoth(problem, unset);
+
+      RolloutInput given = unset;
+      for (AgentBelief& b : given.agents) b.radius = 0.25;
+      const BothEvaluators same = EvaluateBoth(problem, given);
+      EXPECT_EQ(base.want, same.want) << variant;
+      EXPECT_EQ(base.got, same.got) << variant;
+
+      for (AgentBelief& b : given.agents) b.radius = 0.35;
+      const BothEvaluators own = EvaluateBoth(problem, given);
+      Case1Problem wider = problem;
+      wider.params.cost.agent_radius = 0.35;
+      const BothEvaluators global = EvaluateBoth(wider, unset);
+      EXPECT_EQ(own.want, global.want) << variant;
+      EXPECT_EQ(own.got, global.got) << variant;
+
+      RolloutInput mixed = unset;
+      for (size_t a = 0; a < mixed.agents.size(); ++a) {
+        mixed.agents[a].radius = 0.15 + 0.03 * static_cast<double>(a);  // 0.15 ... 0.42 m
+      }
+      const BothEvaluators e = EvaluateBoth(problem, mixed);
+      const double tolerance = ToleranceOf(precision);
+      int changed = 0;
+      for (size_t i = 0; i < e.got.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(e.got[i])) << variant << " sample " << i;
+        ASSERT_LE(std::abs(e.got[i] - e.want[i]), tolerance * std::abs(e.want[i]))
+            << variant << " sample " << i;
+        changed += e.want[i] != base.want[i];
+      }
+      EXPECT_GT(changed, 0) << variant;
+      EXPECT_EQ(e.want_stats.jittered, e.got_stats.jittered) << variant;
+    }
   }
 }
 

@@ -376,6 +376,7 @@ AgentStart ReadPerson(const Node& node, const cfg::Person& m) {
   if (person.loop && person.route.empty()) node.Fail("loop", "needs a route");
   if (m.has_speed()) person.speed = CheckDouble(node, "speed", m.speed(), Rule::kNonNegative);
   SP_DOUBLE(node, m, enter_time, Rule::kNonNegative, person.enter_time);
+  if (m.has_radius()) person.radius = CheckDouble(node, "radius", m.radius(), Rule::kPositive);
   if (!m.modes().empty()) {
     person.modes.emplace();
     ReadModes(node, m.modes(), &*person.modes);

@@ -94,6 +94,8 @@ VariantStats Aggregate(const std::string& variant, const std::vector<EpisodeSumm
     }
     if (e.obstacle_steps_below[0] > 0) ++s.obstacle_episodes_below;
     s.obstacle_steps_below += e.obstacle_steps_below[0];
+    if (e.contact_steps > 0) ++s.contact_episodes;
+    s.contact_steps += e.contact_steps;
     min_agent.push_back(e.min_agent_distance);
     min_obstacle.push_back(e.min_obstacle_distance);
     cost.push_back(e.cumulative_cost);
@@ -173,6 +175,9 @@ std::string FormatEpisodeSummary(const EpisodeInfo& info, const EpisodeResult& r
      << ThresholdList() << " m\n";
   os << "obstacle violations:   " << s.obstacle_steps_below[0] << " steps below "
      << Threshold(kViolationThresholds[0]) << " m\n";
+  os << "contacts:              " << s.contact_steps
+     << " steps (bodies overlap: each person's own radius), min clearance "
+     << FormatFixed(s.min_agent_clearance, 3) << " m\n";
   os << "cumulative cost:       " << FormatFixed(s.cumulative_cost, 3) << "\n";
   os << "cumulative Q_c:        " << FormatFixed(s.cumulative_qc, 3) << "\n";
   os << "planner ms/iteration:  mean " << FormatFixed(s.mean_planner_ms, 2) << ", max "
@@ -192,23 +197,27 @@ std::string FormatEvalSummary(const EvalInfo& info, const std::vector<VariantSta
   os << "- violations: steps whose distance to the nearest person (centre to centre) is below "
      << thresholds << " m, or to an obstacle boundary below " << obstacle_threshold
      << " m; \"episodes\" counts episodes with at least one such step, \"steps\" sums them\n";
+  os << "- contacts: steps where the robot's body overlaps a person's (centre distance below "
+        "cost.robot_radius + the person's radius), episodes / steps as for violations\n";
   os << "- bands: mean ± 1.96·std over episodes (population std); distances are each "
         "episode's minimum, costs each episode's final cumulative value\n\n";
 
   os << "| variant | episodes | agent viol. episodes (<" << thresholds
      << " m) | agent viol. steps (<" << thresholds << " m) | obstacle viol. episodes / steps (<"
      << obstacle_threshold
-     << " m) | min agent dist [m] | min obstacle dist [m] | final cum. cost | final cum. Q_c "
+     << " m) | contact episodes / steps | min agent dist [m] | min obstacle dist [m] | final cum. "
+        "cost | final cum. Q_c "
         "| goal reached | mean time to goal [s] | planner ms/iter mean | planner ms/iter max |\n";
-  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const VariantStats& v : variants) {
     os << "| " << v.variant << " | " << v.episodes << " | " << SlashList(v.agent_episodes_below)
        << " | " << SlashList(v.agent_steps_below) << " | " << v.obstacle_episodes_below << " / "
-       << v.obstacle_steps_below << " | " << FormatBand(v.min_agent_distance, 3) << " | "
-       << FormatBand(v.min_obstacle_distance, 3) << " | " << FormatBand(v.cumulative_cost, 2)
-       << " | " << FormatBand(v.cumulative_qc, 2) << " | " << v.goal_reached << "/" << v.episodes
-       << " | " << FormatFixed(v.mean_time_to_goal, 2) << " | " << FormatFixed(v.mean_planner_ms, 2)
-       << " | " << FormatFixed(v.max_planner_ms, 2) << " |\n";
+       << v.obstacle_steps_below << " | " << v.contact_episodes << " / " << v.contact_steps << " | "
+       << FormatBand(v.min_agent_distance, 3) << " | " << FormatBand(v.min_obstacle_distance, 3)
+       << " | " << FormatBand(v.cumulative_cost, 2) << " | " << FormatBand(v.cumulative_qc, 2)
+       << " | " << v.goal_reached << "/" << v.episodes << " | "
+       << FormatFixed(v.mean_time_to_goal, 2) << " | " << FormatFixed(v.mean_planner_ms, 2) << " | "
+       << FormatFixed(v.max_planner_ms, 2) << " |\n";
   }
   os << "\nTotal wall time: " << FormatFixed(info.wall_seconds, 1) << " s ("
      << FormatDuration(info.wall_seconds) << ") on " << info.jobs << " worker thread"
@@ -233,7 +242,8 @@ void WriteStepsCsv(std::ostream& out, const std::vector<StepMetrics>& steps) {
         << CsvNumber(m.command.x()) << ',' << CsvNumber(m.command.y()) << ','
         << CsvNumber(m.stage_cost) << ',' << CsvNumber(m.cumulative_cost) << ','
         << CsvNumber(m.cumulative_qc) << ',' << CsvNumber(m.min_agent_distance) << ','
-        << CsvNumber(m.min_obstacle_distance) << ',' << CsvNumber(m.planner_ms) << "\n";
+        << CsvNumber(m.min_obstacle_distance) << ',' << CsvNumber(m.planner_ms) << ','
+        << CsvNumber(m.min_agent_clearance) << "\n";
   }
 }
 
@@ -388,8 +398,8 @@ void WriteEvalCsvRows(std::ostream& out, const std::string& variant, int episode
     out << variant << ',' << episode << ',' << seed << ',' << m.step << ',' << CsvNumber(m.time)
         << ',' << CsvNumber(m.cumulative_cost) << ',' << CsvNumber(m.cumulative_qc) << ','
         << CsvNumber(m.min_agent_distance) << ',' << CsvNumber(m.min_obstacle_distance) << ','
-        << CsvNumber(m.planner_ms) << ',' << CsvNumber(m.robot.x()) << ','
-        << CsvNumber(m.robot.y()) << "\n";
+        << CsvNumber(m.planner_ms) << ',' << CsvNumber(m.robot.x()) << ',' << CsvNumber(m.robot.y())
+        << ',' << CsvNumber(m.min_agent_clearance) << "\n";
   }
 }
 

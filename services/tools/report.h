@@ -39,6 +39,10 @@ struct VariantStats {
   /// The same for the obstacle distance below kViolationThresholds[0] (0 m).
   int obstacle_episodes_below{0};
   int obstacle_steps_below{0};
+  /// Episodes with a contact (EpisodeSummary::contact_steps > 0), and the
+  /// contact steps summed over episodes.
+  int contact_episodes{0};
+  int contact_steps{0};
   Band min_agent_distance;     ///< over episodes of the per-episode minimum
   Band min_obstacle_distance;  ///< over episodes of the per-episode minimum
   Band cumulative_cost;        ///< final cumulative cost
@@ -85,12 +89,12 @@ std::string FormatEvalSummary(const EvalInfo& info, const std::vector<VariantSta
 // CSV files (headers as deploy/plots/plot_episode.py and plot_eval.py expect).
 inline constexpr char kStepsCsvHeader[] =
     "step,t,robot_x,robot_y,robot_theta,cmd_x,cmd_y,stage_cost,cum_cost,cum_qc,"
-    "min_agent_dist,min_obstacle_dist,planner_ms";
+    "min_agent_dist,min_obstacle_dist,planner_ms,min_agent_clearance";
 inline constexpr char kAgentsCsvHeader[] = "step,agent,x,y";
 inline constexpr char kWorldCsvHeader[] = "kind,x,y,r";
 inline constexpr char kEvalCsvHeader[] =
     "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,"
-    "robot_x,robot_y";
+    "robot_x,robot_y,min_agent_clearance";
 
 /// Writes `content` to `path` (truncating). Throws std::runtime_error on failure.
 void WriteTextFile(const std::string& path, const std::string& content);

@@ -196,6 +196,80 @@ TEST(SocialForceAgents, ObstaclesRepelAndSpeedIsBounded) {
   EXPECT_LT(t.position[0].y(), 0.0);  // pushed below the obstacle centre line
 }
 
+// Contacts with each person's own radius, by hand: two people who stand
+// still (no nominal velocity, gain or noise) by a robot that stays at the
+// origin, cost.robot_radius 0.2. A at (0.5, 0) with radius 0.2: clearance
+// 0.5 - 0.4 = 0.1, no contact (closer than the 0.6 m of two 0.3 m bodies
+// all the same); B at (0, 0.45) with the default cost.agent_radius 0.3:
+// 0.45 - 0.5 = -0.05, a contact.
+TEST(Episode, ContactsUseEachPersonsRadius) {
+  Scenario s = testing::SmallCase1(2);
+  s.obstacles.clear();
+  s.robot_start = {0.0, 0.0, 0.0};
+  s.planner.cost.goal = {0.0, 0.0};
+  s.planner.cost.robot_radius = 0.2;
+  s.planner.cost.agent_radius = 0.3;
+  s.truth.model.u_nominal = {0.0, 0.0};
+  s.truth.model.gain = 0.0;
+  s.truth.model.noise_alpha = 0.0;
+  s.agents.assign(2, AgentStart{});
+  s.agents[0].position = {0.5, 0.0};
+  s.agents[0].radius = 0.2;
+  s.agents[1].position = {0.0, 0.45};
+  World world(s, 1);
+  EpisodeResult r = StartEpisode(s);
+  RecordStep(world, world.Step(Eigen::Vector2d::Zero()), 0.0, 0.0, &r);
+  ASSERT_EQ(r.steps.size(), 1u);
+  ASSERT_EQ(r.steps[0].agents[0], Eigen::Vector2d(0.5, 0.0));
+  ASSERT_EQ(r.steps[0].agents[1], Eigen::Vector2d(0.0, 0.45));
+  EXPECT_NEAR(r.steps[0].min_agent_clearance, -0.05, 1e-12);
+  EXPECT_NEAR(r.steps[0].min_agent_distance, 0.45, 1e-12);
+  EXPECT_EQ(r.summary.contact_steps, 1);
+  // The true stage cost measures each person with their radius too.
+  double total, qc;
+  const std::vector<double> radii{0.2, 0.3};
+  TrueStageCost(s.planner.cost, s.obstacles, Eigen::Vector2d::Zero(), r.steps[0].agents, &total,
+                &qc, &radii);
+  EXPECT_EQ(r.steps[0].stage_cost, total);
+
+  s.agents[1].radius = 0.1;  // B: 0.45 - 0.3 = 0.15; A's 0.1 is the closest
+  World smaller(s, 1);
+  EpisodeResult q = StartEpisode(s);
+  RecordStep(smaller, smaller.Step(Eigen::Vector2d::Zero()), 0.0, 0.0, &q);
+  EXPECT_NEAR(q.steps[0].min_agent_clearance, 0.1, 1e-12);
+  EXPECT_EQ(q.summary.contact_steps, 0);
+  EXPECT_NEAR(q.summary.min_agent_clearance, 0.1, 1e-12);
+  const std::vector<AgentBelief> start = StartBeliefs(s);  // the tracker's first beliefs
+  ASSERT_EQ(start.size(), 2u);
+  EXPECT_EQ(start[0].radius, 0.2);
+  EXPECT_EQ(start[1].radius, 0.1);
+  s.agents[1].radius.reset();
+  EXPECT_EQ(StartBeliefs(s)[1].radius, 0.3);
+}
+
+// The in-process planner's beliefs carry each person's radius: everybody
+// with radius R plans the same bits as nobody with one and
+// cost.agent_radius R (the planner sees the same), and not as with their
+// default radius.
+TEST(Episode, BeliefsCarryThePersonsRadius) {
+  Scenario own = SmallCase1();
+  own.planner.cost.agent_radius = 0.1;
+  for (AgentStart& a : own.agents) a.radius = 0.4;
+  Scenario global = SmallCase1();
+  global.planner.cost.agent_radius = 0.4;
+  Scenario unset = SmallCase1();
+  unset.planner.cost.agent_radius = 0.1;
+  const EpisodeResult a = RunEpisode(own, EpisodeOptions{});
+  const EpisodeResult b = RunEpisode(global, EpisodeOptions{});
+  const EpisodeResult c = RunEpisode(unset, EpisodeOptions{});
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].robot, b.steps[i].robot) << "step " << i;
+    EXPECT_EQ(a.steps[i].min_agent_clearance, b.steps[i].min_agent_clearance);
+  }
+  EXPECT_NE(a.steps.back().robot, c.steps.back().robot);
+}
+
 TEST(Scenario, ValidationNamesTheField) {
   Scenario s = Case1PaperScenario();
   s.obstacles[1].radius = -1.0;
@@ -219,6 +293,16 @@ TEST(Scenario, ValidationNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "truth_social_force.relaxation_time must be > 0, got 0");
   }
+  s = Case1PaperScenario();
+  s.agents[2].radius = 0.0;
+  try {
+    ValidateScenario(s);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "agents[2].radius must be > 0, got 0");
+  }
+  s.agents[2].radius = std::nan("");
+  EXPECT_THROW(ValidateScenario(s), std::invalid_argument);
 }
 
 }  // namespace

@@ -244,6 +244,11 @@ TEST(WorldMetrics, Distances) {
   const Eigen::Vector2d p(0.0, 0.0);
   EXPECT_EQ(MinAgentDistance(p, {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(0.0, -2.0)}), 2.0);
   EXPECT_EQ(MinAgentDistance(p, {}), std::numeric_limits<double>::infinity());
+  // Bodies: 5 - (0.3 + 0.5) = 4.2 and 2 - (0.3 + 0.1) = 1.6.
+  EXPECT_NEAR(MinAgentClearance(p, 0.3, {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(0.0, -2.0)},
+                                {0.5, 0.1}),
+              1.6, 1e-15);
+  EXPECT_EQ(MinAgentClearance(p, 0.3, {}, {}), std::numeric_limits<double>::infinity());
   EXPECT_EQ(MinObstacleDistance(p, {Circle{{0.0, 3.0}, 1.0}, Circle{{0.5, 0.0}, 1.0}}), -0.5);
 }
 

@@ -247,6 +247,26 @@ TEST(ScenarioConfig, PeopleWithRoutesFollowTheStartOnes) {
   EXPECT_FALSE(ParseScenarioText("", "t.pbtxt").planner.prediction.nominal_from_belief);
 }
 
+// A person's radius: their own, else (unset, and for the people of
+// `start`) cost.agent_radius, wherever the cost block is in the file.
+TEST(ScenarioConfig, PersonRadiusDefaultsToTheAgentRadius) {
+  const Scenario s = ParseScenarioText(
+      "agents {\n"
+      "  start { x: 1 y: 2 }\n"
+      "  person { start { x: 3 y: 4 } radius: 0.35 }\n"
+      "  person { start { x: 5 y: 6 } }\n"
+      "}\n"
+      "cost { agent_radius: 0.3 }",
+      "t.pbtxt");
+  ASSERT_EQ(s.agents.size(), 3u);
+  EXPECT_FALSE(s.agents[0].radius.has_value());
+  EXPECT_EQ(s.agents[1].radius, 0.35);
+  EXPECT_FALSE(s.agents[2].radius.has_value());
+  EXPECT_EQ(PersonRadius(s, s.agents[0]), 0.3);
+  EXPECT_EQ(PersonRadius(s, s.agents[1]), 0.35);
+  EXPECT_EQ(PersonRadius(s, s.agents[2]), 0.3);
+}
+
 TEST(ScenarioConfigErrors, PersonValues) {
   EXPECT_EQ(ErrorOf("agents { person { speed: 1 } }"),
             "t.pbtxt:1:10: agents.person[0].start: must be set");
@@ -256,6 +276,13 @@ TEST(ScenarioConfigErrors, PersonValues) {
             "t.pbtxt:2:32: agents.person[0].loop: needs a route");
   EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } enter_time: -1 }\n}"),
             "t.pbtxt:2:32: agents.person[0].enter_time: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } radius: 0 }\n}"),
+            "t.pbtxt:2:32: agents.person[0].radius: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 } radius: -0.3 }\n}"),
+            "t.pbtxt:2:32: agents.person[0].radius: must be > 0, got -0.3");
+  EXPECT_EQ(ErrorOf("agents {\n  start { x: 1 y: 1 }\n  person { start { x: 0 y: 0 } "
+                    "radius: nan }\n}"),
+            "t.pbtxt:3:32: agents.person[0].radius: must be finite, got nan");
   EXPECT_EQ(ErrorOf("agents {\n  person { start { x: 0 y: 0 }\n    modes { name: \"a\" "
                     "activations { sensing_radius {} } }\n  }\n}"),
             "t.pbtxt:3:5: agents.person[0].modes[0]: the last mode (\"a\") must have no "

@@ -83,7 +83,7 @@ check_csv() {  # FILE HEADER ROWS
   [[ $rows -eq $3 ]] || fail "$1 has $rows data rows, expected $3"
 }
 check_csv "$tmp/sim/steps.csv" \
-  "step,t,robot_x,robot_y,robot_theta,cmd_x,cmd_y,stage_cost,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms" 70
+  "step,t,robot_x,robot_y,robot_theta,cmd_x,cmd_y,stage_cost,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,min_agent_clearance" 70
 check_csv "$tmp/sim/agents.csv" "step,agent,x,y" 700
 check_csv "$tmp/sim/world.csv" "kind,x,y,r" 4
 [[ -s $tmp/sim/episode.rec ]] || fail "recording missing or empty"
@@ -99,7 +99,7 @@ done
 cmp -s "$summary" "$tmp/out" || fail "stdout differs from summary.md"
 grep -qF "episodes" "$tmp/err" || fail "no progress bar on stderr"
 check_csv "$tmp/eval/steps.csv" \
-  "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,robot_x,robot_y" 280
+  "variant,episode,seed,step,t,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,robot_x,robot_y,min_agent_clearance" 280
 # Sorted by the variant order given, then episode, then step; paired seeds.
 [[ $(sed -n 2p "$tmp/eval/steps.csv" | cut -d, -f1-4) == "const-velocity,0,1,0" ]] ||
   fail "first eval row: $(sed -n 2p "$tmp/eval/steps.csv")"

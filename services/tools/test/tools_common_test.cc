@@ -191,6 +191,13 @@ TEST(AggregateTest, EpisodesAndStepsBelow) {
   EXPECT_EQ(s.agent_steps_below, (std::array<int, 3>{0, 1, 5}));
   EXPECT_EQ(s.obstacle_episodes_below, 1);
   EXPECT_EQ(s.obstacle_steps_below, 2);
+  EXPECT_EQ(s.contact_episodes, 0);
+  std::vector<EpisodeSummary> touching = e;
+  touching[0].contact_steps = 3;
+  touching[2].contact_steps = 1;
+  const VariantStats t = Aggregate("ecut-aware", touching);
+  EXPECT_EQ(t.contact_episodes, 2);
+  EXPECT_EQ(t.contact_steps, 4);
   EXPECT_DOUBLE_EQ(s.min_agent_distance.mean, 0.5);
   EXPECT_DOUBLE_EQ(s.cumulative_cost.mean, 20.0);
   EXPECT_DOUBLE_EQ(s.cumulative_cost.half_width, 1.96 * std::sqrt(200.0 / 3.0));
@@ -247,7 +254,7 @@ TEST(FormatTest, EvalSummaryHasOneRowPerVariant) {
   info.command_line = "sigmaplan-eval --x";
   const std::string md =
       FormatEvalSummary(info, {Aggregate("ecut-aware", e), Aggregate("mc-20", e)});
-  EXPECT_NE(md.find("\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0.400 ± 0.000 |"),
+  EXPECT_NE(md.find("\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0 / 0 | 0.400 ± 0.000 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("\n| mc-20 | 1 |"), std::string::npos) << md;
@@ -273,7 +280,7 @@ TEST(FormatTest, CsvRows) {
   WriteEvalCsvRows(eval, "ecut-aware", 2, 9, {m});
   EXPECT_EQ(steps.str().substr(0, steps.str().find('\n')), kStepsCsvHeader);
   EXPECT_EQ(agents.str(), std::string(kAgentsCsvHeader) + "\n4,0,3,4\n4,1,5,6\n");
-  EXPECT_EQ(eval.str(), "ecut-aware,2,9,4,0.25,1.5,0,0,0,0,1,2\n");
+  EXPECT_EQ(eval.str(), "ecut-aware,2,9,4,0.25,1.5,0,0,0,0,1,2,0\n");
   // People present by their scenario indices (the others not entered yet).
   m.agent_ids = {2, 7};
   std::ostringstream present;
