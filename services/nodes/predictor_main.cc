@@ -3,6 +3,7 @@
 // regenerated from the counter RNG) and returns RolloutCosts; predicts the
 // people along each committed Plan (AgentForecast and RViz markers).
 #include <condition_variable>
+#include <iostream>
 #include <optional>
 
 #include "planner/mppi.h"
@@ -280,6 +281,13 @@ int main(int argc, char** argv) {
       "to --id (ECUT inside every rollout) and returns sigmaplan/rollout_costs; publishes "
       "sigmaplan/forecast and sigmaplan/forecast_markers along each committed plan.",
       {{"id", "NAME", "worker id, unique in the deployment", "", true}}, " --id w1");
+  const std::string id = args.flags.Get("id");
+  if (id.empty() || id.size() > sigmaplan::msgs::kMaxWorkerIdLength) {
+    // Readers refuse longer ids (messages.h): the planner would never see it.
+    std::cerr << "sigmaplan-predictor: --id must have 1 to " << sigmaplan::msgs::kMaxWorkerIdLength
+              << " bytes, not " << id.size() << " (see --help)" << std::endl;
+    return sigmaplan::tools::kExitUsage;
+  }
   return RunRole("predictor", [&] {
     WorkerNode(args.config, args.flags.Get("id")).Run();
     return 0;

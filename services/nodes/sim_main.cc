@@ -63,8 +63,8 @@ class SimNode {
         [this](const msgs::Twist& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!m.linear.allFinite() || !m.angular.allFinite()) {
-            counters_.Add("rejected_cmd_vel_non_finite");
-            Log(kRole, "rejected", "cmd_vel is not finite");
+            CountRejection(kRole, &counters_, "rejected_cmd_vel_non_finite",
+                           "cmd_vel is not finite");
             return;
           }
           cmd_ = m;
@@ -408,6 +408,13 @@ class SimNode {
                 static_cast<unsigned long long>(counters_.Get("cmd_vel_timeouts")),
                 kCommandTimeoutNs * 1e-9);
     std::printf("cumulative cost:       %.3f\n", s.cumulative_cost);
+    // What this process refused, by reason (and topic, for undecodable samples).
+    for (const msgs::Counter& c : counters_.Snapshot()) {
+      if (c.name.rfind("rejected", 0) == 0) {
+        std::printf("refused %-30s %llu\n", (c.name + ":").c_str(),
+                    static_cast<unsigned long long>(c.count));
+      }
+    }
     std::fflush(stdout);
   }
 

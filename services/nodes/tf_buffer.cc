@@ -25,6 +25,12 @@ bool TfBuffer::Set(const msgs::TransformStamped& t, bool is_static, double max_c
     *why = "a transform with an empty frame id";
     return false;
   }
+  if (child.size() > kMaxFrameIdLength || parent.size() > kMaxFrameIdLength) {
+    *why = "a transform with a frame id of " +
+           std::to_string(std::max(child.size(), parent.size())) + " bytes (at most " +
+           std::to_string(kMaxFrameIdLength) + ")";
+    return false;
+  }
   if (child == parent) {
     *why = "a transform of frame '" + child + "' to itself";
     return false;

@@ -27,9 +27,12 @@ class TfBuffer {
   static constexpr std::size_t kMaxFrames = 1000;
   /// Longest chain of parents followed (a loop in the tree stops there).
   static constexpr int kMaxDepth = 64;
+  /// Longest frame id [bytes] kept: a peer's 1000 frames of a megabyte each
+  /// would otherwise hold a gigabyte.
+  static constexpr std::size_t kMaxFrameIdLength = 256;
 
   /// Stores `t` as its child frame's transform unless it is bad (returns
-  /// false with *why set: an empty or self-parented frame, a value that is
+  /// false with *why set: an empty, over-long or self-parented frame, a value that is
   /// not finite or beyond max_coordinate, a new frame past kMaxFrames, or a
   /// child frame whose parent would become its own descendant). A dynamic
   /// transform stamped before the one kept is ignored (true: not an error).

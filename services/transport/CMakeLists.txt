@@ -5,7 +5,7 @@
 # The Participant base (its ROS 2 node announcement), shared by the backends.
 sigmaplan_add_library(sigmaplan_transport_base SOURCES participant.cc DEPS Eigen3::Eigen Threads::Threads)
 sigmaplan_add_library(sigmaplan_transport_fastdds
-  SOURCES fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc
+  SOURCES fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc fastdds/cdr_bounds.cc
   DEPS sigmaplan_transport_base sigmaplan_msgs_fastdds Eigen3::Eigen Threads::Threads)
 sigmaplan_add_library(sigmaplan_transport SOURCES transport.cc
   DEPS sigmaplan_transport_base Eigen3::Eigen Threads::Threads)
@@ -31,6 +31,11 @@ if(SIGMAPLAN_BUILD_TESTS)
   target_compile_definitions(transport_test PRIVATE SIGMAPLAN_TEST_DOMAIN=101
     SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml"
     SIGMAPLAN_CYCLONEDDS_LOOPBACK="${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds_loopback.xml")
+
+  # The sequence-length walk of Fast DDS readers against the generated
+  # serialiser (no DDS).
+  sigmaplan_add_test(cdr_bounds_test SOURCES fastdds/test/cdr_bounds_test.cc
+                     DEPS sigmaplan_transport_fastdds)
 
   # Raw bytes from a Fast DDS writer to the readers of both backends (with
   # the backend: it uses the Fast DDS API itself).

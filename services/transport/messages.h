@@ -162,6 +162,13 @@ struct AgentBeliefs {
   std::vector<AgentBeliefMsg> agents;
 };
 
+/// The longest worker id [bytes] a reader accepts (WorkerStatus, a request's
+/// shards, RolloutCosts, a planner's WorkerHealth): the planner keeps up to
+/// 64 ids and lists them in every PlannerStatus, which a 1 MiB id from a
+/// peer pushed above that type's size ceiling (every Fast DDS reader then
+/// refused the planner's status).
+inline constexpr std::size_t kMaxWorkerIdLength = 256;
+
 struct RolloutShard {
   std::string worker_id;
   std::uint32_t begin{0};

@@ -50,6 +50,16 @@ inline bool CheckRows(std::size_t size, int rows, const char* field, std::string
   return false;
 }
 
+/// False with *error set if a worker id is longer than `max_length` bytes
+/// (msgs::kMaxWorkerIdLength).
+inline bool CheckWorkerId(const std::string& id, std::size_t max_length, const char* field,
+                          std::string* error) {
+  if (id.size() <= max_length) return true;
+  *error = std::string(field) + " is a worker id of " + std::to_string(id.size()) +
+           " bytes, at most " + std::to_string(max_length);
+  return false;
+}
+
 /// False with *error set unless a plan's matrices have the shape every
 /// reader relies on: at least one control (2 x H, H >= 1) and one state more
 /// than controls (3 x (H + 1)).

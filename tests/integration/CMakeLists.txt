@@ -22,6 +22,11 @@ target_compile_options(security_probe PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(security_probe PRIVATE sigmaplan_node)
 add_executable(lossy_link lossy_link.cc)
 target_compile_options(lossy_link PRIVATE ${SIGMAPLAN_WARNINGS})
+# Raw bytes on every topic: it uses the Fast DDS API itself (a byte-copying
+# type under each real type name), and the backend's encoder and decoder.
+add_executable(raw_inject raw_inject.cc)
+target_compile_options(raw_inject PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(raw_inject PRIVATE sigmaplan_node sigmaplan_transport_fastdds)
 add_executable(lying_worker lying_worker.cc)
 target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
@@ -82,6 +87,23 @@ add_test(NAME pipeline_lossy_link
           ${PROJECT_SOURCE_DIR} 178 fastdds)
 set_tests_properties(pipeline_lossy_link PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+# Malformed and adversarial samples on every topic while the pipeline runs
+# (raw_inject): Fast DDS only, and with Cyclone DDS built also mixed (the
+# simulator and the estimator read on Cyclone DDS the raw bytes a Fast DDS
+# writer sends). Domains 176 and 177.
+set(raw_bytes_vendors fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  list(APPEND raw_bytes_vendors mixed)
+endif()
+set(domain 176)
+foreach(vendors ${raw_bytes_vendors})
+  add_test(NAME pipeline_raw_bytes_${vendors}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raw_bytes_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+  set_tests_properties(pipeline_raw_bytes_${vendors} PROPERTIES
+    TIMEOUT 300 PROCESSORS 2 LABELS integration)
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # tf: odometry in an odom frame offset from the world, taken back through
 # /tf_static by the planner (the simulator on one vendor, the planner on the
 # other where both are built).

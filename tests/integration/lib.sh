@@ -93,6 +93,15 @@ same_as_episode() {
     fail "$2's trajectory differs from the in-process episode"
 }
 
+# in_ns NS NAME ROLE ARGS...: a role started on "host" NS (a network
+# namespace: two_hosts_test.sh, lossy_link_test.sh).
+in_ns() {
+  local ns="$1" name="$2" role="$3"
+  shift 3
+  ip netns exec "${ns}" "${PIPELINE_BIN}/sigmaplan-${role}" "$@" > "${PIPELINE_LOGS}/${name}.log" 2>&1 &
+  PIPELINE_PIDS["${name}"]=$!
+}
+
 # field NAME FILE: the value after "NAME:" in a summary.
 field() { grep -m1 "^$1:" "$2" | sed "s/^$1: *//"; }
 

@@ -45,14 +45,6 @@ for ns in "${ns_a}" "${ns_b}"; do ip -n "${ns}" link set lo up; done
 ip -n "${ns_a}" link set "${dev_a}" up
 ip -n "${ns_b}" link set "${dev_b}" up
 
-# in_ns NS NAME ROLE ARGS...: a role started on "host" NS.
-in_ns() {
-  local ns="$1" name="$2" role="$3"
-  shift 3
-  ip netns exec "${ns}" "${PIPELINE_BIN}/sigmaplan-${role}" "$@" > "${PIPELINE_LOGS}/${name}.log" 2>&1 &
-  PIPELINE_PIDS["${name}"]=$!
-}
-
 sed -e "s/192.0.2.10/${addr_a}/; s/192.0.2.11/${addr_b}/" \
   "${SOURCE_DIR}/deploy/dds/fastdds_peers.xml" > "${PIPELINE_LOGS}/peers.xml"
 # The case-1 pipeline with a goal 400 m away (never reached: the planner

@@ -29,14 +29,6 @@ for ns in "${ns_a}" "${ns_b}"; do ip -n "${ns}" link set lo up; done
 ip -n "${ns_a}" link set "va$$" up
 ip -n "${ns_b}" link set "vb$$" up
 
-# in_ns NS NAME ROLE ARGS...: a role started on "host" NS.
-in_ns() {
-  local ns="$1" name="$2" role="$3"
-  shift 3
-  ip netns exec "${ns}" "${PIPELINE_BIN}/sigmaplan-${role}" "$@" > "${PIPELINE_LOGS}/${name}.log" 2>&1 &
-  PIPELINE_PIDS["${name}"]=$!
-}
-
 # run_two_hosts LABEL VENDORS FASTDDS_XML FASTDDS_PROFILE [CYCLONEDDS_XML]
 run_two_hosts() {
   local label="$1" vendors="$2" xml="$3" profile="$4" cyclone_xml="${5:-}" out="${PIPELINE_LOGS}/$1"

@@ -119,6 +119,9 @@ expect_exit 2 "robot.pbtxt names a robot file, not a scenario: there is no world
 # The predictor needs --id; the others do not take it.
 expect_exit 2 "missing required flag '--id'" -- "$predictor" --config "$config"
 expect_exit 2 "needs a" -- "$predictor" --config "$config" --id ""
+# Readers refuse worker ids longer than 256 bytes: refused at start.
+expect_exit 2 "--id must have 1 to 256 bytes, not 257" -- "$predictor" --config "$config" \
+  --id "$(printf 'w%.0s' $(seq 257))"
 for role in estimator planner sim; do
   bin=${!role}
   expect_exit 2 "unknown flag '--id'" -- "$bin" --config "$config" --id w1

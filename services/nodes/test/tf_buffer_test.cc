@@ -94,6 +94,13 @@ TEST(TfBuffer, RefusesBadTransforms) {
   EXPECT_FALSE(tf.Set(Tf("map", "odom", NAN, 0, 0), false, kMaxCoordinate, &why));
   EXPECT_FALSE(tf.Set(Tf("map", "odom", 0, 0, INFINITY), false, kMaxCoordinate, &why));
   EXPECT_FALSE(tf.Set(Tf("map", "odom", 2e6, 0, 0), false, kMaxCoordinate, &why));
+  // Frame ids of a peer's making, too long to keep.
+  const std::string long_id(TfBuffer::kMaxFrameIdLength + 1, 'f');
+  EXPECT_FALSE(tf.Set(Tf("map", long_id, 0, 0, 0), true, kMaxCoordinate, &why));
+  EXPECT_NE(why.find("a frame id of 257 bytes"), std::string::npos) << why;
+  EXPECT_FALSE(tf.Set(Tf(long_id, "odom", 0, 0, 0), false, kMaxCoordinate, &why));
+  EXPECT_EQ(tf.frames(), 0u);
+  EXPECT_TRUE(tf.Set(Tf("map", long_id.substr(1), 0, 0, 0), true, kMaxCoordinate, &why)) << why;
   // A loop: map -> odom -> base_link, then base_link -> map.
   ASSERT_TRUE(tf.Set(Tf("map", "odom", 0, 0, 0), true, kMaxCoordinate, &why));
   ASSERT_TRUE(tf.Set(Tf("odom", "base_link", 0, 0, 0), true, kMaxCoordinate, &why));

@@ -366,6 +366,10 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
   for (std::uint32_t i = 0; i < in.shards._length; ++i) {
     const auto& s = in.shards._buffer[i];
     out->shards[i] = {FromCString(s.worker_id), s.begin, s.end};
+    if (!wire::CheckWorkerId(out->shards[i].worker_id, msgs::kMaxWorkerIdLength,
+                             "a shard's worker_id", error)) {
+      return false;
+    }
   }
   return MatrixFromWire<2>(in.path, "path", &out->path, error);
 }
@@ -382,10 +386,14 @@ void ToWire(const msgs::RolloutCosts& in, Wire<msgs::RolloutCosts>::Type* out, A
   out->non_finite = in.non_finite;
   out->compute_ns = in.compute_ns;
 }
-bool FromWire(const Wire<msgs::RolloutCosts>::Type& in, msgs::RolloutCosts* out, std::string*) {
+bool FromWire(const Wire<msgs::RolloutCosts>::Type& in, msgs::RolloutCosts* out,
+              std::string* error) {
   HeaderFromWire(in.header, &out->header);
   out->iteration = in.iteration;
   out->worker_id = FromCString(in.worker_id);
+  if (!wire::CheckWorkerId(out->worker_id, msgs::kMaxWorkerIdLength, "worker_id", error)) {
+    return false;
+  }
   out->params_hash = in.params_hash;
   out->begin = in.begin;
   out->end = in.end;
@@ -490,7 +498,8 @@ void ToWire(const msgs::PlannerStatus& in, Wire<msgs::PlannerStatus>::Type* out,
   }
   CountersToWire(in.counters, &out->counters, arena);
 }
-bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* out, std::string*) {
+bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* out,
+              std::string* error) {
   HeaderFromWire(in.header, &out->header);
   out->iteration = in.iteration;
   out->state = in.state;
@@ -506,6 +515,10 @@ bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* ou
     const auto& w = in.workers._buffer[i];
     out->workers[i] = {FromCString(w.worker_id), w.alive, w.shards_assigned, w.shards_returned,
                        w.shards_late};
+    if (!wire::CheckWorkerId(out->workers[i].worker_id, msgs::kMaxWorkerIdLength,
+                             "a worker's worker_id", error)) {
+      return false;
+    }
   }
   out->counters = CountersFromWire(in.counters);
   return true;
@@ -520,9 +533,13 @@ void ToWire(const msgs::WorkerStatus& in, Wire<msgs::WorkerStatus>::Type* out, A
   out->samples_evaluated = in.samples_evaluated;
   CountersToWire(in.counters, &out->counters, arena);
 }
-bool FromWire(const Wire<msgs::WorkerStatus>::Type& in, msgs::WorkerStatus* out, std::string*) {
+bool FromWire(const Wire<msgs::WorkerStatus>::Type& in, msgs::WorkerStatus* out,
+              std::string* error) {
   HeaderFromWire(in.header, &out->header);
   out->worker_id = FromCString(in.worker_id);
+  if (!wire::CheckWorkerId(out->worker_id, msgs::kMaxWorkerIdLength, "worker_id", error)) {
+    return false;
+  }
   out->params_hash = in.params_hash;
   out->threads = in.threads;
   out->shards_evaluated = in.shards_evaluated;

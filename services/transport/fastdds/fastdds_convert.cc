@@ -337,7 +337,13 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
   if (!MatrixFromSequence<2>(in.nominal(), "nominal", &out->nominal, error)) return false;
   out->agents = BeliefsFromWire(in.agents());
   out->shards.clear();
-  for (const auto& s : in.shards()) out->shards.push_back({s.worker_id(), s.begin(), s.end()});
+  for (const auto& s : in.shards()) {
+    if (!wire::CheckWorkerId(s.worker_id(), msgs::kMaxWorkerIdLength, "a shard's worker_id",
+                             error)) {
+      return false;
+    }
+    out->shards.push_back({s.worker_id(), s.begin(), s.end()});
+  }
   return MatrixFromSequence<2>(in.path(), "path", &out->path, error);
 }
 
@@ -353,7 +359,11 @@ void ToWire(const msgs::RolloutCosts& in, Wire<msgs::RolloutCosts>::Type* out) {
   out->non_finite(in.non_finite);
   out->compute_ns(in.compute_ns);
 }
-bool FromWire(const Wire<msgs::RolloutCosts>::Type& in, msgs::RolloutCosts* out, std::string*) {
+bool FromWire(const Wire<msgs::RolloutCosts>::Type& in, msgs::RolloutCosts* out,
+              std::string* error) {
+  if (!wire::CheckWorkerId(in.worker_id(), msgs::kMaxWorkerIdLength, "worker_id", error)) {
+    return false;
+  }
   HeaderFromWire(in.header(), &out->header);
   out->iteration = in.iteration();
   out->worker_id = in.worker_id();
@@ -462,7 +472,8 @@ void ToWire(const msgs::PlannerStatus& in, Wire<msgs::PlannerStatus>::Type* out)
   }
   CountersToWire(in.counters, &out->counters());
 }
-bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* out, std::string*) {
+bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* out,
+              std::string* error) {
   HeaderFromWire(in.header(), &out->header);
   out->iteration = in.iteration();
   out->state = in.state();
@@ -475,6 +486,10 @@ bool FromWire(const Wire<msgs::PlannerStatus>::Type& in, msgs::PlannerStatus* ou
   out->missed_periods = in.missed_periods();
   out->workers.clear();
   for (const auto& w : in.workers()) {
+    if (!wire::CheckWorkerId(w.worker_id(), msgs::kMaxWorkerIdLength, "a worker's worker_id",
+                             error)) {
+      return false;
+    }
     out->workers.push_back(
         {w.worker_id(), w.alive(), w.shards_assigned(), w.shards_returned(), w.shards_late()});
   }
@@ -491,7 +506,11 @@ void ToWire(const msgs::WorkerStatus& in, Wire<msgs::WorkerStatus>::Type* out) {
   out->samples_evaluated(in.samples_evaluated);
   CountersToWire(in.counters, &out->counters());
 }
-bool FromWire(const Wire<msgs::WorkerStatus>::Type& in, msgs::WorkerStatus* out, std::string*) {
+bool FromWire(const Wire<msgs::WorkerStatus>::Type& in, msgs::WorkerStatus* out,
+              std::string* error) {
+  if (!wire::CheckWorkerId(in.worker_id(), msgs::kMaxWorkerIdLength, "worker_id", error)) {
+    return false;
+  }
   HeaderFromWire(in.header(), &out->header);
   out->worker_id = in.worker_id();
   out->params_hash = in.params_hash();

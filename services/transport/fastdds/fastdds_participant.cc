@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "services/transport/backend.h"
+#include "services/transport/fastdds/cdr_bounds.h"
 #include "services/transport/fastdds/fastdds_convert.h"
 
 namespace sigmaplan::transport {
@@ -62,11 +63,15 @@ thread_local std::string t_malformed_what;
 /// receive thread, any of them ends the process (std::terminate). Here the
 /// sample is refused (the take skips it) and counted.
 /// A sample larger than msgs::MaxSampleBytes of its type is refused before
-/// anything is allocated for it.
+/// anything is allocated for it, and so is one with a sequence longer than
+/// the bytes left could hold (fastdds::CheckSequenceLengths): Fast CDR would
+/// size such a sequence first, at up to sizeof(element) bytes per byte of
+/// the sample.
 template <class Base>
 class GuardedPubSub final : public Base {
  public:
-  explicit GuardedPubSub(std::uint32_t max_bytes) : max_bytes_(max_bytes) {}
+  explicit GuardedPubSub(msgs::MessageType message_type)
+      : type_(message_type), max_bytes_(msgs::MaxSampleBytes(message_type)) {}
 
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     if (payload->length > max_bytes_) {
@@ -74,6 +79,19 @@ class GuardedPubSub final : public Base {
                          " bytes, at most " + std::to_string(max_bytes_) + ")";
       ++t_malformed;
       return false;
+    }
+    std::string why;
+    switch (fastdds::CheckSequenceLengths(type_, payload->data, payload->length, &why)) {
+      case fastdds::CdrCheck::kPasses:
+        break;
+      case fastdds::CdrCheck::kTruncated:
+        t_malformed_what = "truncated sample (" + std::to_string(payload->length) + " bytes)";
+        ++t_malformed;
+        return false;
+      case fastdds::CdrCheck::kSequenceTooLong:
+        t_malformed_what = "malformed sample: " + why;
+        ++t_malformed;
+        return false;
     }
     try {
       if (Base::deserialize(payload, data)) return true;
@@ -88,6 +106,7 @@ class GuardedPubSub final : public Base {
   }
 
  private:
+  msgs::MessageType type_;
   std::uint32_t max_bytes_;
 };
 
@@ -130,8 +149,8 @@ struct Context {
       }
       return it->second;
     }
-    dds::TypeSupport type(new GuardedPubSub<typename fastdds::Wire<T>::PubSub>(
-        msgs::MaxSampleBytes(msgs::MessageTypeOf<T>::kValue)));
+    dds::TypeSupport type(
+        new GuardedPubSub<typename fastdds::Wire<T>::PubSub>(msgs::MessageTypeOf<T>::kValue));
     if (participant->find_type(type_name).empty()) {
       if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("cannot register type " + type_name);
@@ -212,6 +231,14 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
     ApplyQos(q, &qos.reliability(), &qos.durability(), &qos.history());
     NoDataSharing(&qos.data_sharing());
+    // A bounded type's history (Twist, Clock) is preallocated at its bound:
+    // a longer sample from a peer was dropped before deserialisation, with
+    // an error line of Fast DDS's on stdout for each one (a peer could fill
+    // the log) and uncounted. Allocated as samples come, it reaches the size
+    // ceiling and the deserialiser, which refuse and count it.
+    if (typename fastdds::Wire<T>::PubSub().is_bounded()) {
+      qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+    }
     reader_ = context->subscriber->create_datareader(
         context->GetTopic<T>(topic), qos, this,
         dds::StatusMask::data_available() << dds::StatusMask::requested_incompatible_qos()
@@ -384,7 +411,7 @@ bool Decode(const std::uint8_t* data, std::size_t size, std::any* message, std::
              std::to_string(max_bytes) + ")";
     return false;
   }
-  GuardedPubSub<typename fastdds::Wire<T>::PubSub> pubsub(max_bytes);
+  GuardedPubSub<typename fastdds::Wire<T>::PubSub> pubsub(msgs::MessageTypeOf<T>::kValue);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);

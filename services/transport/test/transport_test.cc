@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -318,6 +319,62 @@ TEST_P(Transport, PathsMarkersPlansAndTheRest) {
   const msgs::AgentStates truth2 = RoundTrip("rt/test_truth", truth);
   ASSERT_EQ(truth2.agents.size(), 1u);
   EXPECT_EQ(truth2.agents[0].velocity, Eigen::Vector2d(0.5, 0.0));
+}
+
+/// A worker id one byte longer than msgs::kMaxWorkerIdLength is refused by
+/// the reader's conversion (on_error), on every backend; one at the bound
+/// arrives.
+template <class T>
+void RefusesLongWorkerIds(Participant& a, Participant& b, const std::string& topic,
+                          const std::function<T(const std::string&)>& make) {
+  SCOPED_TRACE(topic);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<std::string> ids, errors;
+  auto reader = b.CreateReader<T>(
+      topic, kRos2Default,
+      [&](const T& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ids.push_back(m.worker_id);
+        cv.notify_all();
+      },
+      [&](const std::string& what) {
+        std::lock_guard<std::mutex> lock(mutex);
+        errors.push_back(what);
+        cv.notify_all();
+      });
+  auto writer = a.CreateWriter<T>(topic, kRos2Default);
+  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
+  while ((writer->matched() < 1 || reader->matched() < 1) &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(writer->matched() >= 1 && reader->matched() >= 1) << "no match on " << topic;
+  const std::string longest(msgs::kMaxWorkerIdLength, 'w');
+  EXPECT_TRUE(writer->Write(make(longest + "w")));
+  EXPECT_TRUE(writer->Write(make(longest)));
+  std::unique_lock<std::mutex> lock(mutex);
+  EXPECT_TRUE(cv.wait_for(lock, kReceiveTimeout, [&] { return !ids.empty() && !errors.empty(); }));
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_EQ(ids[0], longest);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("worker id of 257 bytes, at most 256"), std::string::npos) << errors[0];
+}
+
+TEST_P(Transport, WorkerIdsAreBounded) {
+  Participant& a = Get(GetParam().writer, "a");
+  Participant& b = Get(GetParam().reader, "b");
+  RefusesLongWorkerIds<msgs::WorkerStatus>(a, b, "rt/test_long_worker_status",
+                                           [](const std::string& id) {
+                                             msgs::WorkerStatus w;
+                                             w.worker_id = id;
+                                             return w;
+                                           });
+  RefusesLongWorkerIds<msgs::RolloutCosts>(a, b, "rt/test_long_costs", [](const std::string& id) {
+    msgs::RolloutCosts c;
+    c.worker_id = id;
+    return c;
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Transport, testing::ValuesIn(AllPairs()), PairName);
