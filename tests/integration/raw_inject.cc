@@ -65,6 +65,7 @@
 
 #include "services/nodes/node.h"
 #include "services/transport/fastdds/fastdds_participant.h"
+#include "services/transport/fastdds/raw_bytes_type.h"
 
 using namespace sigmaplan;
 using namespace sigmaplan::nodes;
@@ -92,29 +93,7 @@ bool Ours(const std::string& s) { return s.rfind(kOurs, 0) == 0; }
 bool Finite(double v) { return std::isfinite(v); }
 bool Far(double v) { return !std::isfinite(v) || std::abs(v) > 1e6; }
 
-/// Writes whatever bytes it is given, under any type name (no key).
-class RawType final : public fdds::TopicDataType {
- public:
-  RawType(const std::string& name, std::uint32_t max_bytes) {
-    setName(name.c_str());
-    m_typeSize = max_bytes;
-    m_isGetKeyDefined = false;
-  }
-  bool serialize(void* data, SerializedPayload_t* payload) override {
-    const auto& bytes = *static_cast<const Bytes*>(data);
-    if (bytes.size() > payload->max_size) return false;
-    if (!bytes.empty()) std::memcpy(payload->data, bytes.data(), bytes.size());
-    payload->length = static_cast<std::uint32_t>(bytes.size());
-    return true;
-  }
-  bool deserialize(SerializedPayload_t*, void*) override { return false; }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] { return static_cast<std::uint32_t>(static_cast<Bytes*>(data)->size()); };
-  }
-  void* createData() override { return new Bytes(); }
-  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
-  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
-};
+using RawType = transport::fastdds::RawBytesType;
 
 /// What the campaign needs to know of the deployment.
 struct Deployment {

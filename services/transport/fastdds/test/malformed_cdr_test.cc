@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "services/transport/fastdds/fastdds_convert.h"
+#include "services/transport/fastdds/raw_bytes_type.h"
 #include "services/transport/transport.h"
 
 namespace sigmaplan::transport {
@@ -41,29 +42,7 @@ constexpr std::uint32_t kMaxBytes = 1 << 16;
 constexpr std::uint32_t kSeed = 20261216;  ///< of the random mutations
 constexpr int kMutationsPerType = 40;
 
-/// Writes whatever bytes it is given, under any type name.
-class RawType final : public dds::TopicDataType {
- public:
-  explicit RawType(const std::string& name) {
-    setName(name.c_str());
-    m_typeSize = kMaxBytes;
-    m_isGetKeyDefined = false;
-  }
-  bool serialize(void* data, SerializedPayload_t* payload) override {
-    const auto& bytes = *static_cast<const Bytes*>(data);
-    if (bytes.size() > payload->max_size) return false;
-    std::memcpy(payload->data, bytes.data(), bytes.size());
-    payload->length = static_cast<std::uint32_t>(bytes.size());
-    return true;
-  }
-  bool deserialize(SerializedPayload_t*, void*) override { return false; }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] { return static_cast<std::uint32_t>(static_cast<Bytes*>(data)->size()); };
-  }
-  void* createData() override { return new Bytes(); }
-  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
-  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
-};
+using RawType = fastdds::RawBytesType;
 
 /// The valid serialised form of `message` (encapsulation header included).
 template <class T>
@@ -97,7 +76,7 @@ class RawParticipant {
   /// A reliable writer of raw bytes under `type_name`, on `topic`.
   dds::DataWriter* Writer(const std::string& topic, const std::string& type_name) {
     if (participant_->find_type(type_name).empty()) {
-      dds::TypeSupport(new RawType(type_name)).register_type(participant_);
+      dds::TypeSupport(new RawType(type_name, kMaxBytes)).register_type(participant_);
     }
     dds::Topic*& t = topics_[topic];
     if (t == nullptr) t = participant_->create_topic(topic, type_name, dds::TOPIC_QOS_DEFAULT);
