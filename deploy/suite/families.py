@@ -54,6 +54,9 @@ class Profile:
     # person with their own radius, without the margin).
     person_radius_min: float = 0.0
     person_radius_max: float = 0.0
+    # [m²] per axis: the position variance of every belief (agents.belief_variance;
+    # docs/PLANNING.md, "The tracker's uncertainty").
+    belief_variance: float = 0.05
 
 
 PROFILES = {
@@ -369,7 +372,7 @@ robot {{
 }}
 agents {{
 {people}
-  belief_variance: 0.05
+  belief_variance: {profile.belief_variance}
 }}
 {perception}
 {prediction}predictor_model {predictor}
