@@ -97,6 +97,29 @@ inline float TanhNonNegative(float x) {
   return 1.0f - 2.0f / (Exp(2.0f * x) + 1.0f);
 }
 
+/// sin(x) and cos(x), single precision, for |x| <= 1e4 (the reduction to
+/// [-pi/4, pi/4] subtracts q pi/2 in three parts, exact for |q| < 2^13;
+/// Cephes' minimax polynomials there). NaN in, NaN out.
+inline void SinCos(float x, float* sin_out, float* cos_out) {
+  constexpr float kRoundMagicF = 12582912.0f;  // 2^23 + 2^22
+  constexpr float kTwoOverPi = 0.636619772f;
+  constexpr float kPiOver2A = 1.5703125f;  // pi/2 = A + B + C, A and B of few bits
+  constexpr float kPiOver2B = 4.837512969970703125e-4f;
+  constexpr float kPiOver2C = 7.54978995489188216e-8f;
+  const float t = x * kTwoOverPi + kRoundMagicF;
+  const float q = t - kRoundMagicF;
+  const float a = ((x - q * kPiOver2A) - q * kPiOver2B) - q * kPiOver2C;
+  const float z = a * a;
+  const float sin_a =
+      a + a * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+  const float cos_a = 1.0f - 0.5f * z +
+                      z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f +
+                                                             z * 2.443315711809948e-5f));
+  const std::int32_t quadrant = (BitsF(t) - BitsF(kRoundMagicF)) & 3;
+  *sin_out = quadrant == 0 ? sin_a : (quadrant == 1 ? cos_a : (quadrant == 2 ? -sin_a : -cos_a));
+  *cos_out = quadrant == 0 ? cos_a : (quadrant == 1 ? -sin_a : (quadrant == 2 ? -cos_a : sin_a));
+}
+
 /// Natural logarithm for x in (0, 1] (normal doubles only).
 inline double LogUnit(double x) {
   constexpr double kSqrtHalf = 0.70710678118654752440;

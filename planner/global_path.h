@@ -101,22 +101,38 @@ class PolylineDistance {
   /// The same, and in *to_go the length of the path from its point nearest
   /// (x, y) to its end.
   T Nearest(T x, T y, T* to_go) const {
-    T best = (x - x0_) * (x - x0_) + (y - y0_) * (y - y0_);
-    *to_go = length_;
+    T distance;
+    NearestLanes(&x, &y, 1, &distance, to_go);
+    return distance;
+  }
+
+  /// Nearest for `n` points at once; the loops run over the points, so that
+  /// they vectorise (the rollouts' lanes).
+  void NearestLanes(const T* __restrict x, const T* __restrict y, int n, T* __restrict distance,
+                    T* __restrict to_go) const {
+    for (int l = 0; l < n; ++l) {
+      distance[l] = (x[l] - x0_) * (x[l] - x0_) + (y[l] - y0_) * (y[l] - y0_);
+      to_go[l] = length_;
+    }
     for (int i = 0; i < n_; ++i) {
-      const T px = x - ax_[i], py = y - ay_[i];
-      const T t = std::fmin(std::fmax((px * dx_[i] + py * dy_[i]) * inv_[i], T(0)), T(1));
-      const T ex = px - t * dx_[i], ey = py - t * dy_[i];
-      const T d2 = ex * ex + ey * ey;
-      if (d2 < best) {
-        best = d2;
-        *to_go = rest_[i] + (T(1) - t) * len_[i];
+      for (int l = 0; l < n; ++l) {
+        const T px = x[l] - ax_[i], py = y[l] - ay_[i];
+        const T t = UnitClamp((px * dx_[i] + py * dy_[i]) * inv_[i]);
+        const T ex = px - t * dx_[i], ey = py - t * dy_[i];
+        const T d2 = ex * ex + ey * ey;
+        const bool nearer = d2 < distance[l];
+        to_go[l] = nearer ? rest_[i] + (T(1) - t) * len_[i] : to_go[l];
+        distance[l] = nearer ? d2 : distance[l];
       }
     }
-    return std::sqrt(best);
+    for (int l = 0; l < n; ++l) distance[l] = std::sqrt(distance[l]);
   }
 
  private:
+  /// v clamped to [0, 1], NaN to 0 (as fmin(fmax(v, 0), 1), but inline:
+  /// fminf and fmaxf are calls without -ffinite-math-only).
+  static T UnitClamp(T v) { return v > T(0) ? (v < T(1) ? v : T(1)) : T(0); }
+
   int n_{0};
   T x0_{0}, y0_{0}, length_{0};
   T ax_[kMaxLocalPathPoints], ay_[kMaxLocalPathPoints], dx_[kMaxLocalPathPoints],

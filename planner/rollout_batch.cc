@@ -666,6 +666,18 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     }
     return goal_weight * d2;
   };
+  auto goal_costs = [&](const LaneT& x, const LaneT& y, LaneT* out) {  // goal_cost per lane
+    if (path == nullptr) {
+      for (int l = 0; l < N; ++l) (*out)[l] = goal_cost(x[l], y[l]);
+      return;
+    }
+    LaneT off, to_go;
+    path->NearestLanes(x.v, y.v, N, off.v, to_go.v);
+    for (int l = 0; l < N; ++l) {
+      const T d = off[l] + to_go[l];
+      (*out)[l] = goal_weight * (linear ? d : d * d) + path_weight * off[l];
+    }
+  };
   long jittered = 0;
 
   // Initial agent state: ECUT agents start on the shared trajectory.
@@ -768,6 +780,16 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       for (int l = 0; l < N; ++l) {
         rx[l] += dt * ux[l];
         ry[l] += dt * uy[l];
+      }
+    } else if constexpr (std::is_same_v<T, float>) {
+      // RobotStep in float with a polynomial sine and cosine: the loop
+      // vectorises (std::sincos is a call per lane).
+      for (int l = 0; l < N; ++l) {
+        float sin_t, cos_t;
+        fast::SinCos(rt[l], &sin_t, &cos_t);
+        rx[l] += dt * ux[l] * cos_t;
+        ry[l] += dt * ux[l] * sin_t;
+        rt[l] += dt * uy[l];
       }
     } else {
       for (int l = 0; l < N; ++l) {
@@ -874,14 +896,16 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     }
     const T vkx = static_cast<T>(input_.nominal(0, k) * inv_noise * cost.control_weight);
     const T vky = static_cast<T>(input_.nominal(1, k) * inv_noise * cost.control_weight);
+    LaneT goal;
+    goal_costs(rx, ry, &goal);
     for (int l = 0; l < N; ++l) {
       const T qu = vkx * ux[l] + vky * uy[l];
-      total[l] += goal_cost(rx[l], ry[l]) + qh[l] + qu;
+      total[l] += goal[l] + qh[l] + qu;
     }
   }
-  for (int l = 0; l < count; ++l) {
-    costs[m0 + l] = static_cast<double>(total[l] + goal_cost(rx[l], ry[l]));
-  }
+  LaneT goal;
+  goal_costs(rx, ry, &goal);
+  for (int l = 0; l < count; ++l) costs[m0 + l] = static_cast<double>(total[l] + goal[l]);
   if (stats != nullptr) stats->jittered += jittered;
 }
 

@@ -33,9 +33,10 @@ class NodeGrid {
     const T h = static_cast<T>(h_);
     const T x0 = static_cast<T>(x0_), y0 = static_cast<T>(y0_);
     const T x1 = x0 + h * static_cast<T>(nx_ - 1), y1 = y0 + h * static_cast<T>(ny_ - 1);
-    // fmin/fmax rather than clamp: a NaN coordinate lands on the grid's edge
-    // and the straight part keeps the NaN.
-    const T cx = std::fmin(std::fmax(x, x0), x1), cy = std::fmin(std::fmax(y, y0), y1);
+    // A NaN coordinate lands on the grid's edge and the straight part keeps
+    // the NaN (as fmin(fmax(x, x0), x1), but inline: fminf and fmaxf are
+    // calls without -ffinite-math-only).
+    const T cx = x > x0 ? (x < x1 ? x : x1) : x0, cy = y > y0 ? (y < y1 ? y : y1) : y0;
     const T outside = std::sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
     const T fx = (cx - x0) / h, fy = (cy - y0) / h;
     const int i = std::min(static_cast<int>(fx), nx_ - 2);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -144,6 +145,38 @@ TEST(FastMath, FloatAccuracyAgainstLibm) {
   EXPECT_LE(worst_tanh, kTanhRelative);
   EXPECT_EQ(fast::TanhNonNegative(0.0f), 0.0f);
   EXPECT_EQ(fast::TanhNonNegative(1e9f), 1.0f);
+}
+
+TEST(FastMath, FloatSinCosAgainstLibm) {
+  // fast_math.h states |x| <= 1e4; the unicycle rollouts' headings stay
+  // within a few turns of the robot's.
+  constexpr double kNearAbsolute = 2e-7;  // |x| <= 10
+  constexpr double kFarAbsolute = 1e-6;   // |x| <= 1e4
+  std::mt19937_64 rng(11);
+  std::cout << "seed 11\n";
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst_near = 0.0, worst_far = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    for (const double scale : {10.0, 1e4}) {
+      const auto x = static_cast<float>(scale * unit(rng));
+      float s, c;
+      fast::SinCos(x, &s, &c);
+      const double error =
+          std::max(std::abs(s - std::sin(double{x})), std::abs(c - std::cos(double{x})));
+      double& worst = scale == 10.0 ? worst_near : worst_far;
+      worst = std::max(worst, error);
+    }
+  }
+  std::cout << "worst absolute error: SinCos(float) " << worst_near << " (|x| <= 10), "
+            << worst_far << " (|x| <= 1e4)\n";
+  EXPECT_LE(worst_near, kNearAbsolute);
+  EXPECT_LE(worst_far, kFarAbsolute);
+  float s, c;
+  fast::SinCos(0.0f, &s, &c);
+  EXPECT_EQ(s, 0.0f);
+  EXPECT_EQ(c, 1.0f);
+  fast::SinCos(std::numeric_limits<float>::quiet_NaN(), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
 }  // namespace
