@@ -25,6 +25,7 @@
 #include "idl/config/scenario.pb.h"
 #include "predictor/walls.h"
 #include "services/config/map_file.h"
+#include "services/config/scenario_family.h"
 #include "services/config/text_format_errors.h"
 
 namespace sigmaplan {
@@ -711,7 +712,8 @@ Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& so
 
 }  // namespace
 
-Scenario ParseScenarioText(const std::string& text, const std::string& source_name) {
+Scenario ParseScenarioText(const std::string& text, const std::string& source_name,
+                           std::optional<std::uint64_t> instance_seed) {
   cfg::Scenario message;
   ParseInfoTree tree;
   TextFormatErrors errors(&text, source_name);
@@ -720,6 +722,11 @@ Scenario ParseScenarioText(const std::string& text, const std::string& source_na
   parser.WriteLocationsTo(&tree);
   if (!parser.ParseFromString(text, &message)) {
     throw ConfigError(errors.empty() ? source_name + ": cannot parse scenario" : errors.Joined());
+  }
+  // The drawn instance keeps the file's entries at their indices, so the
+  // parse info still places them; the drawn ones have none (and are valid).
+  if (IsScenarioFamily(message)) {
+    message = DrawScenarioInstance(message, &tree, source_name, instance_seed);
   }
   const Node root(&source_name, &message, &tree, "", ParseLocation(0, 0));
   return Convert(root, message, source_name);
@@ -762,8 +769,10 @@ std::string ReadConfigText(const std::string& path, const std::string& what) {
 
 }  // namespace
 
+std::string ReadScenarioText(const std::string& path) { return ReadConfigText(path, "scenario"); }
+
 Scenario LoadScenarioFile(const std::string& path) {
-  return ParseScenarioText(ReadConfigText(path, "scenario"), path);
+  return ParseScenarioText(ReadScenarioText(path), path);
 }
 
 Scenario ParseRobotText(const std::string& text, const std::string& source_name) {

@@ -15,6 +15,8 @@
 // (ValidateScenario) is separate.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -30,7 +32,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads and parses a text-format scenario file. Throws ConfigError.
+/// Reads and parses a text-format scenario file; a scenario family is
+/// refused (ScenarioFile draws its instances). Throws ConfigError.
 Scenario LoadScenarioFile(const std::string& path);
 
 /// Reads and parses a robot file (scenario.proto RobotConfig): a scenario's
@@ -42,7 +45,14 @@ Scenario LoadRobotFile(const std::string& path);
 Scenario ParseRobotText(const std::string& text, const std::string& source_name);
 
 /// Parses text-format scenario `text`; `source_name` prefixes error messages
-/// (normally the file name). Throws ConfigError.
-Scenario ParseScenarioText(const std::string& text, const std::string& source_name);
+/// (normally the file name). A scenario family (crowd or random_obstacles
+/// groups, services/config/scenario_family.h) becomes its instance
+/// `instance_seed`, and is refused without one. Throws ConfigError.
+Scenario ParseScenarioText(const std::string& text, const std::string& source_name,
+                           std::optional<std::uint64_t> instance_seed = std::nullopt);
+
+/// The text of scenario file `path`, refused when it cannot be read or sets
+/// nothing (what LoadScenarioFile parses). Throws ConfigError.
+std::string ReadScenarioText(const std::string& path);
 
 }  // namespace sigmaplan

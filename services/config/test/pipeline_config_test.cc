@@ -159,6 +159,26 @@ TEST_F(PipelineConfigFiles, OnlyTheScenarioKeepsDefaults) {
   EXPECT_EQ(c.simulator.seed, 1u);
 }
 
+// Every process loads the scenario itself: a family, whose instance needs a
+// seed they would have to agree on, is refused; they run a written instance.
+TEST_F(PipelineConfigFiles, ScenarioFamilyIsRefused) {
+  File("family.pbtxt",
+       "agents {\n  crowd { count { min: 1 max: 1 } region { x_min: 0 x_max: 1 "
+       "y_min: 0 y_max: 1 } }\n}\n");
+  const std::string path = File("p.pbtxt", "scenario: \"family.pbtxt\"\n");
+  try {
+    LoadPipelineFile(path);
+    FAIL() << "a pipeline ran a scenario family";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(dir_ + "/family.pbtxt:2:3: agents.crowd[0]: this scenario is a family"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("sigmaplan-episode --seed S --write-instance FILE"), std::string::npos)
+        << what;
+  }
+}
+
 TEST_F(PipelineConfigFiles, PathsAreRelativeToThePipelineFile) {
   File("sub/scen.pbtxt", "name: \"in_sub\"\n");
   const std::string path = File("p.pbtxt",
