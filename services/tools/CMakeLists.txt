@@ -21,6 +21,10 @@ target_link_libraries(sigmaplan-eval PRIVATE sigmaplan_tools_common)
 sigmaplan_add_test(tools_common_test
   SOURCES test/tools_common_test.cc
   DEPS sigmaplan_tools_common)
+if(TARGET tools_common_test)
+  target_compile_definitions(tools_common_test PRIVATE
+    SIGMAPLAN_DEPLOY_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
+endif()
 
 if(SIGMAPLAN_BUILD_TESTS)
   # End-to-end: flags, exit codes, one real episode and a 2x2 evaluation.

@@ -204,12 +204,14 @@ std::vector<PredictionConfig> ParseVariantList(const std::string& text, const st
   return out;
 }
 
-Scenario LoadValidScenario(const std::string& path) {
-  Scenario scenario = LoadScenarioFile(path);
+Scenario LoadValidScenario(const ScenarioFile& file, std::uint64_t seed) {
+  Scenario scenario = file.Load(seed);
   try {
     ValidateScenario(scenario);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(path + ": invalid scenario: " + e.what());
+    throw UsageError(file.path() +
+                     (file.is_family() ? " (" + file.InstanceLabel(seed) + ")" : std::string()) +
+                     ": invalid scenario: " + e.what());
   }
   return scenario;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "planner/params.h"
+#include "services/config/scenario_family.h"
 #include "simulator/scenario.h"
 
 namespace sigmaplan::tools {
@@ -86,9 +87,10 @@ PredictionConfig ParseVariant(const std::string& name, const std::string& flag);
 /// duplicates (after normalisation, e.g. "mc-020" == "mc-20").
 std::vector<PredictionConfig> ParseVariantList(const std::string& text, const std::string& flag);
 
-/// LoadScenarioFile + ValidateScenario. Throws ConfigError (message with
-/// file:line:column) or UsageError (whole-scenario validation, "FILE: ...").
-Scenario LoadValidScenario(const std::string& path);
+/// file.Load(seed) (a family's instance `seed`) + ValidateScenario. Throws
+/// ConfigError (message with file:line:column) or UsageError (whole-scenario
+/// validation, "FILE: ..." or "FILE (family NAME, seed S): ...").
+Scenario LoadValidScenario(const ScenarioFile& file, std::uint64_t seed);
 
 /// The command line as one shell-quoted string (for reports).
 std::string JoinCommandLine(int argc, const char* const* argv);

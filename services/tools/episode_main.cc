@@ -33,8 +33,14 @@ FlagParser MakeParser() {
   p.Add({"variant", "V",
          "prediction variant: ecut-aware, ecut-mean, ecut-unaware, mc-K, const-velocity",
          "the scenario's prediction.variant", false});
-  p.Add(
-      {"seed", "S", "seed of the planner samples and the agents' noise (0 to 2^64-1)", "1", false});
+  p.Add({"seed", "S",
+         "seed of the planner samples and the agents' noise, and of the instance drawn from a "
+         "scenario family (0 to 2^64-1)",
+         "1", false});
+  p.Add({"write-instance", "FILE",
+         "write the instance of the scenario family that runs (seed --seed) as a scenario file "
+         "that replays it",
+         "none", false});
   p.Add({"out-dir", "DIR", "write DIR/steps.csv, DIR/agents.csv, DIR/world.csv", "none", false});
   p.Add(
       {"plots", "", "run deploy/plots/plot_episode.py on --out-dir (needs --out-dir)", "", false});
@@ -66,7 +72,18 @@ int Main(int argc, const char* const* argv) {
   std::optional<PredictionConfig> variant_flag;
   if (flags.Has("variant")) variant_flag = ParseVariant(flags.Get("variant"), "--variant");
   const std::string scenario_path = flags.Get("scenario");
-  const Scenario scenario = LoadValidScenario(scenario_path);
+  const ScenarioFile scenario_file(scenario_path);
+  const Scenario scenario = LoadValidScenario(scenario_file, seed);
+  const std::string instance_path = flags.Get("write-instance");
+  if (flags.Has("write-instance")) {
+    if (!scenario_file.is_family()) {
+      throw UsageError("--write-instance: " + scenario_path +
+                       " is no scenario family (no crowd or random_obstacles groups): it is "
+                       "its own instance");
+    }
+    // Before the run, so that the instance is there whatever becomes of it.
+    WriteTextFile(instance_path, scenario_file.InstanceText(seed));
+  }
   EpisodeOptions options;
   options.prediction = variant_flag.value_or(scenario.planner.prediction);
   options.seed = seed;
@@ -104,8 +121,10 @@ int Main(int argc, const char* const* argv) {
   });
   if (recording) recording->Close();
 
-  const EpisodeInfo info{scenario.name, scenario_path, variant, seed, scenario.dt};
+  EpisodeInfo info{scenario.name, scenario_path, variant, seed, scenario.dt, ""};
+  if (scenario_file.is_family()) info.instance = scenario_file.InstanceLabel(seed);
   std::cout << FormatEpisodeSummary(info, result);
+  if (!instance_path.empty()) std::cout << "instance file:         " << instance_path << "\n";
   if (recording) std::cout << "recording:             " << recording->path() << "\n";
   if (!out_dir.empty()) {
     std::vector<std::string> paths = WriteEpisodeCsvs(out_dir, scenario, result);

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -31,9 +32,9 @@ int DefaultJobs() { return std::max(1, static_cast<int>(std::thread::hardware_co
 FlagParser MakeParser() {
   FlagParser p(kProgram,
                "Monte Carlo comparison of prediction variants: episode e of every variant uses "
-               "seed = seed-base + e\n(paired comparison). Prints a markdown summary table "
-               "(violations, minimum distances, costs,\ntime to goal, planner time; bands are "
-               "mean ± 1.96·std over episodes).",
+               "seed = seed-base + e\n(paired comparison; of a scenario family, its instance of "
+               "that seed). Prints a markdown summary\ntable (violations, minimum distances, "
+               "costs, time to goal, planner time; bands are mean ± 1.96·std\nover episodes).",
                {"sigmaplan-eval --scenario deploy/config/case1_paper.pbtxt "
                 "--variants ecut-aware,ecut-mean,ecut-unaware,mc-20,const-velocity "
                 "--episodes 50 --out-dir out/eval --plots"});
@@ -51,6 +52,10 @@ FlagParser MakeParser() {
          "none", false});
   p.Add({"plots", "", "run deploy/plots/plot_eval.py DIR/steps.csv DIR (needs --out-dir)", "",
          false});
+  p.Add({"instances-dir", "DIR",
+         "write the instance of every episode of a scenario family as DIR/SEED.pbtxt (a scenario "
+         "file that replays it)",
+         "none", false});
   return p;
 }
 
@@ -81,7 +86,26 @@ int Main(int argc, const char* const* argv) {
                                  ? static_cast<int>(ParseInt(flags.Get("jobs"), "--jobs", 1, 1024))
                                  : DefaultJobs();
   const std::string scenario_path = flags.Get("scenario");
-  const Scenario scenario = LoadValidScenario(scenario_path);
+  const ScenarioFile scenario_file(scenario_path);
+  // A family's first instance: its groups and values checked before any
+  // work starts (the workers draw every episode's own).
+  const Scenario scenario = LoadValidScenario(scenario_file, seed_base);
+  const bool family = scenario_file.is_family();
+  const std::string instances_dir = flags.Get("instances-dir");
+  if (flags.Has("instances-dir")) {
+    if (!family) {
+      throw UsageError("--instances-dir: " + scenario_path +
+                       " is no scenario family (no crowd or random_obstacles groups): it is "
+                       "its own instance");
+    }
+    EnsureOutputDir(instances_dir, "--instances-dir");
+    for (int e = 0; e < episodes; ++e) {
+      const std::uint64_t seed = seed_base + static_cast<std::uint64_t>(e);
+      WriteTextFile(instances_dir + "/" + std::to_string(seed) + ".pbtxt",
+                    scenario_file.InstanceText(seed));
+    }
+    std::cerr << kProgram << ": wrote " << episodes << " instances to " << instances_dir << "\n";
+  }
   if (!out_dir.empty()) EnsureOutputDir(out_dir, "--out-dir");
   if (flags.Has("plots")) PlotScriptPath("plot_eval.py");
 
@@ -111,7 +135,11 @@ int Main(int argc, const char* const* argv) {
         EpisodeOptions options;
         options.prediction = variants[static_cast<std::size_t>(v)];
         options.seed = seed_base + static_cast<std::uint64_t>(e);
-        EpisodeResult result = RunEpisode(scenario, options);
+        // A family's instance of the episode's seed, drawn again for every
+        // variant (the same instance: paired).
+        std::optional<Scenario> instance;
+        if (family && e > 0) instance = LoadValidScenario(scenario_file, options.seed);
+        EpisodeResult result = RunEpisode(instance ? *instance : scenario, options);
         EpisodeSlot& slot = slot_of(v, e);
         slot.summary = result.summary;
         slot.steps = std::move(result.steps);
@@ -155,6 +183,7 @@ int Main(int argc, const char* const* argv) {
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.command_line = JoinCommandLine(argc, argv);
+  if (family) info.family = scenario_file.family_name();
   const std::string summary = FormatEvalSummary(info, stats);
   std::cout << summary << std::flush;
 

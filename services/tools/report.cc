@@ -152,6 +152,7 @@ std::string FormatEpisodeSummary(const EpisodeInfo& info, const EpisodeResult& r
   const int steps = static_cast<int>(result.steps.size());
   std::ostringstream os;
   os << "scenario:              " << info.scenario_name << " (" << info.scenario_path << ")\n";
+  if (!info.instance.empty()) os << "instance:              " << info.instance << "\n";
   os << "variant:               " << info.variant << "\n";
   os << "seed:                  " << info.seed << "\n";
   os << "steps:                 " << steps << " (" << FormatFixed(steps * info.dt, 2) << " s at dt "
@@ -194,6 +195,11 @@ std::string FormatEvalSummary(const EvalInfo& info, const std::vector<VariantSta
   os << "- episodes per variant: " << info.episodes << ", seeds " << info.seed_base << " to "
      << info.seed_base + static_cast<std::uint64_t>(std::max(info.episodes, 1) - 1)
      << " (the same seeds for every variant: paired comparison)\n";
+  if (!info.family.empty()) {
+    os << "- instances: the scenario is the family " << info.family
+       << "; episode e runs its instance drawn with the episode's seed, the same instance for "
+          "every variant\n";
+  }
   os << "- violations: steps whose distance to the nearest person (centre to centre) is below "
      << thresholds << " m, or to an obstacle boundary below " << obstacle_threshold
      << " m; \"episodes\" counts episodes with at least one such step, \"steps\" sums them\n";

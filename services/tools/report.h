@@ -68,6 +68,8 @@ struct EpisodeInfo {
   std::string variant;
   std::uint64_t seed{0};
   double dt{0.0};
+  /// A scenario family's instance ("family NAME, seed S"); empty: an ordinary scenario.
+  std::string instance;
 };
 /// Human-readable summary of one episode (several lines, ends with '\n').
 std::string FormatEpisodeSummary(const EpisodeInfo& info, const EpisodeResult& result);
@@ -81,6 +83,9 @@ struct EvalInfo {
   int jobs{1};
   double wall_seconds{0.0};
   std::string command_line;
+  /// The scenario family's name when the scenario is one (episode e runs its
+  /// instance seed-base + e); empty: an ordinary scenario.
+  std::string family;
 };
 /// summary.md: a title, the settings, one markdown table row per variant,
 /// the total wall time and the command line.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end test of sigmaplan-episode and sigmaplan-eval (ctest: tools_cli_test).
 # Usage: cli_test.sh SIM_BINARY EVAL_BINARY SOURCE_DIR
-# Runs one real episode (~5-10 s) and a 2-variant x 2-episode evaluation.
+# Runs one real episode (~5-10 s) and a 2-variant x 2-episode evaluation, then
+# short episodes and a 2 x 3 evaluation of a scenario family.
 set -uo pipefail
 
 if [[ $# -ne 3 ]]; then
@@ -111,6 +112,60 @@ expect_exit 0 "" -- "$sim" --scenario "$scenario" --variant ecut-aware --seed 1 
 cmp -s <(grep '^ecut-aware,0,' "$tmp/eval/steps.csv" | cut -d, -f5-9) \
   <(tail -n +2 "$tmp/sim1/steps.csv" | cut -d, -f2,9-12) ||
   fail "eval episode 0 differs from sim --seed 1"
+
+# A scenario family (30 steps of deploy/config/families/crowd20.pbtxt):
+# --seed S runs its instance S, --write-instance writes it, and the written
+# file replays the episode; eval runs episode e on instance seed-base + e for
+# every variant, and --instances-dir writes those.
+family=$tmp/crowd20.pbtxt
+sed 's/^episode_steps: 300$/episode_steps: 30/' deploy/config/families/crowd20.pbtxt >"$family"
+grep -qx "episode_steps: 30" "$family" || fail "could not shorten the family"
+expect_exit 2 "--write-instance: $scenario is no scenario family" -- "$sim" --scenario "$scenario" \
+  --write-instance "$tmp/x.pbtxt"
+expect_exit 2 "--instances-dir: $scenario is no scenario family" -- "$eval_bin" \
+  --scenario "$scenario" --variants ecut-aware --episodes 1 --instances-dir "$tmp/x"
+expect_exit 0 "" -- "$sim" --scenario "$family" --seed 5 --write-instance "$tmp/inst5.pbtxt" \
+  --out-dir "$tmp/fam5" --quiet
+cp "$tmp/out" "$tmp/fam5.txt"
+grep -qxF "instance:              family crowd20, seed 5" "$tmp/fam5.txt" ||
+  fail "the family's summary does not name the instance: $(cat "$tmp/fam5.txt")"
+grep -qxF "instance file:         $tmp/inst5.pbtxt" "$tmp/fam5.txt" ||
+  fail "the summary does not name the instance file"
+expect_exit 0 "" -- "$sim" --scenario "$tmp/inst5.pbtxt" --seed 5 --out-dir "$tmp/inst5" --quiet
+grep -q "^instance" "$tmp/out" && fail "an instance file's summary names an instance"
+# The same episode: every line of the summary but the file, the timing and
+# what was written; the same steps (without planner_ms) and people.
+summary_lines() { grep -v -e '^scenario:' -e '^instance' -e '^planner ms' -e '^wrote:' "$1"; }
+cmp -s <(summary_lines "$tmp/fam5.txt") <(summary_lines "$tmp/out") ||
+  fail "the instance file's summary differs: $(diff <(summary_lines "$tmp/fam5.txt") <(summary_lines "$tmp/out"))"
+cmp -s <(cut -d, -f1-12,14 "$tmp/fam5/steps.csv") <(cut -d, -f1-12,14 "$tmp/inst5/steps.csv") ||
+  fail "the instance file's steps differ from the family's at seed 5"
+cmp -s "$tmp/fam5/agents.csv" "$tmp/inst5/agents.csv" ||
+  fail "the instance file's people differ from the family's at seed 5"
+expect_exit 0 "" -- "$sim" --scenario "$family" --seed 6 --out-dir "$tmp/fam6" --quiet
+cmp -s <(head -n 21 "$tmp/fam5/agents.csv") <(head -n 21 "$tmp/fam6/agents.csv") &&
+  fail "seeds 5 and 6 draw the same people"
+expect_exit 0 "" -- "$eval_bin" --scenario "$family" --variants const-velocity,ecut-aware \
+  --episodes 3 --seed-base 4 --jobs 2 --instances-dir "$tmp/instances" --out-dir "$tmp/feval"
+grep -qF -- "- instances: the scenario is the family crowd20" "$tmp/feval/summary.md" ||
+  fail "the eval summary does not name the family"
+[[ $(ls "$tmp/instances") == $'4.pbtxt\n5.pbtxt\n6.pbtxt' ]] ||
+  fail "--instances-dir wrote: $(ls "$tmp/instances")"
+[[ $(cat "$tmp/instances"/*.pbtxt | grep -c "^  person {") -eq 60 ]] ||
+  fail "the instances do not hold 20 people each"
+[[ $(md5sum "$tmp/instances"/*.pbtxt | cut -d' ' -f1 | sort -u | wc -l) -eq 3 ]] ||
+  fail "the three instances are not distinct"
+cmp -s "$tmp/instances/5.pbtxt" "$tmp/inst5.pbtxt" ||
+  fail "eval's instance 5 differs from sigmaplan-episode --write-instance at seed 5"
+# Paired: episode 1 of both variants is instance 5, as sigmaplan-episode runs it.
+cmp -s <(grep '^ecut-aware,1,5,' "$tmp/feval/steps.csv" | cut -d, -f5-9) \
+  <(tail -n +2 "$tmp/fam5/steps.csv" | cut -d, -f2,9-12) ||
+  fail "eval's ecut-aware episode 1 differs from the family's episode at seed 5"
+expect_exit 0 "" -- "$sim" --scenario "$tmp/instances/5.pbtxt" --variant const-velocity --seed 5 \
+  --out-dir "$tmp/cv5" --quiet
+cmp -s <(grep '^const-velocity,1,5,' "$tmp/feval/steps.csv" | cut -d, -f5-9) \
+  <(tail -n +2 "$tmp/cv5/steps.csv" | cut -d, -f2,9-12) ||
+  fail "eval's const-velocity episode 1 differs from instance 5's episode"
 
 if [[ $failures -ne 0 ]]; then
   echo "tools_cli_test: $failures failure(s)" >&2

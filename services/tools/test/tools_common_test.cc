@@ -1,15 +1,22 @@
 // Unit tests of the helpers shared by sigmaplan-episode and sigmaplan-eval.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "services/config/scenario_config.h"
 #include "services/tools/cli.h"
 #include "services/tools/output.h"
 #include "services/tools/report.h"
+
+#ifndef SIGMAPLAN_DEPLOY_CONFIG_DIR
+#error "SIGMAPLAN_DEPLOY_CONFIG_DIR must point at deploy/config"
+#endif
 
 namespace sigmaplan::tools {
 namespace {
@@ -260,6 +267,27 @@ TEST(FormatTest, EvalSummaryHasOneRowPerVariant) {
   EXPECT_NE(md.find("\n| mc-20 | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("1m12s"), std::string::npos) << md;
   EXPECT_NE(md.find("`sigmaplan-eval --x`"), std::string::npos) << md;
+  EXPECT_EQ(md.find("- instances:"), std::string::npos) << md;
+  info.family = "crowd20";
+  EXPECT_NE(FormatEvalSummary(info, {Aggregate("ecut-aware", e)})
+                .find("\n- instances: the scenario is the family crowd20; episode e runs its "
+                      "instance drawn with the episode's seed, the same instance for every "
+                      "variant\n"),
+            std::string::npos);
+}
+
+TEST(FormatTest, EpisodeSummaryNamesTheInstanceOfAFamilyOnly) {
+  EpisodeResult result;
+  EpisodeInfo info{"crowd20", "crowd20.pbtxt", "ecut-aware", 3, 0.05, ""};
+  const std::string plain = FormatEpisodeSummary(info, result);
+  EXPECT_EQ(plain.find("instance"), std::string::npos) << plain;
+  info.instance = "family crowd20, seed 3";
+  const std::string drawn = FormatEpisodeSummary(info, result);
+  EXPECT_NE(drawn.find("scenario:              crowd20 (crowd20.pbtxt)\n"
+                       "instance:              family crowd20, seed 3\n"
+                       "variant:               ecut-aware\n"),
+            std::string::npos)
+      << drawn;
 }
 
 TEST(FormatTest, CsvRows) {
@@ -331,6 +359,41 @@ TEST(FormatTest, AnimationFiles) {
 TEST(OneLineTest, JoinsLines) {
   EXPECT_EQ(OneLine("a:1:1: x\nb:2:2: y\n"), "a:1:1: x; b:2:2: y");
   EXPECT_EQ(OneLine("plain"), "plain");
+}
+
+// ---------------------------------------------------------------- scenario families
+
+TEST(ScenarioFamilyTest, ExampleFamiliesDrawValidScenarios) {
+  for (const char* name : {"crowd20", "crossing", "distracted", "random"}) {
+    const ScenarioFile file(std::string(SIGMAPLAN_DEPLOY_CONFIG_DIR) + "/families/" + name +
+                            ".pbtxt");
+    EXPECT_TRUE(file.is_family()) << name;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      EXPECT_NO_THROW(LoadValidScenario(file, seed)) << name << " seed " << seed;
+    }
+    EXPECT_EQ(file.InstanceLabel(4), std::string("family ") + name + ", seed 4");
+  }
+}
+
+TEST(ScenarioFamilyTest, ConfigErrorsOfTheDrawStayConfigErrors) {
+  char path[] = "/tmp/tools_family_XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  const std::string text =
+      "agents {\n  crowd { count { min: 9 max: 9 } region { x_min: 0 x_max: 1 y_min: 0 "
+      "y_max: 1 } spacing: 1 }\n}\n";
+  ASSERT_EQ(write(fd, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+  close(fd);
+  const ScenarioFile file(path);
+  try {
+    LoadValidScenario(file, 1);
+    ADD_FAILURE() << "an impossible crowd was drawn";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::string(path) + ":2:3: agents.crowd[0]: placed "),
+              std::string::npos)
+        << e.what();
+  }
+  std::remove(path);
 }
 
 TEST(ShellQuoteTest, QuotesOnlyWhenNeeded) {
