@@ -115,13 +115,16 @@ class PolylineDistance {
       to_go[l] = length_;
     }
     for (int i = 0; i < n_; ++i) {
+      // Copied out of the members: the lane loop then vectorises.
+      const T ax = ax_[i], ay = ay_[i], dx = dx_[i], dy = dy_[i], inv = inv_[i];
+      const T rest = rest_[i], len = len_[i];
       for (int l = 0; l < n; ++l) {
-        const T px = x[l] - ax_[i], py = y[l] - ay_[i];
-        const T t = UnitClamp((px * dx_[i] + py * dy_[i]) * inv_[i]);
-        const T ex = px - t * dx_[i], ey = py - t * dy_[i];
+        const T px = x[l] - ax, py = y[l] - ay;
+        const T t = UnitClamp((px * dx + py * dy) * inv);
+        const T ex = px - t * dx, ey = py - t * dy;
         const T d2 = ex * ex + ey * ey;
         const bool nearer = d2 < distance[l];
-        to_go[l] = nearer ? rest_[i] + (T(1) - t) * len_[i] : to_go[l];
+        to_go[l] = nearer ? rest + (T(1) - t) * len : to_go[l];
         distance[l] = nearer ? d2 : distance[l];
       }
     }
