@@ -93,6 +93,10 @@ std::string Text(const msgs::Path& m) {
   }
   return out;
 }
+std::string Text(const msgs::OccupancyGrid& m) {
+  return HeaderText(m.header) + " " + std::to_string(m.width) + " x " + std::to_string(m.height) +
+         " cells of " + FormatDouble(m.resolution) + " m, origin " + Pose(m.origin);
+}
 std::string Text(const msgs::Clock& m) { return "clock " + FormatTime(m.clock_ns); }
 std::string Text(const msgs::MarkerArray& m) {
   return std::to_string(m.markers.size()) + " markers" + List(m.markers, [](const msgs::Marker& k) {

@@ -40,6 +40,7 @@ const std::vector<TopicSpec>& ProjectTopics() {
       Spec(topics::kClock, MessageType::kClock),
       Spec(topics::kTf, MessageType::kTfMessage, nodes::kTfQos),
       Spec(topics::kTfStatic, MessageType::kTfMessage, nodes::kTfStaticReaderQos),
+      Spec(topics::kMap, MessageType::kOccupancyGrid, nodes::kMapQos),
       Spec(topics::kDetections, MessageType::kAgentDetections),
       Spec(topics::kBeliefs, MessageType::kAgentBeliefs),
       Spec(topics::kEstimatorStatus, MessageType::kEstimatorStatus),

@@ -181,6 +181,11 @@ inline constexpr transport::Qos kTfStaticWriterQos{transport::Reliability::kReli
 inline constexpr transport::Qos kTfStaticReaderQos{transport::Reliability::kReliable,
                                                    transport::Durability::kTransientLocal, 100};
 
+/// nav2_map_server's QoS for `map`: reliable, transient local (a planner
+/// or RViz started later gets the map), keep last 1; readers and writers alike.
+inline constexpr transport::Qos kMapQos{transport::Reliability::kReliable,
+                                        transport::Durability::kTransientLocal, 1};
+
 /// Topic names (ROS 2 names; the wire name is transport::RosTopic(name)).
 namespace topics {
 inline constexpr const char* kCmdVel = "cmd_vel";
@@ -191,6 +196,7 @@ inline constexpr const char* kLocalPlan = "local_plan";
 inline constexpr const char* kClock = "clock";
 inline constexpr const char* kTf = "tf";
 inline constexpr const char* kTfStatic = "tf_static";
+inline constexpr const char* kMap = "map";
 inline constexpr const char* kDetections = "sigmaplan/detections";
 inline constexpr const char* kBeliefs = "sigmaplan/beliefs";
 inline constexpr const char* kEstimatorStatus = "sigmaplan/estimator_status";

@@ -55,6 +55,26 @@ struct Path {
   std::vector<PoseStamped> poses;
 };
 
+/// nav_msgs/OccupancyGrid with its nav_msgs/MapMetaData (planar origin:
+/// z, roll and pitch are dropped). Cell (i, j), column i along x and row j
+/// along y from the origin, is data[j * width + i]: 0 (free) to 100
+/// (occupied), -1 unknown. The converters refuse a sample whose data does
+/// not hold width x height cells; values are checked by the services
+/// (nodes::CheckMap).
+struct OccupancyGrid {
+  Header header;
+  std::int64_t map_load_time_ns{0};
+  float resolution{0.0f};   ///< [m/cell]
+  std::uint32_t width{0};   ///< [cells] along x
+  std::uint32_t height{0};  ///< [cells] along y
+  Pose2 origin;             ///< [m, m, rad] the corner of cell (0, 0)
+  std::vector<std::int8_t> data;
+};
+
+/// The largest map a reader accepts: 4096 x 4096 cells (16 MiB of cells;
+/// 204.8 m square at 5 cm, 819 m at 20 cm). The hospital map is 506 x 1097.
+inline constexpr std::uint64_t kMaxMapTopicCells = 4096ull * 4096ull;
+
 /// rosgraph_msgs/Clock.
 struct Clock {
   std::int64_t clock_ns{0};
@@ -305,7 +325,8 @@ struct AgentStates {
   X(EstimatorStatus, sigmaplan_msgs, EstimatorStatus) \
   X(AgentStates, sigmaplan_msgs, AgentStates)         \
   X(ParticipantEntitiesInfo, rmw_dds_common, ParticipantEntitiesInfo) \
-  X(TfMessage, tf2_msgs, TFMessage)
+  X(TfMessage, tf2_msgs, TFMessage)                   \
+  X(OccupancyGrid, nav_msgs, OccupancyGrid)
 
 /// One id per message type, for the type-erased backend interface.
 enum class MessageType {
@@ -333,7 +354,8 @@ SIGMAPLAN_MESSAGE_TYPES(SIGMAPLAN_TYPE_OF)
 /// spare: a person, belief or detection takes < 100 bytes and a process
 /// takes at most 10 000 of them (tracker.max_agents), a plan 2 x H + 3 x
 /// (H + 1) doubles with H <= 1000, a shard's costs <= 1e6 doubles, a path
-/// ~100 bytes a pose; fixed-size types get a few KiB for the frame id.
+/// ~100 bytes a pose, a map one byte a cell (kMaxMapTopicCells) and 64 KiB
+/// for its header; fixed-size types get a few KiB for the frame id.
 inline std::uint32_t MaxSampleBytes(MessageType type) {
   constexpr std::uint32_t kKiB = 1024, kMiB = 1024 * 1024;
   switch (type) {
@@ -357,6 +379,8 @@ inline std::uint32_t MaxSampleBytes(MessageType type) {
       return 2 * kMiB;
     case MessageType::kRolloutRequest:
       return 4 * kMiB;
+    case MessageType::kOccupancyGrid:  // kMaxMapTopicCells bytes of cells, a header's KiB
+      return 16 * kMiB + 64 * kKiB;
     case MessageType::kPath:  // ~160 000 poses
     case MessageType::kRolloutCosts:
       return 16 * kMiB;

@@ -60,6 +60,16 @@ inline bool CheckWorkerId(const std::string& id, std::size_t max_length, const c
   return false;
 }
 
+/// False with *error set unless an occupancy grid's data holds its width x
+/// height cells.
+inline bool CheckGridShape(std::uint32_t width, std::uint32_t height, std::size_t cells,
+                           std::string* error) {
+  if (static_cast<std::uint64_t>(width) * height == cells) return true;
+  *error = "occupancy grid of " + std::to_string(width) + " x " + std::to_string(height) +
+           " cells has " + std::to_string(cells) + " values";
+  return false;
+}
+
 /// False with *error set unless a plan's matrices have the shape every
 /// reader relies on: at least one control (2 x H, H >= 1) and one state more
 /// than controls (3 x (H + 1)).

@@ -232,6 +232,29 @@ bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string*) {
   return true;
 }
 
+void ToWire(const msgs::OccupancyGrid& in, Wire<msgs::OccupancyGrid>::Type* out, Arena* arena) {
+  HeaderToWire(in.header, &out->header, arena);
+  TimeToWire(in.map_load_time_ns, &out->info.map_load_time);
+  out->info.resolution = in.resolution;
+  out->info.width = in.width;
+  out->info.height = in.height;
+  PoseToWire(in.origin, &out->info.origin);
+  std::int8_t* cells = Resize(&out->data, in.data.size(), arena);
+  std::copy(in.data.begin(), in.data.end(), cells);
+}
+bool FromWire(const Wire<msgs::OccupancyGrid>::Type& in, msgs::OccupancyGrid* out,
+              std::string* error) {
+  if (!wire::CheckGridShape(in.info.width, in.info.height, in.data._length, error)) return false;
+  HeaderFromWire(in.header, &out->header);
+  out->map_load_time_ns = TimeFromWire(in.info.map_load_time);
+  out->resolution = in.info.resolution;
+  out->width = in.info.width;
+  out->height = in.info.height;
+  out->origin = PoseFromWire(in.info.origin);
+  out->data.assign(in.data._buffer, in.data._buffer + in.data._length);
+  return true;
+}
+
 void ToWire(const msgs::Clock& in, Wire<msgs::Clock>::Type* out, Arena*) {
   TimeToWire(in.clock_ns, &out->clock);
 }

@@ -48,6 +48,8 @@ class Layouts {
     Set(msgs::MessageType::kOdometry,
         Struct({header, str, Struct({pose, covariance}), Struct({twist, covariance})}));
     Set(msgs::MessageType::kPath, Struct({header, Sequence(pose_stamped)}));
+    const Layout* map_meta_data = Struct({time, u32, u32, u32, pose});
+    Set(msgs::MessageType::kOccupancyGrid, Struct({header, map_meta_data, bytes}));
     Set(msgs::MessageType::kClock, Struct({time}));
     const Layout* compressed_image = Struct({header, str, bytes});
     const Layout* mesh_file = Struct({str, bytes});

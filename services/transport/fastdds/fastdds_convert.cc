@@ -209,6 +209,29 @@ bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string* er
   return true;
 }
 
+void ToWire(const msgs::OccupancyGrid& in, Wire<msgs::OccupancyGrid>::Type* out) {
+  HeaderToWire(in.header, &out->header());
+  TimeToWire(in.map_load_time_ns, &out->info().map_load_time());
+  out->info().resolution(in.resolution);
+  out->info().width(in.width);
+  out->info().height(in.height);
+  PoseToWire(in.origin, &out->info().origin());
+  out->data(in.data);
+}
+bool FromWire(const Wire<msgs::OccupancyGrid>::Type& in, msgs::OccupancyGrid* out,
+              std::string* error) {
+  const auto& info = in.info();
+  if (!wire::CheckGridShape(info.width(), info.height(), in.data().size(), error)) return false;
+  HeaderFromWire(in.header(), &out->header);
+  out->map_load_time_ns = TimeFromWire(info.map_load_time());
+  out->resolution = info.resolution();
+  out->width = info.width();
+  out->height = info.height();
+  out->origin = PoseFromWire(info.origin());
+  out->data = in.data();
+  return true;
+}
+
 void ToWire(const msgs::Clock& in, Wire<msgs::Clock>::Type* out) {
   TimeToWire(in.clock_ns, &out->clock());
 }

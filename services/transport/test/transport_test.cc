@@ -474,6 +474,103 @@ TEST_P(Transport, TfMessage) {
   EXPECT_NEAR(tf2.transforms[0].transform.yaw, 0.5, 1e-15);
 }
 
+msgs::OccupancyGrid SmallMap() {
+  msgs::OccupancyGrid m;
+  m.header = {11, "map"};
+  m.map_load_time_ns = -1'500'000'000;  // before 1970: sec -2, nanosec 5e8
+  m.resolution = 0.05f;
+  m.width = 3;
+  m.height = 2;
+  m.origin = {-1.5, 2.25, 0.0};
+  m.data = {0, 100, -1, 50, 0, 100};
+  return m;
+}
+
+TEST_P(Transport, OccupancyGrid) {
+  const msgs::OccupancyGrid m = SmallMap();
+  const msgs::OccupancyGrid m2 = RoundTrip("rt/test_map", m);
+  EXPECT_EQ(m2.header.stamp_ns, 11);
+  EXPECT_EQ(m2.header.frame_id, "map");
+  EXPECT_EQ(m2.map_load_time_ns, -1'500'000'000);
+  EXPECT_EQ(m2.resolution, 0.05f);
+  EXPECT_EQ(m2.width, 3u);
+  EXPECT_EQ(m2.height, 2u);
+  EXPECT_EQ(m2.origin.x, -1.5);
+  EXPECT_EQ(m2.origin.y, 2.25);
+  EXPECT_EQ(m2.origin.yaw, 0.0);
+  EXPECT_EQ(m2.data, m.data);
+}
+
+// A map whose data does not hold width x height cells is refused by the
+// reader's converter (on_error), whichever backend wrote it.
+TEST_P(Transport, OccupancyGridOfTheWrongShapeIsRefused) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<msgs::OccupancyGrid> maps;
+  std::vector<std::string> errors;
+  auto reader = Get(GetParam().reader, "b")
+                    .CreateReader<msgs::OccupancyGrid>(
+                        "rt/test_map_shape", kRos2Default,
+                        [&](const msgs::OccupancyGrid& m) {
+                          std::lock_guard<std::mutex> lock(mutex);
+                          maps.push_back(m);
+                          cv.notify_all();
+                        },
+                        [&](const std::string& what) {
+                          std::lock_guard<std::mutex> lock(mutex);
+                          errors.push_back(what);
+                          cv.notify_all();
+                        });
+  auto writer = Get(GetParam().writer, "a")
+                    .CreateWriter<msgs::OccupancyGrid>("rt/test_map_shape", kRos2Default);
+  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
+  while ((writer->matched() < 1 || reader->matched() < 1) &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(writer->matched() >= 1 && reader->matched() >= 1);
+  msgs::OccupancyGrid bad = SmallMap();
+  bad.data.pop_back();
+  EXPECT_TRUE(writer->Write(bad));
+  EXPECT_TRUE(writer->Write(SmallMap()));
+  std::unique_lock<std::mutex> lock(mutex);
+  EXPECT_TRUE(cv.wait_for(lock, kReceiveTimeout, [&] { return !maps.empty() && !errors.empty(); }));
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].data.size(), 6u);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("occupancy grid of 3 x 2 cells has 5 values"), std::string::npos)
+      << errors[0];
+}
+
+// Transient local, keep last 1 (a map server's QoS): a reader made after the
+// map was written gets it, and only the newest.
+TEST_P(Transport, LateReaderGetsTheTransientLocalMap) {
+  constexpr Qos kMap{Reliability::kReliable, Durability::kTransientLocal, 1};
+  auto writer =
+      Get(GetParam().writer, "a").CreateWriter<msgs::OccupancyGrid>("rt/test_map_late", kMap);
+  msgs::OccupancyGrid old_map = SmallMap();
+  old_map.data[0] = 100;
+  EXPECT_TRUE(writer->Write(old_map));
+  EXPECT_TRUE(writer->Write(SmallMap()));
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<msgs::OccupancyGrid> maps;
+  auto reader = Get(GetParam().reader, "b")
+                    .CreateReader<msgs::OccupancyGrid>("rt/test_map_late", kMap,
+                                                       [&](const msgs::OccupancyGrid& m) {
+                                                         std::lock_guard<std::mutex> lock(mutex);
+                                                         maps.push_back(m);
+                                                         cv.notify_all();
+                                                       });
+  std::unique_lock<std::mutex> lock(mutex);
+  ASSERT_TRUE(cv.wait_for(lock, kMatchTimeout, [&] { return !maps.empty(); }));
+  lock.unlock();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // nothing else comes
+  lock.lock();
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].data, SmallMap().data);
+}
+
 TEST_P(Transport, ParticipantEntitiesInfo) {
   msgs::ParticipantEntitiesInfo info;
   info.gid[0] = 1;

@@ -186,6 +186,19 @@ msgs::TfMessage Filled() {
   return {{{H("map"), "odom", {1, 2, 3}}, {H("odom"), "base_link", {4, 5, 6}}}};
 }
 
+template <>
+msgs::OccupancyGrid Filled() {
+  msgs::OccupancyGrid m;
+  m.header = H("map");
+  m.map_load_time_ns = 5;
+  m.resolution = 0.05f;
+  m.width = 3;
+  m.height = 1;
+  m.origin = {1, 2, 0};
+  m.data = {0, 100, -1};
+  return m;
+}
+
 template <class T>
 Bytes Encode(const T& m) {
   return EncodeFastDdsSample(msgs::MessageTypeOf<T>::kValue, &m);
@@ -226,7 +239,7 @@ TEST(CdrBounds, EveryTypeFilledPassesAndIsWalkedToItsEnd) {
 }
 
 TEST(CdrBounds, EmptyDefaultsPass) {
-  for (int t = 0; t <= static_cast<int>(msgs::MessageType::kTfMessage); ++t) {
+  for (int t = 0; t <= static_cast<int>(msgs::MessageType::kOccupancyGrid); ++t) {
     const auto type = static_cast<msgs::MessageType>(t);
     const Bytes b = EncodeDefaultFastDdsSample(type);
     std::string why;
@@ -295,6 +308,32 @@ TEST(CdrBounds, OneElementPerByteLeftIsRefusedBeforeAllocating) {
   msgs::ParticipantEntitiesInfo p, p1;
   p1.nodes.push_back({});
   OnePerByteLeft("ParticipantEntitiesInfo", p, p1);
+}
+
+// A map's cells are bytes: a length of one per byte left fits (and the
+// converter refuses the shape); one more than the bytes left is refused
+// by the walk.
+TEST(CdrBounds, MapCellsBeyondTheSampleAreRefused) {
+  msgs::OccupancyGrid m = Filled<msgs::OccupancyGrid>();
+  msgs::OccupancyGrid m1 = m;
+  m.data.clear();
+  m1.data = {0};
+  Bytes b = Encode(m);
+  const long at = FirstDifferentWord(b, Encode(m1));
+  ASSERT_GT(at, 0);
+  b.resize(msgs::MaxSampleBytes(msgs::MessageType::kOccupancyGrid), 0);
+  const auto left = static_cast<std::uint32_t>(b.size() - static_cast<size_t>(at) - 4);
+  std::string why, error;
+  std::memcpy(b.data() + at, &left, 4);
+  EXPECT_EQ(CheckSequenceLengths(msgs::MessageType::kOccupancyGrid, b.data(), b.size(), &why),
+            CdrCheck::kPasses)
+      << why;
+  EXPECT_FALSE(DecodeFastDdsSample(msgs::MessageType::kOccupancyGrid, b.data(), b.size(), &error));
+  EXPECT_NE(error.find("cells has"), std::string::npos) << error;
+  const std::uint32_t more = left + 1;
+  std::memcpy(b.data() + at, &more, 4);
+  EXPECT_EQ(CheckSequenceLengths(msgs::MessageType::kOccupancyGrid, b.data(), b.size(), &why),
+            CdrCheck::kSequenceTooLong);
 }
 
 TEST(CdrBounds, LengthsOf2p31And2p32m1AndTruncationsAreRefused) {
