@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace sigmaplan {
@@ -120,6 +121,17 @@ MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& mo
 
 void MppiPlanner::Reset() {
   nominal_ = params_.mppi.initial_control.replicate(1, params_.mppi.horizon);
+}
+
+void MppiPlanner::ContinueFrom(const MppiPlanner& from) {
+  if (from.nominal_.cols() != nominal_.cols()) {
+    throw std::invalid_argument("ContinueFrom: horizon " + std::to_string(from.nominal_.cols()) +
+                                ", expected " + std::to_string(nominal_.cols()));
+  }
+  nominal_ = from.nominal_;
+  goal_ = from.goal_;
+  path_ = from.path_;
+  iteration_ = from.iteration_;
 }
 
 bool MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,

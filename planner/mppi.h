@@ -88,6 +88,11 @@ class MppiPlanner {
 
   /// Back to the initial guess; the iteration counter keeps counting.
   void Reset();
+  /// Carries on where `from` is: its warm start, goal, local path and
+  /// iteration count. For a planner made with other walls (a new map,
+  /// cost.map) that takes over from `from`; the horizons must agree.
+  /// Throws std::invalid_argument if they do not.
+  void ContinueFrom(const MppiPlanner& from);
   void SetGoal(const Eigen::Vector2d& goal) { goal_ = goal; }
   /// The local path of a followed global path (RolloutInput::path); while
   /// it has points, the rollouts aim at its last one instead of goal().

@@ -1,11 +1,11 @@
 // A scenario: world, robot task, agents, planner and ground truth (docs/ALGORITHM.md §5).
 #pragma once
 
+#include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "planner/goal_checker.h"
 #include "planner/params.h"
@@ -81,6 +81,10 @@ struct Scenario {
   /// planner sees both through planner.cost.map; these are for drawing.
   std::vector<Wall> walls;
   std::string map_file;
+  /// The occupancy grid planner.cost.map was built from (the map file's, or
+  /// one around the walls, with the walls drawn in); null: none. The
+  /// simulator publishes it on `map`.
+  std::shared_ptr<const OccupancyGrid> grid;
   std::vector<AgentStart> agents;
   AgentModelParams predictor_model{};  ///< what the planner believes
   TruthParams truth{};                 ///< how the agents really move

@@ -158,6 +158,36 @@ TEST(Mppi, WarmUpChangesNoLaterPlan) {
   }
 }
 
+// A planner made for other walls (a new map) takes over where the old one
+// was: with the same walls it plans as the old one would have, bit for bit.
+TEST(Mppi, ContinueFromCarriesOnWithTheWarmStartGoalAndIteration) {
+  testing::Case1Problem problem;
+  problem.params.mppi.samples = 203;
+  MppiPlanner old_planner(problem.params, problem.model, problem.obstacles);
+  MppiPlanner reference(problem.params, problem.model, problem.obstacles);
+  Eigen::Vector3d robot = problem.robot;
+  for (int i = 0; i < 3; ++i) {
+    const PlanResult r = old_planner.Plan(robot, problem.agents);
+    reference.Plan(robot, problem.agents);
+    robot.head<2>() += problem.params.mppi.dt * r.command;
+  }
+  old_planner.SetGoal({5.0, 0.5});
+  reference.SetGoal({5.0, 0.5});
+  MppiPlanner next(problem.params, problem.model, problem.obstacles);
+  next.ContinueFrom(old_planner);
+  EXPECT_EQ(next.iteration(), 3u);
+  EXPECT_EQ(next.goal(), Eigen::Vector2d(5.0, 0.5));
+  EXPECT_TRUE(next.nominal() == reference.nominal());
+  const PlanResult a = next.Plan(robot, problem.agents);
+  const PlanResult b = reference.Plan(robot, problem.agents);
+  EXPECT_EQ(a.iteration, b.iteration);
+  EXPECT_TRUE(a.plan == b.plan);
+  PlannerParams shorter = problem.params;
+  shorter.mppi.horizon -= 1;
+  MppiPlanner other(shorter, problem.model, problem.obstacles);
+  EXPECT_THROW(other.ContinueFrom(old_planner), std::invalid_argument);
+}
+
 // A warm-up asked to stop gives up between two chunks and changes nothing.
 TEST(Mppi, WarmUpStopsWhenCancelled) {
   testing::Case1Problem problem;

@@ -196,4 +196,10 @@ OccupancyGrid LoadMapFile(const std::string& yaml_path) {
   return grid;
 }
 
+std::shared_ptr<const DistanceField> MapDistanceField(OccupancyGrid* grid,
+                                                      const std::vector<Wall>& walls) {
+  DrawWalls(walls, grid);
+  return std::make_shared<const DistanceField>(*grid);
+}
+
 }  // namespace sigmaplan

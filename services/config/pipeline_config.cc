@@ -267,6 +267,7 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     c.planner.stamp_resync_after = planner.Count("stamp_resync_after", pl.stamp_resync_after());
   }
   if (pl.has_frame_id()) c.planner.frame_id = pl.frame_id();
+  if (pl.has_map_from_topic()) c.planner.map_from_topic = pl.map_from_topic();
   if (pl.has_transform_tolerance_ms()) {
     c.planner.transform_tolerance_ns =
         planner.NonNegativeMs("transform_tolerance_ms", pl.transform_tolerance_ms());

@@ -52,6 +52,9 @@ struct PlannerServiceConfig {
   /// > 0: each cmd_vel is sent again this long after it unless a newer one
   /// went out first (lossy links); below the period. 0: off.
   std::int64_t cmd_vel_repeat_ns{0};
+  /// true: WAITING ("no map") until a map arrives on `map`; false: the
+  /// scenario's map until then. Either way a map there replaces it.
+  bool map_from_topic{false};
 };
 
 struct WorkerConfig {

@@ -304,8 +304,8 @@ void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_
     }
   }
   if (grid.has_value()) {
-    DrawWalls(walls, &*grid);
-    s->planner.cost.map = std::make_shared<const DistanceField>(*grid);
+    s->planner.cost.map = MapDistanceField(&*grid, walls);
+    s->grid = std::make_shared<const OccupancyGrid>(std::move(*grid));
   }
   s->walls = std::move(walls);
   if (w.obstacles_size() == 0) {

@@ -1,6 +1,6 @@
 # The processes: estimator, predictor (rollout worker), planner, simulator.
 sigmaplan_add_library(sigmaplan_node
-  SOURCES node.cc shard_coordinator.cc tf_buffer.cc
+  SOURCES node.cc map_topic.cc shard_coordinator.cc tf_buffer.cc
   DEPS sigmaplan_transport sigmaplan_config sigmaplan_tools_common sigmaplan_planner)
 
 # RViz markers of the planner and the predictor (pure functions, unit-tested).
@@ -28,6 +28,14 @@ endif()
 sigmaplan_add_test(node_test
   SOURCES test/node_test.cc test/shard_coordinator_test.cc test/tf_buffer_test.cc
   DEPS sigmaplan_node)
+
+sigmaplan_add_test(map_topic_test
+  SOURCES test/map_topic_test.cc
+  DEPS sigmaplan_node)
+if(TARGET map_topic_test)
+  target_compile_definitions(map_topic_test PRIVATE
+    SIGMAPLAN_DEPLOY_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
+endif()
 
 sigmaplan_add_test(markers_test
   SOURCES test/markers_test.cc

@@ -11,10 +11,12 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <thread>
 
 #include "planner/goal_checker.h"
 #include "planner/mppi.h"
 #include "planner/robot_model.h"
+#include "services/nodes/map_topic.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
 #include "services/nodes/shard_coordinator.h"
@@ -63,8 +65,10 @@ class PlannerNode {
   PlannerNode(const PipelineConfig& config, const SampleMarkerFlags& sample_markers)
       : config_(config),
         sample_flags_(sample_markers),
-        planner_(config.scenario.planner, config.scenario.predictor_model,
-                 config.scenario.obstacles),
+        base_scenario_(config.scenario),
+        base_params_hash_(config.params_hash),
+        planner_(std::make_unique<MppiPlanner>(
+            config.scenario.planner, config.scenario.predictor_model, config.scenario.obstacles)),
         goal_checker_(config.scenario.goal_checker),
         path_follower_(config.scenario.planner.path_following,
                        config.scenario.planner.cost.robot_radius, config.scenario.obstacles,
@@ -139,12 +143,27 @@ class PlannerNode {
     cmd_vel_watch_reader_ = participant_->CreateReader<msgs::Twist>(
         RosTopic(topics::kCmdVel), q, [](const msgs::Twist&) {}, error(topics::kCmdVel));
     cmd_vel_watch_.emplace(cmd_vel_watch_reader_.get(), topics::kCmdVel, 1);
+    // The map of the scenario, if any: the same one from `map` (the
+    // simulator's) changes nothing.
+    if (config.scenario.grid) {
+      map_newest_ = MapMessage(*config.scenario.grid, {0, config.planner.frame_id}, 0);
+    }
+    readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
+        RosTopic(topics::kMap), kMapQos, [this](const msgs::OccupancyGrid& m) { OnMap(m); },
+        error(topics::kMap)));
+    map_thread_ = std::thread([this] { BuildMaps(); });
   }
 
   // Readers first: their callbacks use the members declared after them.
   ~PlannerNode() {
     readers_.clear();
     cmd_vel_watch_reader_.reset();
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      map_stop_ = true;
+    }
+    map_cv_.notify_all();
+    map_thread_.join();
   }
 
   void Run() {
@@ -160,7 +179,7 @@ class PlannerNode {
       // callbacks touch the planner): first-use costs out of the way.
       const std::int64_t t0 = SteadyNs();
       const RolloutInput warm = StartInput(config_.scenario);
-      if (!planner_.WarmUp(warm.robot, warm.agents, [] { return g_stop.load(); })) {
+      if (!planner_->WarmUp(warm.robot, warm.agents, [] { return g_stop.load(); })) {
         Log(kRole, "stopped", "signal during warm-up");
         return;
       }
@@ -281,7 +300,128 @@ class PlannerNode {
 
   void OnGoal(const msgs::PoseStamped& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (SetGoal(m)) own_path_pending_ = following();
+    if (SetGoal(m)) {
+      own_path_pending_ = following();
+      global_path_.reset();
+    }
+  }
+
+  // ---- the map (a backend thread, then the map thread) ----
+
+  /// A map on `map`: checked here, built on the map thread (BuildMaps),
+  /// taken at the start of a period (AdoptMap). The newest one wins: one
+  /// not yet built is replaced.
+  void OnMap(const msgs::OccupancyGrid& m) {
+    if (const std::optional<MapRejection> r =
+            CheckMap(m, config_.planner.frame_id, kMaxPositionCoordinate)) {
+      Reject(r->counter, r->what);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    if (map_newest_ && SameMap(*map_newest_, m)) {
+      counters_.Add("maps_unchanged");  // e.g. the simulator's, which the scenario has
+      return;
+    }
+    counters_.Add("maps_received");
+    Log(kRole, "map_received", DescribeMap(m) + ": building its walls");
+    map_newest_ = m;
+    map_pending_ = m;
+    map_cv_.notify_all();
+  }
+
+  /// The map thread: the distance field of each new map and a planner on
+  /// it, warmed up, off the control loop. The hospital's map took 20-24 ms
+  /// for the field and 217-304 ms for the planner (its geodesic goal field,
+  /// the warm-up) on a 2-core VM: several periods (docs/ROS2.md, The map).
+  void BuildMaps() {
+    std::unique_lock<std::mutex> lock(map_mutex_);
+    while (true) {
+      map_cv_.wait(lock, [this] { return map_pending_.has_value() || map_stop_; });
+      if (map_stop_) return;
+      msgs::OccupancyGrid m = std::move(*map_pending_);
+      map_pending_.reset();
+      lock.unlock();
+      std::optional<BuiltMap> built;
+      try {
+        built = BuildMap(std::move(m));
+      } catch (const std::exception& e) {
+        Reject("rejected_map_build", std::string("map not taken: ") + e.what());
+      }
+      lock.lock();
+      if (built) map_built_ = std::move(built);  // the newest replaces one not yet taken
+    }
+  }
+
+  /// What AdoptMap swaps in.
+  struct BuiltMap {
+    msgs::OccupancyGrid message;
+    std::uint64_t params_hash{0};
+    MapWalls walls;
+    std::unique_ptr<MppiPlanner> planner;
+    std::int64_t field_ns{0}, planner_ns{0};
+  };
+
+  /// On the map thread: the walls of `m` (the scenario's drawn in) and a
+  /// planner on them, its geodesic goal field made for the current goal.
+  std::optional<BuiltMap> BuildMap(msgs::OccupancyGrid m) {
+    BuiltMap b;
+    const std::int64_t t0 = SteadyNs();
+    b.walls = BuildMapWalls(m, base_scenario_.walls);
+    const std::int64_t t1 = SteadyNs();
+    PlannerParams params = base_scenario_.planner;
+    params.cost.map = b.walls.field;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (goal_) params.cost.goal = goal_->position;
+    }
+    b.planner = std::make_unique<MppiPlanner>(params, base_scenario_.predictor_model,
+                                              base_scenario_.obstacles);
+    Scenario warm_scenario = base_scenario_;
+    warm_scenario.planner = params;
+    const RolloutInput warm = StartInput(warm_scenario);
+    if (!b.planner->WarmUp(warm.robot, warm.agents, [] { return g_stop.load(); })) {
+      return std::nullopt;
+    }
+    b.field_ns = t1 - t0;
+    b.planner_ns = SteadyNs() - t1;
+    b.params_hash = MapParamsHash(base_params_hash_, m);
+    b.message = std::move(m);
+    return b;
+  }
+
+  /// At the start of a period (no shard out): a built map replaces the one
+  /// in use: the planner (carrying on with its warm start, goal, path and
+  /// iteration), the walls of goal checks and of the path follower, whose
+  /// own grid path is made again; the workers are used again once they
+  /// have the same map (its hash). With mutex_ held.
+  void AdoptMap() {
+    std::optional<BuiltMap> b;
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      b.swap(map_built_);
+    }
+    if (!b) return;
+    b->planner->ContinueFrom(*planner_);
+    planner_ = std::move(b->planner);
+    config_.scenario.planner.cost.map = b->walls.field;
+    config_.scenario.grid = b->walls.grid;
+    path_follower_ = PathFollower(config_.scenario.planner.path_following,
+                                  config_.scenario.planner.cost.robot_radius,
+                                  config_.scenario.obstacles, b->walls.field.get());
+    if (following() && global_path_) {
+      path_follower_.SetPath(*global_path_);
+    } else if (following() && goal_) {
+      own_path_pending_ = true;
+    }
+    config_.params_hash = b->params_hash;
+    shards_.SetParamsHash(b->params_hash);
+    map_in_use_ = true;
+    counters_.Add("maps_taken");
+    Log(kRole, "map",
+        "taken from map: " + DescribeMap(b->message) + "; distance field " +
+            std::to_string(b->field_ns / 1'000'000) + " ms and planner " +
+            std::to_string(b->planner_ns / 1'000'000) + " ms on the map thread; parameters hash " +
+            std::to_string(b->params_hash));
   }
 
   /// Whether following a global path is configured (path_following).
@@ -312,10 +452,10 @@ class PlannerNode {
     }
     // Starting from rest (no goal, or the last one reached), the warm start
     // is stale: back to the initial guess. A goal changed on the way keeps it.
-    if (!goal_ || goal_state_ == GoalState::kReached) planner_.Reset();
+    if (!goal_ || goal_state_ == GoalState::kReached) planner_->Reset();
     goal_ = Goal{{m.pose.x, m.pose.y}, m.pose.yaw};
     goal_checker_.Reset();
-    planner_.SetGoal(goal_->position);
+    planner_->SetGoal(goal_->position);
     Log(kRole, "goal", std::to_string(m.pose.x) + " " + std::to_string(m.pose.y));
     return true;
   }
@@ -342,6 +482,7 @@ class PlannerNode {
     msgs::PoseStamped end = m.poses.back();  // the goal: where the global path ends
     if (end.header.frame_id.empty()) end.header.frame_id = m.header.frame_id;
     if (!SetGoal(end) || !following()) return;
+    global_path_ = points;
     path_follower_.SetPath(std::move(points));
     own_path_pending_ = false;
     // Counted; logged the first time and every power of ten (a global
@@ -405,7 +546,7 @@ class PlannerNode {
     round_trip_ms_.push_back(round_trip_ms);
     transport_ms_.push_back(round_trip_ms - m.compute_ns * 1e-6);
     worker_ms_per_sample_.push_back(m.compute_ns * 1e-6 / static_cast<double>(m.end - m.begin));
-    planner_.SetCosts(static_cast<int>(m.begin), static_cast<int>(m.end), m.costs.data());
+    planner_->SetCosts(static_cast<int>(m.begin), static_cast<int>(m.end), m.costs.data());
     cv_.notify_all();
   }
 
@@ -503,7 +644,7 @@ class PlannerNode {
     msgs::PlannerStatus s;
     s.header = {WallNs(), config_.planner.frame_id};
     s.detection_stamp_ns = -1;  // none: not an answer to any detections
-    s.iteration = planner_.iteration();
+    s.iteration = planner_->iteration();
     s.samples = static_cast<std::uint32_t>(config_.scenario.planner.mppi.samples);
     s.missed_periods = missed_periods_;
     for (const WorkerRecord& w : shards_.Workers()) {
@@ -514,10 +655,16 @@ class PlannerNode {
   }
 
   void Step(bool triggered, std::unique_lock<std::mutex>* lock) {
+    AdoptMap();
     const std::int64_t now = SteadyNs();
     UpdateWorkers(now);
     msgs::PlannerStatus status = BaseStatus();
     const std::int64_t max_age = config_.planner.max_input_age_ns;
+    if (config_.planner.map_from_topic && !map_in_use_) {
+      PublishStop(status, "no map: waiting for one on map", msgs::PlannerStatus::kWaiting,
+                  "no_map");
+      return;
+    }
     if (!beliefs_ || !odom_) {  // also the heartbeat the simulator waits for
       const std::string reason = !odom_ ? "waiting for odometry" : "waiting for beliefs";
       PublishStop(status, reason, msgs::PlannerStatus::kWaiting, reason);
@@ -571,7 +718,7 @@ class PlannerNode {
       const RobotParams& robot_params = config_.scenario.planner.robot;
       const Eigen::Vector2d u = goal_checker_.TurnCommand(robot_params, robot, *goal_);
       PublishPlan(robot, u.replicate(1, config_.scenario.planner.mppi.horizon),
-                  planner_.iteration(), 0.0, 0.0, beliefs_->detection_stamp_ns,
+                  planner_->iteration(), 0.0, 0.0, beliefs_->detection_stamp_ns,
                   odom_->header.stamp_ns);
       status.state = msgs::PlannerStatus::kPlanning;
       status.reason = "turning to the goal heading";
@@ -581,7 +728,7 @@ class PlannerNode {
       return;
     }
     if (own_path_pending_) PlanOwnPath(robot.head<2>());
-    planner_.SetPath(path_follower_.Update(robot.head<2>()));
+    planner_->SetPath(path_follower_.Update(robot.head<2>()));
     Plan(status, late, lock);
   }
 
@@ -622,7 +769,7 @@ class PlannerNode {
     }
     status.detection_stamp_ns = beliefs.detection_stamp_ns;
     PlanResult result;
-    if (!planner_.Begin(robot, agents, &result)) {
+    if (!planner_->Begin(robot, agents, &result)) {
       counters_.Add(std::string("rejected_") + PlanStatusName(result.status));
       status.iteration = result.iteration;
       PublishStop(status, result.message, msgs::PlannerStatus::kStopped,
@@ -640,7 +787,7 @@ class PlannerNode {
         request.shards.push_back({a.worker_id, static_cast<std::uint32_t>(a.begin),
                                   static_cast<std::uint32_t>(a.end)});
       }
-      const RolloutInput& in = planner_.input();
+      const RolloutInput& in = planner_->input();
       request.header = {WallNs(), config_.planner.frame_id};
       request.iteration = in.iteration;
       request.seed = in.seed;
@@ -658,7 +805,7 @@ class PlannerNode {
     lock->unlock();  // costs arrive meanwhile
     if (local_begin < mppi.samples) {
       const std::int64_t l0 = SteadyNs();
-      planner_.EvaluateLocal(local_begin, mppi.samples, &result);
+      planner_->EvaluateLocal(local_begin, mppi.samples, &result);
       const double per_sample = static_cast<double>(SteadyNs() - l0) / (mppi.samples - local_begin);
       local_ms_per_sample_.push_back(per_sample * 1e-6);
       local_ns_per_sample_ =
@@ -694,13 +841,13 @@ class PlannerNode {
             shard.worker_id + " [" + std::to_string(b) + ", " + std::to_string(shard.end) +
                 ") evaluated locally");
         lock->unlock();
-        planner_.EvaluateLocal(b, shard.end, &result);
+        planner_->EvaluateLocal(b, shard.end, &result);
         lock->lock();
       }
       remote -= VerifyShards(&result, lock);
       shards_.Finish();
     }
-    planner_.Finish(&result);
+    planner_->Finish(&result);
     if (result.status != PlanStatus::kOk) {
       counters_.Add(std::string("rejected_") + PlanStatusName(result.status));
       PublishStop(status, result.message, msgs::PlannerStatus::kStopped,
@@ -730,8 +877,8 @@ class PlannerNode {
       const std::int64_t m0 = SteadyNs();
       sample_markers_->Write(SampleMarkers({odom_stamp, config_.planner.frame_id},
                                            config_.scenario.planner.robot.kind, mppi.dt,
-                                           planner_.input().robot, planner_.samples(),
-                                           planner_.costs(), plan.states, sample_options_));
+                                           planner_->input().robot, planner_->samples(),
+                                           planner_->costs(), plan.states, sample_options_));
       sample_marker_ms_.push_back((SteadyNs() - m0) * 1e-6);
     }
   }
@@ -826,7 +973,7 @@ class PlannerNode {
     const int verify = config_.planner.verify_samples;
     int taken_back = 0;
     if (verify == 0) return 0;
-    const std::vector<double>& costs = planner_.costs();
+    const std::vector<double>& costs = planner_->costs();
     // The first sample of [first, first + n) whose cost here differs from
     // the worker's (sample -1: none) and what the worker sent for it.
     struct Difference {
@@ -836,7 +983,7 @@ class PlannerNode {
     auto check = [&](int first, int n) {
       claimed_.assign(costs.begin() + first, costs.begin() + first + n);
       lock->unlock();
-      planner_.EvaluateLocal(first, first + n, result);
+      planner_->EvaluateLocal(first, first + n, result);
       lock->lock();
       for (int i = 0; i < n; ++i) {
         if (!SameBits(claimed_[i], costs[first + i])) return Difference{first + i, claimed_[i]};
@@ -865,7 +1012,7 @@ class PlannerNode {
                  ": its shard evaluated here, no shards for " +
                  std::to_string(config_.planner.worker_backoff_ns / 1'000'000) + " ms");
       lock->unlock();
-      planner_.EvaluateLocal(begin, end, result);
+      planner_->EvaluateLocal(begin, end, result);
       lock->lock();
       taken_back += end - begin;
     }
@@ -875,10 +1022,16 @@ class PlannerNode {
   PipelineConfig config_;
   SampleMarkerFlags sample_flags_;
   SampleMarkerOptions sample_options_;
-  MppiPlanner planner_;
+  /// The scenario and parameter hash as loaded: what a map from `map` is
+  /// built on (by the map thread; config_ follows the map in use).
+  const Scenario base_scenario_;
+  const std::uint64_t base_params_hash_;
+  std::unique_ptr<MppiPlanner> planner_;  ///< replaced when a map is taken
   GoalChecker goal_checker_;
   PathFollower path_follower_;
   bool own_path_pending_{false};  ///< path_following: make our path at the next period
+  /// path_following: the global planner's path followed (none: our own).
+  std::optional<std::vector<Eigen::Vector2d>> global_path_;
   ParticipantId own_prefix_{};    ///< our participant's GUID prefix
   std::uint64_t verify_seed_;
   std::mt19937_64 verify_rng_;   ///< which samples of a shard are checked
@@ -902,6 +1055,15 @@ class PlannerNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
+  bool map_in_use_{false};  ///< a map from `map` replaced the scenario's
+  // The map thread's: the newest map accepted (none: the scenario has none),
+  // the one it is to build and the one it built.
+  std::mutex map_mutex_;
+  std::condition_variable map_cv_;
+  std::optional<msgs::OccupancyGrid> map_newest_, map_pending_;
+  std::optional<BuiltMap> map_built_;
+  bool map_stop_{false};
+  std::thread map_thread_;  ///< BuildMaps; joined by the destructor
   std::optional<msgs::AgentBeliefs> beliefs_;
   StampGuard belief_stamps_{config_.planner.max_future_stamp_ns,
                             config_.planner.stamp_resync_after};

@@ -8,6 +8,7 @@
 
 #include "planner/mppi.h"
 #include "planner/rollout_worker.h"
+#include "services/nodes/map_topic.h"
 #include "services/nodes/markers.h"
 #include "services/nodes/node.h"
 #include "simulator/scenario.h"
@@ -20,13 +21,17 @@ constexpr const char* kRole = "predictor";
 /// kMarkerLifetimeNs after the last forecast (a stopped planner's vanish).
 constexpr int kMarkerEvery = 10;
 constexpr std::int64_t kMarkerLifetimeNs = 1'000'000'000;
+/// [m] A map reaching further is refused (the planner's bound on positions).
+constexpr double kMaxMapCoordinate = 1e6;
 
 class WorkerNode {
  public:
   WorkerNode(const PipelineConfig& config, std::string id)
       : config_(config),
         id_(std::move(id)),
-        worker_(WorkerParams(config), config.scenario.predictor_model, config.scenario.obstacles),
+        base_params_hash_(config.params_hash),
+        worker_(std::make_unique<RolloutWorker>(
+            WorkerParams(config), config.scenario.predictor_model, config.scenario.obstacles)),
         participant_(MakeParticipant(config, kRole + std::string("_") + id_, &counters_)) {
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
@@ -53,6 +58,13 @@ class WorkerNode {
           cv_.notify_all();
         },
         error(topics::kPlan)));
+    // The map of the scenario, if any: the same one from `map` changes nothing.
+    if (config.scenario.grid) {
+      map_newest_ = MapMessage(*config.scenario.grid, {0, config.planner.frame_id}, 0);
+    }
+    readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
+        RosTopic(topics::kMap), kMapQos, [this](const msgs::OccupancyGrid& m) { OnMap(m); },
+        error(topics::kMap)));
   }
 
   // Readers first: their callbacks use the members declared after them.
@@ -63,8 +75,8 @@ class WorkerNode {
       // Before the first shard: first-use costs out of the way (all samples,
       // so every buffer a shard may use is touched once).
       const std::int64_t t0 = SteadyNs();
-      const int samples = worker_.params().mppi.samples;
-      worker_.SetInput(StartInput(config_.scenario), 0, samples);
+      const int samples = worker_->params().mppi.samples;
+      worker_->SetInput(StartInput(config_.scenario), 0, samples);
       costs_buffer_.resize(samples);
       RepairStats stats;
       // In chunks, so that a signal during a long warm-up is honoured.
@@ -73,8 +85,8 @@ class WorkerNode {
           Log(Role(), "stopped", "signal during warm-up");
           return;
         }
-        worker_.Evaluate(begin, std::min(begin + MppiPlanner::kWarmUpChunk, samples),
-                         costs_buffer_.data(), &stats);
+        worker_->Evaluate(begin, std::min(begin + MppiPlanner::kWarmUpChunk, samples),
+                          costs_buffer_.data(), &stats);
       }
       Log(Role(), "warmed_up", std::to_string((SteadyNs() - t0) / 1'000'000) + " ms");
     }
@@ -85,13 +97,26 @@ class WorkerNode {
     while (!g_stop.load()) {
       std::optional<msgs::RolloutRequest> request;
       std::optional<msgs::PlanMsg> plan;
+      std::optional<msgs::OccupancyGrid> map;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const std::int64_t wait = std::max<std::int64_t>(next_status - SteadyNs(), 0);
         cv_.wait_for(lock, std::chrono::nanoseconds(wait),
-                     [this] { return request_ || plan_ || g_stop.load(); });
+                     [this] { return request_ || plan_ || map_ || g_stop.load(); });
         request.swap(request_);
         plan.swap(plan_);
+        map.swap(map_);
+      }
+      if (map) {
+        // Between two requests: shards that come meanwhile are late and the
+        // planner evaluates them itself (its own map thread keeps its loop
+        // going; a worker has none to keep).
+        try {
+          TakeMap(std::move(*map));
+        } catch (const std::exception& e) {
+          Reject("rejected_map_build", std::string("map not taken: ") + e.what());
+        }
+        next_status = 0;  // the new hash at once
       }
       if (request) {
         // A request comes from the wire: whatever it holds, it must not end
@@ -123,8 +148,47 @@ class WorkerNode {
     CountRejection(Role(), &counters_, counter, what);
   }
 
+  /// A map on `map`, checked as the planner checks it; taken by the loop.
+  void OnMap(const msgs::OccupancyGrid& m) {
+    if (const std::optional<MapRejection> r =
+            CheckMap(m, config_.planner.frame_id, kMaxMapCoordinate)) {
+      Reject(r->counter, r->what);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (map_newest_ && SameMap(*map_newest_, m)) {
+      counters_.Add("maps_unchanged");
+      return;
+    }
+    counters_.Add("maps_received");
+    map_newest_ = m;
+    map_ = m;
+    cv_.notify_all();
+  }
+
+  /// The walls of `m` as the planner makes them (BuildMapWalls) and an
+  /// evaluator on them; from now on this worker's parameter hash is the
+  /// planner's with the same map (MapParamsHash), so it gets shards again
+  /// once the planner has taken the map too.
+  void TakeMap(msgs::OccupancyGrid m) {
+    const std::int64_t t0 = SteadyNs();
+    const MapWalls walls = BuildMapWalls(m, config_.scenario.walls);
+    PlannerParams params = WorkerParams(config_);
+    params.cost.map = walls.field;
+    worker_ = std::make_unique<RolloutWorker>(params, config_.scenario.predictor_model,
+                                              config_.scenario.obstacles);
+    config_.scenario.planner.cost.map = walls.field;
+    config_.scenario.grid = walls.grid;
+    config_.params_hash = MapParamsHash(base_params_hash_, m);
+    counters_.Add("maps_taken");
+    Log(Role(), "map",
+        "taken from map: " + DescribeMap(m) + " in " +
+            std::to_string((SteadyNs() - t0) / 1'000'000) + " ms; parameters hash " +
+            std::to_string(config_.params_hash));
+  }
+
   void Evaluate(const msgs::RolloutRequest& r) {
-    const MppiParams& mppi = worker_.params().mppi;
+    const MppiParams& mppi = worker_->params().mppi;
     if (r.params_hash != config_.params_hash) {
       Reject("rejected_params_hash",
              "request with other parameters (hash " + std::to_string(r.params_hash) + ")");
@@ -135,7 +199,7 @@ class WorkerNode {
                                            std::to_string(r.nominal.cols()) + " samples");
       return;
     }
-    if (!GoalFieldFits(worker_.params().cost, config_.scenario.obstacles, r.goal)) {
+    if (!GoalFieldFits(worker_->params().cost, config_.scenario.obstacles, r.goal)) {
       Reject("rejected_request_goal", "goal too far from the obstacles for the geodesic grid");
       return;
     }
@@ -164,11 +228,11 @@ class WorkerNode {
         continue;
       }
       const std::int64_t t0 = SteadyNs();
-      worker_.SetInput(input, static_cast<int>(s.begin), static_cast<int>(s.end));
+      worker_->SetInput(input, static_cast<int>(s.begin), static_cast<int>(s.end));
       costs_buffer_.resize(r.samples);
       RepairStats stats;
-      worker_.Evaluate(static_cast<int>(s.begin), static_cast<int>(s.end), costs_buffer_.data(),
-                       &stats);
+      worker_->Evaluate(static_cast<int>(s.begin), static_cast<int>(s.end), costs_buffer_.data(),
+                        &stats);
       msgs::RolloutCosts out;
       out.header = {WallNs(), r.header.frame_id};
       out.iteration = r.iteration;
@@ -197,7 +261,7 @@ class WorkerNode {
                                         std::to_string(horizon));
       return;
     }
-    RolloutEvaluator evaluator = worker_.reference();
+    RolloutEvaluator evaluator = worker_->reference();
     RolloutInput input = *last_input_;
     input.nominal = plan.controls;
     evaluator.SetInput(input);
@@ -251,7 +315,8 @@ class WorkerNode {
 
   PipelineConfig config_;
   std::string id_;
-  RolloutWorker worker_;
+  const std::uint64_t base_params_hash_;   ///< as loaded: a map's hash is made on it
+  std::unique_ptr<RolloutWorker> worker_;  ///< replaced when a map is taken
   Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Writer<msgs::RolloutCosts>> costs_;
@@ -263,6 +328,8 @@ class WorkerNode {
   std::condition_variable cv_;
   std::optional<msgs::RolloutRequest> request_;
   std::optional<msgs::PlanMsg> plan_;
+  std::optional<msgs::OccupancyGrid> map_;         ///< to take
+  std::optional<msgs::OccupancyGrid> map_newest_;  ///< the newest accepted (none: no map)
   std::optional<RolloutInput> last_input_;
   bool forecaster_{false};
   std::vector<double> costs_buffer_;

@@ -67,6 +67,10 @@ class ShardCoordinator {
   /// hash of its last status (none: not known).
   ParticipantId OwnerOf(const std::string& id) const;
   std::optional<std::uint64_t> ParamsHashOf(const std::string& id) const;
+  /// The planner's parameters changed (a map from `map`): from the next
+  /// Assign on, only workers whose status has `params_hash` get shards, and
+  /// only costs with it are accepted. Between two iterations.
+  void SetParamsHash(std::uint64_t params_hash) { params_.params_hash = params_hash; }
 
   struct Change {
     std::string id;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <thread>
 
+#include "services/nodes/map_topic.h"
 #include "services/nodes/node.h"
 #include "services/nodes/tf_buffer.h"
 #include "services/tools/cli.h"
@@ -52,6 +53,16 @@ class SimNode {
       tf_static_->Write(msgs::TfMessage{{{{WallNs(), config_.simulator.frame_id},
                                           config_.simulator.odom_frame,
                                           {o.x(), o.y(), o.z()}}}});
+    }
+    if (config_.scenario.grid) {
+      // The world's map as the planner sees it (the walls drawn in), once:
+      // transient local, so a planner, worker or RViz started later gets it.
+      map_ = participant_->CreateWriter<msgs::OccupancyGrid>(RosTopic(topics::kMap), kMapQos);
+      const std::int64_t now = WallNs();
+      const msgs::OccupancyGrid map =
+          MapMessage(*config_.scenario.grid, {now, config_.simulator.frame_id}, now);
+      map_->Write(map);
+      Log(kRole, "map", "published on map: " + DescribeMap(map));
     }
     auto error = [this](const char* topic) { return MalformedCounter(kRole, &counters_, topic); };
     // Best effort, as a robot driver's: the newest command is all that
@@ -445,6 +456,7 @@ class SimNode {
   std::unique_ptr<transport::Writer<msgs::Clock>> clock_;
   std::unique_ptr<transport::Writer<msgs::TfMessage>> tf_;
   std::unique_ptr<transport::Writer<msgs::TfMessage>> tf_static_;  ///< with an odom frame
+  std::unique_ptr<transport::Writer<msgs::OccupancyGrid>> map_;    ///< with a map
   /// world -> odometry frame: the inverse of odom_offset.
   const Transform2 odom_from_world_ =
       Inverse({config_.simulator.odom_offset.x(), config_.simulator.odom_offset.y(),

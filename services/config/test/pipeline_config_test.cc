@@ -147,6 +147,8 @@ TEST_F(PipelineConfigFiles, OnlyTheScenarioKeepsDefaults) {
   EXPECT_EQ(c.planner.shard_deadline_ns, d.planner.shard_deadline_ns);
   EXPECT_EQ(c.planner.goal_from_scenario, d.planner.goal_from_scenario);
   EXPECT_FALSE(d.planner.goal_from_scenario);  // idle until a goal arrives
+  EXPECT_EQ(c.planner.map_from_topic, d.planner.map_from_topic);
+  EXPECT_FALSE(d.planner.map_from_topic);  // the scenario's map until one comes on map
   EXPECT_EQ(c.estimator.max_future_stamp_ns, 500'000'000);
   EXPECT_EQ(c.estimator.stamp_resync_after, 20);
   EXPECT_EQ(c.planner.max_future_stamp_ns, 500'000'000);
@@ -395,6 +397,14 @@ TEST_F(PipelineConfigFiles, CmdVelRepeatBelowThePeriod) {
   EXPECT_NE(ErrorOf("scenario: \"s.pbtxt\"\nplanner { cmd_vel_repeat_ms: -1 }\n")
                 .find("planner.cmd_vel_repeat_ms: must be a duration"),
             std::string::npos);
+}
+
+TEST_F(PipelineConfigFiles, MapFromTopic) {
+  File("s.pbtxt", Slurp(kScenario));
+  EXPECT_FALSE(LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\n")).planner.map_from_topic);
+  EXPECT_TRUE(
+      LoadPipelineFile(File("p.pbtxt", "scenario: \"s.pbtxt\"\nplanner { map_from_topic: true }\n"))
+          .planner.map_from_topic);
 }
 
 TEST_F(PipelineConfigFiles, NegativeMaxInputAge) {

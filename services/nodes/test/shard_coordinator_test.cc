@@ -51,6 +51,35 @@ TEST(ShardCoordinator, WorkersAreAliveWhileHeardWithOurParameters) {
   EXPECT_TRUE(c.Workers().empty());
 }
 
+// A map from `map` changes the planner's hash: the workers that still have
+// the old one get no shards and their costs are refused.
+TEST(ShardCoordinator, ANewParamsHashLeavesOutWorkersWithTheOld) {
+  ShardCoordinator c(Params());
+  c.OnStatus("old", Participant(1), kHash, 0);
+  c.OnStatus("new", Participant(2), kHash + 1, 0);
+  c.Update(0);
+  auto ids = [](const std::vector<ShardAssignment>& a) {
+    std::vector<std::string> out;
+    for (const ShardAssignment& s : a) out.push_back(s.worker_id);
+    return out;
+  };
+  EXPECT_EQ(ids(c.Assign(1, 64, 0)), std::vector<std::string>{"old"});
+  c.Finish();
+  c.SetParamsHash(kHash + 1);
+  c.OnStatus("old", Participant(1), kHash, 10 * kMs);
+  c.OnStatus("new", Participant(2), kHash + 1, 10 * kMs);
+  c.Update(10 * kMs);
+  const std::vector<ShardAssignment> a = c.Assign(2, 64, 10 * kMs);
+  ASSERT_EQ(ids(a), std::vector<std::string>{"new"});
+  std::int64_t rtt = 0;
+  EXPECT_EQ(c.OnCosts(2, "new", Participant(2), kHash, a[0].begin, a[0].end, a[0].end - a[0].begin,
+                      11 * kMs, &rtt),
+            Costs::kMismatch);  // costs with the old hash
+  EXPECT_EQ(c.OnCosts(2, "new", Participant(2), kHash + 1, a[0].begin, a[0].end,
+                      a[0].end - a[0].begin, 11 * kMs, &rtt),
+            Costs::kAccepted);
+}
+
 TEST(ShardCoordinator, TheTableIsBounded) {
   ShardCoordinator c(Params());
   for (std::size_t i = 0; i < ShardCoordinator::kMaxWorkers; ++i) {
