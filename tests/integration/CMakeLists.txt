@@ -11,6 +11,12 @@ target_link_libraries(goal_client PRIVATE sigmaplan_node)
 add_executable(path_client path_client.cc)
 target_compile_options(path_client PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(path_client PRIVATE sigmaplan_node)
+add_executable(map_server map_server.cc)
+target_compile_options(map_server PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(map_server PRIVATE sigmaplan_node)
+add_executable(map_client map_client.cc)
+target_compile_options(map_client PRIVATE ${SIGMAPLAN_WARNINGS})
+target_link_libraries(map_client PRIVATE sigmaplan_node)
 add_executable(inject_plans inject_plans.cc)
 target_compile_options(inject_plans PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(inject_plans PRIVATE sigmaplan_node)
@@ -122,6 +128,20 @@ add_test(NAME pipeline_path
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 130 ${two_hosts_vendors})
 set_tests_properties(pipeline_path PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# The map on `map`: a stand-in map server's map with a wall the planner's
+# scenario does not have, taken by the planner (map_from_topic) and its
+# worker; the simulator, whose world has the wall, then publishes its own
+# map, which a late reader gets. Fast DDS, and mixed vendors where Cyclone
+# DDS is built (domains 179 and 180).
+set(domain 179)
+foreach(vendors ${raw_bytes_vendors})
+  add_test(NAME pipeline_map_${vendors}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/map_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+  set_tests_properties(pipeline_map_${vendors} PROPERTIES
+    TIMEOUT 300 PROCESSORS 2 LABELS integration)
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # Recording (services/bag): sigmaplan-bag play -> sigmaplan-record of known
 # messages on each backend and across the two; and the real-time pipeline
 # recorded for 3 s.

@@ -191,6 +191,28 @@ struct Spec<msgs::Path> {
 };
 
 template <>
+struct Spec<msgs::OccupancyGrid> {
+  static msgs::OccupancyGrid Base(const Deployment& d) {
+    msgs::OccupancyGrid m;
+    m.header = {d.stamp_ns, kOurs};
+    m.resolution = 0.05f;
+    m.width = 2;
+    m.height = 2;
+    m.data = {0, 100, -1, 0};
+    return m;
+  }
+  static constexpr bool kGrows = true;  // the frame id (the cells must match the width)
+  static msgs::OccupancyGrid Grown(const Deployment& d, long n) {
+    msgs::OccupancyGrid m = Base(d);
+    m.header.frame_id += std::string(static_cast<size_t>(n), 'x');
+    return m;
+  }
+  static bool Harmless(const Deployment& d, const msgs::OccupancyGrid& m) {
+    return m.header.frame_id != d.frame;  // refused by the planner and the workers
+  }
+};
+
+template <>
 struct Spec<msgs::Clock> {
   static msgs::Clock Base(const Deployment&) { return {kBefore1970Ns}; }
   static constexpr bool kGrows = false;
@@ -611,6 +633,11 @@ std::vector<Target> MakeTargets(const Deployment& d, const std::vector<std::stri
                                           /*transient_local=*/true));
   t.push_back(MakeTarget<msgs::PoseStamped>(topics::kGoalPose, RosTopic(topics::kGoalPose), d,
                                             {"planner"}));
+  std::vector<std::string> planner_and_workers = workers;
+  planner_and_workers.insert(planner_and_workers.begin(), "planner");
+  t.push_back(MakeTarget<msgs::OccupancyGrid>(topics::kMap, RosTopic(topics::kMap), d,
+                                              planner_and_workers,
+                                              /*transient_local=*/true));
   t.push_back(
       MakeTarget<msgs::Path>(topics::kGlobalPlan, RosTopic(topics::kGlobalPlan), d, {"planner"}));
   t.push_back(MakeTarget<msgs::AgentDetections>(topics::kDetections, RosTopic(topics::kDetections),
