@@ -147,6 +147,7 @@ class PlannerNode {
     // simulator's) changes nothing.
     if (config.scenario.grid) {
       map_newest_ = MapMessage(*config.scenario.grid, {0, config.planner.frame_id}, 0);
+      map_current_ = map_newest_;
     }
     readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
         RosTopic(topics::kMap), kMapQos, [this](const msgs::OccupancyGrid& m) { OnMap(m); },
@@ -320,6 +321,8 @@ class PlannerNode {
     std::lock_guard<std::mutex> lock(map_mutex_);
     if (map_newest_ && SameMap(*map_newest_, m)) {
       counters_.Add("maps_unchanged");  // e.g. the simulator's, which the scenario has
+      // The map in use came on `map`: enough for map_from_topic.
+      if (map_current_ && SameMap(*map_current_, m)) map_confirmed_ = true;
       return;
     }
     counters_.Add("maps_received");
@@ -396,11 +399,20 @@ class PlannerNode {
   /// have the same map (its hash). With mutex_ held.
   void AdoptMap() {
     std::optional<BuiltMap> b;
+    bool confirmed = false;
     {
       std::lock_guard<std::mutex> lock(map_mutex_);
       b.swap(map_built_);
+      if (b) map_current_ = b->message;
+      confirmed = map_confirmed_;
     }
-    if (!b) return;
+    if (!b) {
+      if (confirmed && !map_in_use_) {
+        map_in_use_ = true;
+        Log(kRole, "map", "the map on map is the scenario's: kept");
+      }
+      return;
+    }
     b->planner->ContinueFrom(*planner_);
     planner_ = std::move(b->planner);
     config_.scenario.planner.cost.map = b->walls.field;
@@ -1055,12 +1067,14 @@ class PlannerNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  bool map_in_use_{false};  ///< a map from `map` replaced the scenario's
+  bool map_in_use_{false};  ///< a map from `map` is in use (new, or the scenario's again)
   // The map thread's: the newest map accepted (none: the scenario has none),
-  // the one it is to build and the one it built.
+  // the one it is to build and the one it built; the one in use (the
+  // scenario's or the last taken) and whether it came on `map` too.
   std::mutex map_mutex_;
   std::condition_variable map_cv_;
-  std::optional<msgs::OccupancyGrid> map_newest_, map_pending_;
+  std::optional<msgs::OccupancyGrid> map_newest_, map_pending_, map_current_;
+  bool map_confirmed_{false};
   std::optional<BuiltMap> map_built_;
   bool map_stop_{false};
   std::thread map_thread_;  ///< BuildMaps; joined by the destructor

@@ -142,6 +142,12 @@ foreach(vendors ${raw_bytes_vendors})
     TIMEOUT 300 PROCESSORS 2 LABELS integration)
   math(EXPR domain "${domain} + 1")
 endforeach()
+# map_from_topic met by the simulator's map, which the scenario has already
+# (domain 181).
+add_test(NAME pipeline_map_same
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/map_same_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 181 fastdds)
+set_tests_properties(pipeline_map_same PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
 # Recording (services/bag): sigmaplan-bag play -> sigmaplan-record of known
 # messages on each backend and across the two; and the real-time pipeline
 # recorded for 3 s.

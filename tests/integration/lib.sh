@@ -102,6 +102,17 @@ in_ns() {
   PIPELINE_PIDS["${name}"]=$!
 }
 
+# wait_for_log FILE PATTERN SECONDS: until FILE has a line matching PATTERN
+# (status 1 if it has none after SECONDS).
+wait_for_log() {
+  local i
+  for i in $(seq $(($3 * 10))); do
+    grep -q "$2" "$1" 2> /dev/null && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
 # field NAME FILE: the value after "NAME:" in a summary.
 field() { grep -m1 "^$1:" "$2" | sed "s/^$1: *//"; }
 

@@ -14,16 +14,6 @@ sim_config="${SOURCE_DIR}/tests/integration/pipeline_map_sim.pbtxt"
 out="${PIPELINE_LOGS}/run"
 mkdir -p "${out}"
 
-# wait_for_log FILE PATTERN SECONDS: until FILE has a line matching PATTERN.
-wait_for_log() {
-  local i
-  for i in $(seq $(($3 * 10))); do
-    grep -q "$2" "$1" 2> /dev/null && return 0
-    sleep 0.1
-  done
-  return 1
-}
-
 start_pipeline "${config}" w1
 wait_for_log "${PIPELINE_LOGS}/planner.log" "waiting.*no map" 60 ||
   fail "the planner did not wait for a map"
