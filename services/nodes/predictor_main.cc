@@ -108,9 +108,9 @@ class WorkerNode {
         map.swap(map_);
       }
       if (map) {
-        // Between two requests: shards that come meanwhile are late and the
-        // planner evaluates them itself (its own map thread keeps its loop
-        // going; a worker has none to keep).
+        // Here, between two requests: shards that come meanwhile are late
+        // and the planner evaluates them itself. (The planner builds a map
+        // on a thread of its own for its control loop; a worker has none.)
         try {
           TakeMap(std::move(*map));
         } catch (const std::exception& e) {
