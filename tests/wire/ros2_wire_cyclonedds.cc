@@ -167,6 +167,15 @@ class CycloneEndpoints : public Endpoints {
       dds_guid_t own;
       Check(dds_get_guid(participant_, &own), "dds_get_guid");
       own_ = GuidFromCyclone(own);
+    } else if (options.mode == Mode::kMap) {
+      dds_qos_t* q = dds_create_qos();
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      map_r_ = dds_create_reader(
+          participant_, MakeTopic("rt/map", &nav_msgs_msg_dds__OccupancyGrid__desc), q, nullptr);
+      dds_delete_qos(q);
+      Check(map_r_, "dds_create_reader rt/map");
     } else {
       odom_w_ = Writer("rt/odom", &nav_msgs_msg_dds__Odometry__desc);
       goal_w_ = Writer("rt/goal_pose", &geometry_msgs_msg_dds__PoseStamped__desc);
@@ -190,6 +199,21 @@ class CycloneEndpoints : public Endpoints {
     return odom_r_ ? ReaderMatched(odom_r_) : WriterMatched(Need(odom_w_, "odom writer"));
   }
   int GoalMatched() override { return WriterMatched(Need(goal_w_, "goal_pose writer")); }
+  int MapMatched() override { return ReaderMatched(Need(map_r_, "map reader")); }
+
+  bool TakeMap(OccupancyGrid* m) override {
+    return Take<nav_msgs_msg_dds__OccupancyGrid_>(Need(map_r_, "map reader"), [&](const auto& w) {
+      m->header = HeaderFromWire(w.header);
+      m->map_load_time_ns = JoinStamp(w.info.map_load_time.sec, w.info.map_load_time.nanosec);
+      m->resolution = w.info.resolution;
+      m->width = w.info.width;
+      m->height = w.info.height;
+      const geometry_msgs_msg_dds__Pose_& p = w.info.origin;
+      m->origin_position = {p.position.x, p.position.y, p.position.z};
+      m->origin_orientation = {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w};
+      m->data.assign(w.data._buffer, w.data._buffer + w.data._length);
+    });
+  }
   int DetectionsMatched() override {
     return WriterMatched(Need(detections_w_, "detections writer"));
   }
@@ -380,7 +404,7 @@ class CycloneEndpoints : public Endpoints {
   dds_entity_t participant_{0};
   dds_qos_t* qos_{nullptr};
   dds_entity_t cmd_vel_w_{0}, odom_w_{0}, goal_w_{0}, detections_w_{0};
-  dds_entity_t cmd_vel_r_{0}, odom_r_{0};
+  dds_entity_t cmd_vel_r_{0}, odom_r_{0}, map_r_{0};
   // Graph mode.
   dds_entity_t info_r_{0}, participants_r_{0}, publications_r_{0}, subscriptions_r_{0};
   Guid own_;

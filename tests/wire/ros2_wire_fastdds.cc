@@ -242,6 +242,15 @@ class FastDdsEndpoints : public Endpoints {
           MakeTopic("ros_discovery_info", new rdc::ParticipantEntitiesInfo_PubSubType()), q,
           &graph_, dds::StatusMask::data_available());
       Check(info_r_ != nullptr, "create_datareader ros_discovery_info");
+    } else if (options.mode == Mode::kMap) {
+      dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+      q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      map_r_ = subscriber_->create_datareader(
+          MakeTopic("rt/map", new nav_msgs::msg::dds_::OccupancyGrid_PubSubType()), q);
+      Check(map_r_ != nullptr, "create_datareader rt/map");
     } else {
       odom_w_ = Writer("rt/odom", new nav_msgs::msg::dds_::Odometry_PubSubType());
       goal_w_ = Writer("rt/goal_pose", new gm::PoseStamped_PubSubType());
@@ -314,6 +323,25 @@ class FastDdsEndpoints : public Endpoints {
     gm::Twist_ w;
     if (!Take(Need(cmd_vel_r_, "cmd_vel reader"), &w)) return false;
     *m = {Vec3FromWire(w.linear()), Vec3FromWire(w.angular())};
+    return true;
+  }
+
+  int MapMatched() override { return Matched(Need(map_r_, "map reader")); }
+
+  bool TakeMap(OccupancyGrid* m) override {
+    nav_msgs::msg::dds_::OccupancyGrid_ w;
+    if (!Take(Need(map_r_, "map reader"), &w)) return false;
+    m->header = HeaderFromWire(w.header());
+    m->map_load_time_ns =
+        JoinStamp(w.info().map_load_time().sec(), w.info().map_load_time().nanosec());
+    m->resolution = w.info().resolution();
+    m->width = w.info().width();
+    m->height = w.info().height();
+    const gm::Pose_& p = w.info().origin();
+    m->origin_position = {p.position().x(), p.position().y(), p.position().z()};
+    m->origin_orientation = {p.orientation().x(), p.orientation().y(), p.orientation().z(),
+                             p.orientation().w()};
+    m->data = w.data();
     return true;
   }
 
@@ -403,6 +431,7 @@ class FastDdsEndpoints : public Endpoints {
   dds::DataWriter* detections_w_{nullptr};
   dds::DataReader* cmd_vel_r_{nullptr};
   dds::DataReader* odom_r_{nullptr};
+  dds::DataReader* map_r_{nullptr};
   dds::DataReader* info_r_{nullptr};
 };
 

@@ -13,6 +13,9 @@
 #            (odom), RViz (goal_pose) and a people tracker seeing nobody
 #            (empty sigmaplan/detections: they keep the beliefs fresh), and
 #            checks cmd_vel; the worker must have evaluated shards.
+#   map      sigmaplan-sim with a map (+ estimator, planner); the fake node
+#            subscribes to map after the simulator published it (transient
+#            local, as a late RViz or planner) and checks the map it gets.
 #   graph    sigmaplan-estimator + sigmaplan-planner; the fake node reads
 #            ros_discovery_info and DDS discovery, as `ros2 node list` and
 #            `ros2 node info` would, and checks that both announce their ROS 2
@@ -35,6 +38,8 @@ source "$2/tests/integration/lib.sh" "$1" "$2" "$3" "${SERVICES}"
 # no people, no goal, no truth model) for the planner and graph modes.
 CONFIG="${SOURCE_DIR}/tests/wire/pipeline_robot.pbtxt"
 [ "${MODE}" = sim ] && CONFIG="${SOURCE_DIR}/tests/wire/pipeline_wire.pbtxt"
+# Map mode: a world with a map (tests/integration/map_wall.yaml, 180 x 120).
+[ "${MODE}" = map ] && CONFIG="${SOURCE_DIR}/tests/integration/pipeline_map_sim.pbtxt"
 FAKE="${BUILD_DIR}/tests/wire/ros2_wire_${VENDOR}"
 echo "fake ROS 2 node: ${VENDOR}, services: ${SERVICES}, mode ${MODE}"
 
@@ -44,13 +49,14 @@ case "${MODE}" in
   # robot's, in planner mode, in map (the planner's frame: no tf needed).
   sim) ARGS=(--frame-id odom) ;;
   planner) ARGS=() ;;
+  map) ARGS=(--map-size 180x120) ;;
   graph)
     ARGS=(--expect-node sigmaplan_estimator --expect-node sigmaplan_planner
       --expect-writer sigmaplan_planner=rt/cmd_vel --expect-reader sigmaplan_planner=rt/odom
       --expect-reader sigmaplan_estimator=rt/sigmaplan/detections
       --expect-writer sigmaplan_estimator=rt/sigmaplan/beliefs)
     ;;
-  *) fail "MODE must be sim, planner or graph, got '${MODE}'" ;;
+  *) fail "MODE must be sim, planner, graph or map, got '${MODE}'" ;;
 esac
 
 # wait_log NAME PATTERN SECONDS: until the service's log has PATTERN.
@@ -74,6 +80,12 @@ if [ "${MODE}" = sim ]; then
   # fake node checks that the robot stands before it sends anything.
   wait_log sim pipeline_ready 60
   pipeline_stop planner
+  sleep 1
+fi
+if [ "${MODE}" = map ]; then
+  # The fake node joins after the simulator published its map, once.
+  role_start sim sim "${CONFIG}"
+  wait_log sim "published on map" 60
   sleep 1
 fi
 

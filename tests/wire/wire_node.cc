@@ -689,15 +689,60 @@ int RunGraph(const Options& opt, Endpoints* io) {
   return 0;
 }
 
+// ---- --mode map: a late reader of the simulator's map ----
+
+int RunMap(const Options& opt, Endpoints* io) {
+  const double t0 = SteadyS();
+  OccupancyGrid m;
+  bool got = false;
+  if (!Every(opt.match_timeout_s, [&] {
+        got = got || io->TakeMap(&m);
+        return got;
+      })) {
+    return Fail(
+        Fmt("no map within %.0f s (matched writers: %d; is sigmaplan-sim running on "
+            "domain %d with a map, transient local?)",
+            opt.match_timeout_s, io->MapMatched(), opt.domain));
+  }
+  std::size_t occupied = 0, unknown = 0;
+  for (const std::int8_t v : m.data) {
+    if (v == 100) ++occupied;
+    if (v == -1) ++unknown;
+    if (v != -1 && (v < 0 || v > 100)) return Fail(Fmt("a cell is %d", static_cast<int>(v)));
+  }
+  std::cout << Fmt(
+      "map after %.2f s: %u x %u cells of %.3f m at (%.3f, %.3f) in '%s', %zu "
+      "occupied, %zu unknown\n",
+      SteadyS() - t0, m.width, m.height, static_cast<double>(m.resolution), m.origin_position.x,
+      m.origin_position.y, m.header.frame_id.c_str(), occupied, unknown);
+  if (m.data.size() != static_cast<std::size_t>(m.width) * m.height) {
+    return Fail(Fmt("%zu cells for %u x %u", m.data.size(), m.width, m.height));
+  }
+  if (m.header.frame_id != opt.frame_id) {
+    return Fail("frame '" + m.header.frame_id + "', expected '" + opt.frame_id + "'");
+  }
+  if ((opt.map_width != 0 && m.width != opt.map_width) ||
+      (opt.map_height != 0 && m.height != opt.map_height)) {
+    return Fail(Fmt("expected %u x %u cells", opt.map_width, opt.map_height));
+  }
+  if (!(m.resolution > 0.0f) || m.origin_orientation.w != 1.0 || occupied == 0) {
+    return Fail("not the world's map: a resolution > 0, no rotation and walls expected");
+  }
+  std::cout << "PASS: a late transient-local reader got the map\n";
+  return 0;
+}
+
 // ---- command line ----
 
 const char* const kUsage =
     "  --domain N            DDS domain (required)\n"
-    "  --mode sim|planner|graph  sim: drive sigmaplan-sim by cmd_vel and check its odom;\n"
+    "  --mode sim|planner|graph|map  sim: drive sigmaplan-sim by cmd_vel and check its odom;\n"
     "                        planner: publish odom, goal_pose and empty detections to\n"
     "                        sigmaplan-planner/-estimator and check its cmd_vel;\n"
     "                        graph: read ros_discovery_info and DDS discovery and check\n"
-    "                        the ROS 2 nodes as `ros2 node info` sees them (required)\n"
+    "                        the ROS 2 nodes as `ros2 node info` sees them; map: read\n"
+    "                        map as a late transient-local reader and check it (required)\n"
+    "  --map-size WxH        map: the cells expected (any)\n"
     "  --match-timeout S     wait this long for the service's endpoints; graph: until\n"
     "                        every expectation holds (30)\n"
     "  --vx V --vy V         sim: commanded linear.x, linear.y [m/s] (0.6, -0.4)\n"
@@ -725,7 +770,7 @@ const char* const kUsage =
 [[noreturn]] void Usage(const char* program, const std::string& error) {
   std::ostream& out = error.empty() ? std::cout : std::cerr;
   if (!error.empty()) out << program << ": " << error << "\n";
-  out << "usage: " << program << " --domain N --mode sim|planner|graph [options]\n" << kUsage;
+  out << "usage: " << program << " --domain N --mode sim|planner|graph|map [options]\n" << kUsage;
   std::exit(error.empty() ? 0 : 2);
 }
 
@@ -758,6 +803,8 @@ const char* ModeName(Mode mode) {
       return "planner";
     case Mode::kGraph:
       return "graph";
+    case Mode::kMap:
+      return "map";
   }
   return "?";
 }
@@ -812,11 +859,22 @@ Options ParseOptions(int argc, char** argv, const char* program) {
       if (d < 0 || d > 232 || d != std::floor(d)) Usage(program, "--domain: must be 0..232");
       o.domain = static_cast<int>(d);
     } else if (flag == "--mode") {
-      if (value != "sim" && value != "planner" && value != "graph") {
-        Usage(program, "--mode: sim, planner or graph");
+      if (value != "sim" && value != "planner" && value != "graph" && value != "map") {
+        Usage(program, "--mode: sim, planner, graph or map");
       }
-      o.mode = value == "sim" ? Mode::kSim : value == "planner" ? Mode::kPlanner : Mode::kGraph;
+      o.mode = value == "sim"       ? Mode::kSim
+               : value == "planner" ? Mode::kPlanner
+               : value == "graph"   ? Mode::kGraph
+                                    : Mode::kMap;
       have_mode = true;
+    } else if (flag == "--map-size") {
+      unsigned w = 0, h = 0;
+      char rest = 0;
+      if (std::sscanf(value.c_str(), "%ux%u%c", &w, &h, &rest) != 2) {
+        Usage(program, "--map-size: WxH, got '" + value + "'");
+      }
+      o.map_width = w;
+      o.map_height = h;
     } else if (flag == "--expect-node") {
       if (value.empty() || value.find('/') != std::string::npos) {
         Usage(program, "--expect-node: a node name without namespace, got '" + value + "'");
@@ -865,6 +923,8 @@ int Run(const Options& options, Endpoints* endpoints) {
         return RunPlanner(options, endpoints);
       case Mode::kGraph:
         return RunGraph(options, endpoints);
+      case Mode::kMap:
+        return RunMap(options, endpoints);
     }
     return Fail("unknown mode");
   } catch (const std::exception& e) {

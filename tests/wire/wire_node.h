@@ -33,6 +33,16 @@ struct Odom {
   Quat orientation;
   Vec3 linear, angular;  ///< twist.twist
 };
+/// nav_msgs/OccupancyGrid (its MapMetaData's origin as a pose).
+struct OccupancyGrid {
+  Header header;
+  std::int64_t map_load_time_ns{0};
+  float resolution{0.0f};
+  std::uint32_t width{0}, height{0};
+  Vec3 origin_position;
+  Quat origin_orientation;
+  std::vector<std::int8_t> data;
+};
 /// geometry_msgs/Twist.
 struct Twist {
   Vec3 linear, angular;
@@ -78,7 +88,7 @@ struct ParticipantEntitiesInfo {
   std::vector<NodeEntitiesInfo> node_entities_info_seq;
 };
 
-enum class Mode { kSim, kPlanner, kGraph };
+enum class Mode { kSim, kPlanner, kGraph, kMap };
 const char* ModeName(Mode mode);
 
 /// --expect-writer / --expect-reader NODE=TOPIC.
@@ -106,6 +116,8 @@ struct Options {
   /// towards the diagonal (seen 14 deg off at (3, 1.5)).
   double goal_dx{3.0}, goal_dy{0.0};
   double phase_timeout_s{30.0};  ///< per goal
+  // --mode map: the map expected on map (its frame: frame_id)
+  std::uint32_t map_width{0}, map_height{0};  ///< 0: any
   // --mode graph (match_timeout_s: until every expectation holds)
   std::vector<std::string> expect_nodes;  ///< node names, namespace "/"
   std::vector<EntityExpectation> expect_writers, expect_readers;
@@ -120,8 +132,10 @@ Options ParseOptions(int argc, char** argv, const char* program);
 /// goal_pose and sigmaplan/detections, reader cmd_vel. Every one with
 /// rclcpp::QoS(10): reliable, volatile, keep last 10. Graph mode: a reader
 /// of ros_discovery_info (reliable, transient local, keep last 1, as rmw's)
-/// and DDS discovery of the domain. A call for an endpoint the mode does
-/// not have is a programming error (throws).
+/// and DDS discovery of the domain. Map mode: a reader of map (reliable,
+/// transient local, keep last 1: nav2_map_server's), made after the
+/// simulator published its map (ros2_wire_test.sh waits for it). A call for an endpoint the mode
+/// does not have is a programming error (throws).
 class Endpoints {
  public:
   virtual ~Endpoints() = default;
@@ -138,6 +152,10 @@ class Endpoints {
   /// The next received sample, false when none is waiting.
   virtual bool TakeOdom(Odom* m) = 0;
   virtual bool TakeCmdVel(Twist* m) = 0;
+  /// Map mode: the map's writers matched, and the next map received (false
+  /// when none is waiting).
+  virtual int MapMatched() = 0;
+  virtual bool TakeMap(OccupancyGrid* m) = 0;
   /// Graph mode: the next ros_discovery_info sample received (a vendor
   /// program takes them as they arrive: on an unkeyed topic keep last 1
   /// keeps one sample of all writers together), false when none is waiting.
