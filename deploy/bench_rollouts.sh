@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Rollout benchmarks of issue 5 (tests/benchmarks/mppi_bench.cc): ms per MPPI
+# Rollout benchmarks (tests/benchmarks/mppi_bench.cc): ms per MPPI
 # iteration of case 1 for M = 500 ... 20000 with 1 and 2 threads, batched
 # against the reference path in the same run (ratio), for ecut-aware, mc-20
 # and mc-100 (the other variants at M = 500 and 2000), and the batched
-# ecut-aware cost per (sample, step, agent) over agents and horizons.
+# ecut-aware cost per (sample, step, agent) over agents and horizons, and
+# case 2 (the hospital) at M = 500, 2000 and 10000 against its reference.
 # Writes out/bench_rollouts/{bench.json,summary.md} and prints the summary.
 # Usage: deploy/bench_rollouts.sh [google-benchmark filter regex]
 #        (default: everything, about 10 minutes on 2 cores; e.g.
@@ -15,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir="${SIGMAPLAN_BUILD_DIR:-build}"
 out="${OUT:-out/bench_rollouts}"
-filter="${1:-Iteration|Scaling}"
+filter="${1:-Iteration|Scaling|Hospital}"
 deploy/build.sh > /dev/null
 mkdir -p "${out}"
 "${build_dir}/tests/benchmarks/sigmaplan_bench" --benchmark_filter="${filter}" \

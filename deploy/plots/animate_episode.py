@@ -4,9 +4,9 @@
 Usage: animate_episode.py DIR [--out FILE] [--every N] [--fps F] [--follow R]
 
 Reads what `sigmaplan-episode --out-dir DIR --animation-data` writes:
-DIR/episode.txt, steps.csv, world.csv, walls.csv, people.csv, forecasts.csv,
-samples.csv, and the occupancy map episode.txt names (ROS map_server YAML +
-PGM), if any. Frame n shows step n * N when the planner planned it: the
+DIR/episode.txt, steps.csv, world.csv, people.csv, forecasts.csv, samples.csv,
+walls.csv if the scenario has walls, and the occupancy map episode.txt names
+(ROS map_server YAML + PGM), if any. Frame n shows step n * N when the planner planned it: the
 people (true positions), the 2-sigma ellipses of its forecast of each person
 it predicted (the belief and every 10th horizon step along its plan), the
 sampled robot trajectories (darker: higher MPPI weight), the plan it chose,
@@ -27,145 +27,35 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.collections import EllipseCollection, LineCollection, PatchCollection
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle, Polygon
+from matplotlib.patches import Circle
 
 from plot_episode import STEPS_HEADER, WORLD_HEADER, WORLD_KINDS
-from plotlib import die, read_csv
+from plotlib import (bounding_box, die, draw_map, draw_walls, read_csv, read_keys,
+                     read_map_yaml, read_walls)
 
 PEOPLE_HEADER = ("step", "agent", "x", "y")
 FORECASTS_HEADER = ("step", "agent", "k", "x", "y", "cxx", "cxy", "cyy")
 SAMPLES_HEADER = ("step", "sample", "cost", "weight", "k", "x", "y")
-WALLS_HEADER = ("wall", "closed", "thickness", "x", "y")
 EPISODE_KEYS = {"scenario": str, "scenario_file": str, "variant": str, "seed": int, "dt": float,
                 "steps": int, "horizon": int, "samples": int, "robot_radius": float,
                 "agent_radius": float, "map": str}
 OPTIONAL_KEYS = ("map",)
+ANIMATION_DATA_HINT = " (write it with sigmaplan-episode --animation-data)"
 
 PERSON_COLOUR = "tab:red"
 ROBOT_COLOUR = "tab:green"
 PLAN_COLOUR = "darkorange"
 MIN_DRAWN_RADIUS = 0.12  # [m] people and robot are drawn at least this big
-WALL_MIN_THICKNESS = 0.05  # [m]
 PEOPLE_TRAIL = 20  # steps of each person's way drawn behind them
 DPI = 90
 
 
 def read_episode_txt(path):
     """episode.txt: 'key: value' lines (EPISODE_KEYS) -> dict."""
-    if not os.path.isfile(path):
-        die(f"{path}: file not found (write it with sigmaplan-episode --animation-data)")
-    info = {}
-    with open(path) as f:
-        for line_no, line in enumerate(f, start=1):
-            line = line.rstrip("\n")
-            if not line.strip():
-                continue
-            key, sep, value = line.partition(": ")
-            if not sep or key not in EPISODE_KEYS:
-                die(f"{path}:{line_no}: expected 'key: value' with a key of "
-                    f"{', '.join(EPISODE_KEYS)}, got {line!r}")
-            try:
-                info[key] = EPISODE_KEYS[key](value)
-            except ValueError:
-                kind = "an integer" if EPISODE_KEYS[key] is int else "a number"
-                die(f"{path}:{line_no}: {key}: not {kind}: {value!r}")
-    missing = [k for k in EPISODE_KEYS if k not in info and k not in OPTIONAL_KEYS]
-    if missing:
-        die(f"{path}: missing {', '.join(missing)}")
+    info = read_keys(path, EPISODE_KEYS, OPTIONAL_KEYS, hint=ANIMATION_DATA_HINT)
     if info["steps"] < 1 or info["horizon"] < 1 or not info["dt"] > 0:
         die(f"{path}: steps, horizon and dt must be positive")
     return info
-
-
-def read_map_yaml(path):
-    """The map_server YAML file `path` -> (image [rows top to bottom] of display
-    shades in [0, 1], extent (x0, x1, y0, y1)), as services/config/map_file.cc reads it."""
-    if not os.path.isfile(path):
-        die(f"{path}: map file not found")
-    entries = {}
-    with open(path) as f:
-        for line_no, line in enumerate(f, start=1):
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            key, sep, value = line.partition(":")
-            if not sep:
-                die(f"{path}:{line_no}: expected 'key: value', got {line!r}")
-            entries[key.strip()] = value.strip().strip("'\"")
-    for key in ("image", "resolution", "origin"):
-        if key not in entries:
-            die(f"{path}: missing '{key}'")
-    try:
-        resolution = float(entries["resolution"])
-        origin = [float(v) for v in entries["origin"].strip("[]").split(",")]
-        negate = float(entries.get("negate", 0))
-        occupied = float(entries.get("occupied_thresh", 0.65))
-        free = float(entries.get("free_thresh", 0.196))
-    except ValueError as e:
-        die(f"{path}: {e}")
-    if len(origin) != 3 or not resolution > 0:
-        die(f"{path}: expected origin [x, y, yaw] and a positive resolution")
-    image = entries["image"]
-    if not os.path.isabs(image):
-        image = os.path.join(os.path.dirname(path), image)
-    pixels = read_pgm(image)
-    p = pixels / 255.0 if negate else (255.0 - pixels) / 255.0
-    if entries.get("mode", "trinary") == "scale":
-        shade = 1.0 - np.clip((p - free) / (occupied - free), 0.0, 1.0)
-    else:
-        shade = np.full(p.shape, 0.8)  # unknown
-    shade[p > occupied] = 0.0
-    shade[p < free] = 1.0
-    height, width = pixels.shape
-    x0, y0 = origin[0], origin[1]
-    return shade, (x0, x0 + width * resolution, y0, y0 + height * resolution)
-
-
-def read_pgm(path):
-    """A P5 (binary) or P2 (text) PGM image -> float array, row 0 at the top,
-    values scaled to 0..255."""
-    if not os.path.isfile(path):
-        die(f"{path}: map image not found")
-    with open(path, "rb") as f:
-        data = f.read()
-    tokens, pos = [], 0
-    while len(tokens) < 4:  # magic, width, height, maxval; '#' comments between them
-        while pos < len(data) and data[pos:pos + 1].isspace():
-            pos += 1
-        if data[pos:pos + 1] == b"#":
-            pos = data.find(b"\n", pos)
-            pos = len(data) if pos < 0 else pos
-            continue
-        start = pos
-        while pos < len(data) and not data[pos:pos + 1].isspace():
-            pos += 1
-        if start == pos:
-            die(f"{path}: truncated PGM header")
-        tokens.append(data[start:pos].decode("ascii", "replace"))
-    magic = tokens[0]
-    if magic not in ("P5", "P2"):
-        die(f"{path}: not a PGM image (magic {magic!r}; expected P5 or P2)")
-    try:
-        width, height, maxval = (int(t) for t in tokens[1:])
-    except ValueError:
-        die(f"{path}: bad PGM header {tokens[1:]}")
-    if width < 1 or height < 1 or not 0 < maxval < 65536:
-        die(f"{path}: bad PGM size {width} x {height} or maxval {maxval}")
-    count = width * height
-    if magic == "P5":
-        dtype = np.uint8 if maxval < 256 else np.dtype(">u2")
-        body = data[pos + 1:]
-        if len(body) < count * np.dtype(dtype).itemsize:
-            die(f"{path}: {width} x {height} image truncated")
-        values = np.frombuffer(body, dtype=dtype, count=count)
-    else:
-        try:
-            values = np.array(data[pos:].split()[:count], dtype=float)
-        except ValueError:
-            die(f"{path}: a pixel is not a number")
-        if values.size < count:
-            die(f"{path}: {width} x {height} image truncated")
-    return values.astype(float).reshape(height, width) * (255.0 / maxval)
 
 
 def step_slices(steps, count, path):
@@ -183,6 +73,9 @@ def sort_rows(data, keys):
 
 def load(directory):
     info = read_episode_txt(os.path.join(directory, "episode.txt"))
+    for name in ("people.csv", "forecasts.csv", "samples.csv"):
+        if not os.path.isfile(os.path.join(directory, name)):
+            die(f"{os.path.join(directory, name)}: file not found{ANIMATION_DATA_HINT}")
     n, horizon = info["steps"], info["horizon"]
     steps = read_csv(os.path.join(directory, "steps.csv"), STEPS_HEADER)
     if steps["step"].size != n:
@@ -192,7 +85,7 @@ def load(directory):
     unknown = sorted(set(world["kind"]) - set(WORLD_KINDS))
     if unknown:
         die(f"world.csv: unknown kind(s) {unknown}; expected one of {list(WORLD_KINDS)}")
-    walls = read_csv(os.path.join(directory, "walls.csv"), WALLS_HEADER, allow_empty=True)
+    walls = read_walls(directory)
     people = sort_rows(read_csv(os.path.join(directory, "people.csv"), PEOPLE_HEADER,
                                 allow_empty=True), ("step", "agent"))
     forecasts = sort_rows(read_csv(os.path.join(directory, "forecasts.csv"), FORECASTS_HEADER,
@@ -225,26 +118,6 @@ def load(directory):
     }
 
 
-def wall_patches(walls):
-    """Closed walls as filled polygons, open ones as a rectangle per segment."""
-    patches = []
-    for w in np.unique(walls["wall"]):
-        mine = walls["wall"] == w
-        points = np.column_stack((walls["x"][mine], walls["y"][mine]))
-        if walls["closed"][mine][0]:
-            patches.append(Polygon(points, closed=True))
-            continue
-        half = max(walls["thickness"][mine][0], WALL_MIN_THICKNESS) / 2
-        for a, b in zip(points[:-1], points[1:]):
-            d = b - a
-            length = np.hypot(*d)
-            if length == 0:
-                continue
-            nrm = np.array([-d[1], d[0]]) / length * half
-            patches.append(Polygon([a + nrm, b + nrm, b - nrm, a - nrm], closed=True))
-    return patches
-
-
 def view_box(data, map_extent):
     """x0, x1, y0, y1 around everything of the episode but the map, within the map."""
     world, steps, people = data["world"], data["steps"], data["people"]
@@ -257,13 +130,7 @@ def view_box(data, map_extent):
             ys.append(world["y"][mine] + sign * world["r"][mine])
     xs.append(np.array([p[0][0, 0] for p in data["trajectories"]]))
     ys.append(np.array([p[0][0, 1] for p in data["trajectories"]]))
-    x, y = np.concatenate(xs), np.concatenate(ys)
-    x, y = x[np.isfinite(x)], y[np.isfinite(y)]
-    margin = 1.0
-    box = [x.min() - margin, x.max() + margin, y.min() - margin, y.max() + margin]
-    if map_extent is not None:
-        box = [max(box[0], map_extent[0]), min(box[1], map_extent[1]),
-               max(box[2], map_extent[2]), min(box[3], map_extent[3])]
+    box = bounding_box(xs, ys, map_extent)
     # At most twice as wide as high or high as wide: the short side grows.
     width, height = box[1] - box[0], box[3] - box[2]
     if height < width / 2:
@@ -305,17 +172,14 @@ class Animator:
                                  bottom=bottom / height)
         ax = self.ax
         if map_extent is not None:
-            ax.imshow(shade, cmap="gray", vmin=0.0, vmax=1.0, extent=map_extent,
-                      origin="upper", interpolation="nearest", zorder=0)
+            draw_map(ax, shade, map_extent)
         world = data["world"]
         obstacles = world["kind"] == "obstacle"
         ax.add_collection(PatchCollection(
             [Circle((x, y), r) for x, y, r in zip(world["x"][obstacles], world["y"][obstacles],
                                                    world["r"][obstacles])],
             facecolor="0.6", edgecolor="0.3", zorder=1))
-        if data["walls"]["wall"].size:
-            ax.add_collection(PatchCollection(wall_patches(data["walls"]), facecolor="0.25",
-                                              edgecolor="0.25", linewidth=0.5, zorder=1))
+        draw_walls(ax, data["walls"])
         path = world["kind"] == "path"
         if path.any():
             ax.plot(world["x"][path], world["y"][path], color="tab:blue", linestyle="--",

@@ -5,7 +5,8 @@ Iteration/<batched|float|reference>/<variant>/<M>/<threads>: one row per
 variant, M and thread count, with the batched path's ms per iteration in float
 and in double and the reference's, all from the same run, and the ratios.
 Scaling/<agents>/<H>: the batched ecut-aware (float) ns per (sample, step,
-agent). With repetitions, the medians. Skipped runs (float with ecut-mean)
+agent). Hospital/<0 float|1 reference>/<M>/<threads>: case 2, float batched
+against the reference. With repetitions, the medians. Skipped runs (float with ecut-mean)
 show as "-".
 Usage: bench_summary.py bench.json > summary.md
 """
@@ -26,6 +27,7 @@ def main():
     ms = {}
     per_unit = {}
     scaling = []
+    hospital = {}
     runs = data["benchmarks"]
     if any(b.get("aggregate_name") == "median" for b in runs):
         runs = [b for b in runs if b.get("aggregate_name") == "median"]  # repetitions: medians
@@ -39,6 +41,8 @@ def main():
             kind, v, m, threads = parts[1], int(parts[2]), int(parts[3]), int(parts[4])
             ms[(kind, v, m, threads)] = t
             per_unit[(kind, v, m, threads)] = b["per_sample_step_agent"] * 1e9
+        elif parts[0] == "Hospital":
+            hospital[(int(parts[1]), int(parts[2]), int(parts[3]))] = t
         elif parts[0] == "Scaling":
             scaling.append((int(parts[1]), int(parts[2]), t, b["per_sample_step_agent"] * 1e9))
     ctx = data.get("context", {})
@@ -65,6 +69,16 @@ def main():
         print("|---:|---:|---:|---:|")
         for agents, horizon, t, unit in scaling:
             print(f"| {agents} | {horizon} | {t:.2f} | {unit:.1f} |")
+        print()
+    if hospital:
+        print("| case 2 (hospital), ecut-aware | M | threads | float [ms] | reference [ms] | "
+              "reference / float |")
+        print("|---|---:|---:|---:|---:|---:|")
+        for (m, threads) in sorted({(m, threads) for (_, m, threads) in hospital}):
+            f, r = hospital.get((0, m, threads)), hospital.get((1, m, threads))
+            cell = lambda x: f"{x:.2f}" if x else "-"
+            ratio = f"{r / f:.1f}x" if f and r else "-"
+            print(f"| | {m} | {threads} | {cell(f)} | {cell(r)} | {ratio} |")
 
 
 if __name__ == "__main__":

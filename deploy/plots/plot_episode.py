@@ -3,9 +3,11 @@
 
 Usage: plot_episode.py DIR
 
-Reads DIR/steps.csv, DIR/agents.csv and DIR/world.csv; writes DIR/trajectory.png
-(world, agent paths, robot path) and DIR/metrics.png (cumulative costs and
-minimum distances over time).
+Reads DIR/steps.csv, DIR/agents.csv, DIR/world.csv and, if there, DIR/walls.csv
+and DIR/map.txt (the occupancy map's map_server YAML file); writes
+DIR/trajectory.png (world: map, walls, obstacles, goal; agent paths, robot
+path) and DIR/metrics.png (cumulative costs and minimum distances over time).
+With a map the view is the episode's extent, not the whole map.
 """
 
 import os
@@ -14,7 +16,8 @@ import sys
 import matplotlib.pyplot as plt
 import numpy as np
 
-from plotlib import die, read_csv, save, zero_line
+from plotlib import (bounding_box, die, draw_map, draw_walls, read_csv, read_map_file,
+                     read_map_yaml, read_walls, save, zero_line)
 
 STEPS_HEADER = ("step", "t", "robot_x", "robot_y", "robot_theta", "cmd_x", "cmd_y",
                 "stage_cost", "cum_cost", "cum_qc", "min_agent_dist",
@@ -24,8 +27,26 @@ WORLD_HEADER = ("kind", "x", "y", "r")
 WORLD_KINDS = ("obstacle", "goal", "start", "path")
 
 
-def plot_trajectory(steps, agents, world, path):
+def episode_box(steps, agents, world, walls, map_extent):
+    """The view around everything of the episode but the map, within the map."""
+    xs = [world["x"], steps["robot_x"], agents["x"], walls["x"]]
+    ys = [world["y"], steps["robot_y"], agents["y"], walls["y"]]
+    for kind in ("obstacle", "goal"):
+        mine = world["kind"] == kind
+        for sign in (-1, 1):
+            xs.append(world["x"][mine] + sign * world["r"][mine])
+            ys.append(world["y"][mine] + sign * world["r"][mine])
+    return bounding_box(xs, ys, map_extent)
+
+
+def plot_trajectory(steps, agents, world, walls, map_yaml, path):
     fig, ax = plt.subplots(figsize=(7, 7))
+
+    map_extent = None
+    if map_yaml is not None:
+        shade, map_extent = read_map_yaml(map_yaml)
+        draw_map(ax, shade, map_extent)
+    walls_handle = draw_walls(ax, walls)
 
     for x, y, r in zip(*(world[k][world["kind"] == "obstacle"] for k in ("x", "y", "r"))):
         ax.add_patch(plt.Circle((x, y), r, facecolor="0.6", edgecolor="0.3", zorder=1))
@@ -60,12 +81,20 @@ def plot_trajectory(steps, agents, world, path):
                                         linestyle=":", zorder=5))
 
     ax.set_aspect("equal", adjustable="datalim")
-    ax.autoscale_view()
+    if map_extent is None:
+        ax.autoscale_view()
+    else:
+        box = episode_box(steps, agents, world, walls, map_extent)
+        ax.set_xlim(box[0], box[1])
+        ax.set_ylim(box[2], box[3])
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("Trajectories")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+    handles, _ = ax.get_legend_handles_labels()
+    if walls_handle is not None:
+        handles.append(walls_handle)
+    ax.legend(handles=handles, loc="best", fontsize="small")
     save(fig, path)
 
 
@@ -104,7 +133,8 @@ def main(argv):
     if unknown:
         die(f"world.csv: unknown kind(s) {unknown}; expected one of {list(WORLD_KINDS)}")
 
-    plot_trajectory(steps, agents, world, os.path.join(directory, "trajectory.png"))
+    plot_trajectory(steps, agents, world, read_walls(directory), read_map_file(directory),
+                    os.path.join(directory, "trajectory.png"))
     plot_metrics(steps, os.path.join(directory, "metrics.png"))
 
 

@@ -506,7 +506,9 @@ int main(int argc, char** argv) {
       "sigmaplan/ground_truth and clock out; lockstep or real time (simulator.lockstep). "
       "Prints the run's summary.",
       {{"out-dir", "DIR",
-        "also write steps.csv, agents.csv, world.csv, robot_exact.csv, latency.csv", "none",
+        "also write steps.csv, agents.csv, world.csv (walls.csv, map.txt: with walls, a map), "
+        "robot_exact.csv, latency.csv",
+        "none",
         false}},
       " --out-dir out/sim");
   const std::string out_dir = args.flags.Get("out-dir");

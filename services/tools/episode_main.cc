@@ -41,13 +41,16 @@ FlagParser MakeParser() {
          "write the instance of the scenario family that runs (seed --seed) as a scenario file "
          "that replays it",
          "none", false});
-  p.Add({"out-dir", "DIR", "write DIR/steps.csv, DIR/agents.csv, DIR/world.csv", "none", false});
+  p.Add({"out-dir", "DIR",
+         "write DIR/steps.csv, DIR/agents.csv, DIR/world.csv and, if the scenario has walls or "
+         "a map, DIR/walls.csv and DIR/map.txt (its map file)",
+         "none", false});
   p.Add(
       {"plots", "", "run deploy/plots/plot_episode.py on --out-dir (needs --out-dir)", "", false});
   p.Add({"animation-data", "",
          "also write each step's forecasts along the plan and 20 sampled trajectories for "
-         "deploy/plots/animate_episode.py: forecasts.csv, samples.csv, people.csv, walls.csv, "
-         "episode.txt (needs --out-dir)",
+         "deploy/plots/animate_episode.py: forecasts.csv, samples.csv, people.csv, episode.txt "
+         "(needs --out-dir)",
          "", false});
   p.Add({"record", "FILE", "write a length-delimited protobuf recording of the episode", "none",
          false});

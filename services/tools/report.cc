@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace sigmaplan::tools {
 namespace {
@@ -289,9 +290,15 @@ std::vector<std::string> WriteEpisodeCsvs(const std::string& dir, const Scenario
   WriteStepsCsv(steps, result.steps);
   WriteAgentsCsv(agents, result.steps);
   WriteWorldCsv(world, scenario, result);
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"steps.csv", steps.str()},
-                                   {"agents.csv", agents.str()},
-                                   {"world.csv", world.str()}}) {
+  std::vector<std::pair<const char*, std::string>> files = {
+      {"steps.csv", steps.str()}, {"agents.csv", agents.str()}, {"world.csv", world.str()}};
+  if (!scenario.walls.empty()) {
+    std::ostringstream walls;
+    WriteWallsCsv(walls, scenario.walls);
+    files.emplace_back("walls.csv", walls.str());
+  }
+  if (!scenario.map_file.empty()) files.emplace_back("map.txt", MapFileLine(scenario));
+  for (const auto& [name, text] : files) {
     paths.push_back(dir + "/" + name);
     WriteTextFile(paths.back(), text);
   }
@@ -354,6 +361,11 @@ void WriteWallsCsv(std::ostream& out, const std::vector<Wall>& walls) {
   }
 }
 
+std::string MapFileLine(const Scenario& scenario) {
+  if (scenario.map_file.empty()) return "";
+  return "map: " + std::filesystem::absolute(scenario.map_file).lexically_normal().string() + "\n";
+}
+
 std::string FormatEpisodeHeader(const EpisodeInfo& info, const Scenario& scenario,
                                 const EpisodeResult& result) {
   std::ostringstream os;
@@ -367,10 +379,7 @@ std::string FormatEpisodeHeader(const EpisodeInfo& info, const Scenario& scenari
   os << "samples: " << scenario.planner.mppi.samples << "\n";
   os << "robot_radius: " << CsvNumber(scenario.planner.cost.robot_radius) << "\n";
   os << "agent_radius: " << CsvNumber(scenario.planner.cost.agent_radius) << "\n";
-  if (!scenario.map_file.empty()) {
-    os << "map: " << std::filesystem::absolute(scenario.map_file).lexically_normal().string()
-       << "\n";
-  }
+  os << MapFileLine(scenario);
   return os.str();
 }
 
@@ -381,17 +390,14 @@ std::vector<std::string> WriteAnimationFiles(const std::string& dir, const Episo
   std::ostringstream people;
   std::ostringstream forecasts;
   std::ostringstream samples;
-  std::ostringstream walls;
   WritePeopleCsv(people, result.forecasts);
   WriteForecastsCsv(forecasts, result.forecasts);
   WriteSamplesCsv(samples, result.forecasts);
-  WriteWallsCsv(walls, scenario.walls);
   for (const auto& [name, text] : {std::pair<const char*, std::string>{
                                        "episode.txt", FormatEpisodeHeader(info, scenario, result)},
                                    {"people.csv", people.str()},
                                    {"forecasts.csv", forecasts.str()},
-                                   {"samples.csv", samples.str()},
-                                   {"walls.csv", walls.str()}}) {
+                                   {"samples.csv", samples.str()}}) {
     paths.push_back(dir + "/" + name);
     WriteTextFile(paths.back(), text);
   }

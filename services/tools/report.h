@@ -114,7 +114,9 @@ void WriteAgentsCsv(std::ostream& out, const std::vector<StepMetrics>& steps);
 /// world.csv: the obstacles, the goal (r = goal tolerance), the robot start (r = 0).
 void WriteWorldCsv(std::ostream& out, const Scenario& scenario, const EpisodeResult& result);
 
-/// Writes DIR/steps.csv, DIR/agents.csv, DIR/world.csv; returns their paths.
+/// Writes DIR/steps.csv, DIR/agents.csv, DIR/world.csv and, if the scenario
+/// has them, DIR/walls.csv (WriteWallsCsv) and DIR/map.txt (its MapFileLine),
+/// which deploy/plots/plot_episode.py draws; returns their paths.
 /// Throws std::runtime_error on an I/O error.
 std::vector<std::string> WriteEpisodeCsvs(const std::string& dir, const Scenario& scenario,
                                           const EpisodeResult& result);
@@ -142,14 +144,18 @@ void WriteForecastsCsv(std::ostream& out, const std::vector<StepForecast>& forec
 void WriteSamplesCsv(std::ostream& out, const std::vector<StepForecast>& forecasts);
 /// walls.csv: one row per point of each wall (numbered from 0), in order.
 void WriteWallsCsv(std::ostream& out, const std::vector<Wall>& walls);
+/// "map: FILE\n", FILE the scenario's map_server YAML file as an absolute
+/// path; "" if the scenario has no map.
+std::string MapFileLine(const Scenario& scenario);
 /// episode.txt: "key: value" lines: scenario, scenario_file, variant, seed,
 /// dt, steps, horizon, samples, robot_radius, agent_radius and, if the
 /// scenario has one, map (the map_server YAML file, an absolute path).
 std::string FormatEpisodeHeader(const EpisodeInfo& info, const Scenario& scenario,
                                 const EpisodeResult& result);
 
-/// Writes DIR/episode.txt, people.csv, forecasts.csv, samples.csv and
-/// walls.csv; returns their paths. Throws std::runtime_error on an I/O error.
+/// Writes DIR/episode.txt, people.csv, forecasts.csv and samples.csv (the
+/// walls and the map come with WriteEpisodeCsvs); returns their paths.
+/// Throws std::runtime_error on an I/O error.
 std::vector<std::string> WriteAnimationFiles(const std::string& dir, const EpisodeInfo& info,
                                              const Scenario& scenario, const EpisodeResult& result);
 

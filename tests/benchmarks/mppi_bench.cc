@@ -7,9 +7,18 @@
 //   Iteration/<batched|float|reference>/<variant>/<M>/<threads>
 //     (batched: in double; float: mppi.precision FLOAT)
 //   Scaling/<agents>/<H>: ecut-aware in float, M = 2000, one thread
+//   Hospital/<float|reference>/<M>/<threads>: case 2 (deploy/config/
+//     hospital.pbtxt: unicycle, the map's distance field, the nearest 4 of 9
+//     people predicted, H = 50, the local path of its own grid path) at the
+//     robot's start
 #include <benchmark/benchmark.h>
 
+#include <stdexcept>
+#include <string>
+
+#include "planner/global_path.h"
 #include "planner/mppi.h"
+#include "services/config/scenario_config.h"
 #include "simulator/scenario.h"
 
 namespace sigmaplan {
@@ -19,8 +28,9 @@ const char* const kVariants[] = {"ecut-aware", "ecut-mean", "ecut-unaware",
                                  "mc-20",      "mc-100",    "const-velocity"};
 
 void Run(benchmark::State& state, const PlannerParams& p, const Scenario& s,
-         const std::vector<AgentBelief>& agents) {
+         const std::vector<AgentBelief>& agents, const Eigen::Matrix2Xd& path = {}) {
   MppiPlanner planner(p, s.predictor_model, s.obstacles);
+  if (path.cols() > 0) planner.SetPath(path);
   planner.Plan(s.robot_start, agents);  // warm-up: first-use allocations
   for (auto _ : state) {
     PlanResult r = planner.Plan(s.robot_start, agents);
@@ -99,10 +109,39 @@ void ScalingArgs(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
 }
 
+/// Case 2 at the robot's start, float batched (0) or the reference (1),
+/// with the local path the episode's first period follows.
+void Hospital(benchmark::State& state) {
+  const Scenario s = LoadScenarioFile(SIGMAPLAN_SOURCE_DIR "/deploy/config/hospital.pbtxt");
+  PlannerParams p = s.planner;
+  p.mppi.reference_evaluator = state.range(0) == 1;
+  p.mppi.samples = static_cast<int>(state.range(1));
+  p.mppi.threads = static_cast<int>(state.range(2));
+  PathFollower follower(p.path_following, p.cost.robot_radius, s.obstacles, p.cost.map.get());
+  std::string error;
+  if (!follower.PlanPath(s.robot_start.head<2>(), p.cost.goal, &error)) {
+    state.SkipWithError(("no grid path: " + error).c_str());
+    return;
+  }
+  state.SetLabel(std::string("case 2 ecut-aware ") +
+                 (p.mppi.reference_evaluator ? "reference" : "batched float"));
+  Run(state, p, s, StartBeliefs(s), follower.Update(s.robot_start.head<2>()));
+}
+
+void HospitalArgs(benchmark::internal::Benchmark* b) {
+  for (int reference : {0, 1}) {
+    for (int m : {500, 2000, 10000}) {
+      for (int threads : {1, 2}) b->Args({reference, m, threads});
+    }
+  }
+  b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
+}
+
 BENCHMARK(Batched)->Name("Iteration/batched")->Apply(IterationArgs);
 BENCHMARK(BatchedFloat)->Name("Iteration/float")->Apply(IterationArgs);
 BENCHMARK(Reference)->Name("Iteration/reference")->Apply(IterationArgs);
 BENCHMARK(Scaling)->Name("Scaling")->Apply(ScalingArgs);
+BENCHMARK(Hospital)->Name("Hospital")->Apply(HospitalArgs);
 
 }  // namespace
 }  // namespace sigmaplan

@@ -4,7 +4,8 @@
 # Usage: animation_test.sh SIM_BINARY SOURCE_DIR
 # Short episodes of case 1 (with a wall added) and of the hospital (its map),
 # their animation files, GIFs with the expected frame counts, and the
-# script's errors. Exit status 77 (skipped) without Debian's matplotlib.
+# script's errors; the walls and the map with --plots (plot_episode.py's
+# trajectory.png). Exit status 77 (skipped) without Debian's matplotlib.
 set -uo pipefail
 
 if [[ $# -ne 2 ]]; then
@@ -53,8 +54,21 @@ wall='walls { points { x: -6 y: 3 } points { x: -2 y: 3 } points { x: -2 y: 4 } 
 sed -e 's/^episode_steps: .*/episode_steps: 20/' -e "s/^world {\$/world {\n  $wall/" \
   deploy/config/case1_paper.pbtxt >"$tmp/case1.pbtxt"
 grep -q "walls {" "$tmp/case1.pbtxt" || fail "the test scenario has no wall"
-"$sim" --scenario "$tmp/case1.pbtxt" --seed 2 --out-dir "$tmp/plain" --quiet >/dev/null ||
-  fail "episode without --animation-data failed"
+# Without --animation-data: walls.csv (the scenario has a wall), no map.txt, and
+# plot_episode.py draws the wall.
+"$sim" --scenario "$tmp/case1.pbtxt" --seed 2 --out-dir "$tmp/plain" --plots --quiet \
+  >"$tmp/out" 2>"$tmp/err" || fail "episode without --animation-data failed: $(cat "$tmp/err")"
+for name in steps.csv agents.csv world.csv walls.csv; do
+  grep -qxF "wrote:                 $tmp/plain/$name" "$tmp/out" ||
+    fail "summary without --animation-data does not list $name"
+done
+grep -qF "plot:                  $tmp/plain/trajectory.png" "$tmp/out" ||
+  fail "summary does not list trajectory.png: $(cat "$tmp/out")"
+[[ -s $tmp/plain/trajectory.png ]] || fail "case 1 with a wall: no trajectory.png"
+grep -qF "error" "$tmp/err" && fail "plot_episode.py with walls: $(cat "$tmp/err")"
+check_csv "$tmp/plain/walls.csv" "wall,closed,thickness,x,y" 3
+[[ -e $tmp/plain/map.txt || -e $tmp/plain/episode.txt ]] &&
+  fail "case 1 without --animation-data wrote map.txt or episode.txt"
 "$sim" --scenario "$tmp/case1.pbtxt" --seed 2 --out-dir "$tmp/case1" --animation-data \
   --quiet >"$tmp/out" 2>"$tmp/err" || fail "episode with --animation-data failed: $(cat "$tmp/err")"
 for name in episode.txt people.csv forecasts.csv samples.csv walls.csv; do
@@ -96,10 +110,22 @@ gif_check "$tmp/every3.gif" 7 250
 sed -e 's/^episode_steps: .*/episode_steps: 6/' \
   -e "s#map: \"hospital/map.yaml\"#map: \"$PWD/deploy/config/hospital/map.yaml\"#" \
   deploy/config/hospital.pbtxt >"$tmp/hospital.pbtxt"
-"$sim" --scenario "$tmp/hospital.pbtxt" --out-dir "$tmp/hospital" --animation-data --quiet \
-  >/dev/null 2>"$tmp/err" || fail "hospital episode failed: $(cat "$tmp/err")"
+"$sim" --scenario "$tmp/hospital.pbtxt" --out-dir "$tmp/hospital" --animation-data --plots \
+  --quiet >"$tmp/out" 2>"$tmp/err" || fail "hospital episode failed: $(cat "$tmp/err")"
 grep -qx "map: $PWD/deploy/config/hospital/map.yaml" "$tmp/hospital/episode.txt" ||
   fail "hospital episode.txt: $(cat "$tmp/hospital/episode.txt")"
+# map.txt names the map for plot_episode.py, which draws it in trajectory.png.
+[[ $(cat "$tmp/hospital/map.txt") == "map: $PWD/deploy/config/hospital/map.yaml" ]] ||
+  fail "hospital map.txt: $(cat "$tmp/hospital/map.txt")"
+for name in map.txt episode.txt; do
+  grep -qxF "wrote:                 $tmp/hospital/$name" "$tmp/out" ||
+    fail "hospital summary does not list $name"
+done
+grep -qF "walls.csv" "$tmp/out" && fail "hospital (no walls) lists walls.csv"
+grep -qF "plot:                  $tmp/hospital/trajectory.png" "$tmp/out" ||
+  fail "hospital summary does not list trajectory.png: $(cat "$tmp/out")"
+[[ -s $tmp/hospital/trajectory.png ]] || fail "hospital: no trajectory.png"
+grep -qF "error" "$tmp/err" && fail "plot_episode.py with a map: $(cat "$tmp/err")"
 grep -q "^path," "$tmp/hospital/world.csv" || fail "hospital world.csv has no path"
 "$python" "$animate" "$tmp/hospital" --out "$tmp/hospital.gif" --every 2 --follow 5 \
   >/dev/null 2>"$tmp/err" || fail "animate hospital: $(cat "$tmp/err")"

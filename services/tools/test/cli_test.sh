@@ -87,6 +87,8 @@ check_csv "$tmp/sim/steps.csv" \
   "step,t,robot_x,robot_y,robot_theta,cmd_x,cmd_y,stage_cost,cum_cost,cum_qc,min_agent_dist,min_obstacle_dist,planner_ms,min_agent_clearance" 70
 check_csv "$tmp/sim/agents.csv" "step,agent,x,y" 700
 check_csv "$tmp/sim/world.csv" "kind,x,y,r" 4
+# Case 1 has no walls and no map: neither walls.csv nor map.txt.
+[[ -e $tmp/sim/walls.csv || -e $tmp/sim/map.txt ]] && fail "case 1 wrote walls.csv or map.txt"
 [[ -s $tmp/sim/episode.rec ]] || fail "recording missing or empty"
 
 # A small evaluation.

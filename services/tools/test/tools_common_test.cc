@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -354,6 +355,35 @@ TEST(FormatTest, AnimationFiles) {
                                "\n0,-1,7,nan,0,0,0\n0,-1,7,nan,1,1,0\n0,4,8,0.5,0,1,1\n"
                                "0,4,8,0.5,1,1,1\n");
   EXPECT_EQ(walls.str(), std::string(kWallsCsvHeader) + "\n0,0,0.2,0,0\n0,0,0.2,1,0\n");
+}
+
+TEST(FormatTest, EpisodeCsvsAddWallsAndMapOnlyWhenTheScenarioHasThem) {
+  char dir[] = "/tmp/tools_episode_csvs_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  Scenario scenario;
+  const EpisodeResult result;
+  const std::string d = dir;
+  EXPECT_EQ(WriteEpisodeCsvs(d, scenario, result),
+            (std::vector<std::string>{d + "/steps.csv", d + "/agents.csv", d + "/world.csv"}));
+  Wall wall;
+  wall.points = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0)};
+  wall.thickness = 0.2;
+  scenario.walls = {wall};
+  scenario.map_file = "/maps/../maps/ward.yaml";
+  EXPECT_EQ(WriteEpisodeCsvs(d, scenario, result),
+            (std::vector<std::string>{d + "/steps.csv", d + "/agents.csv", d + "/world.csv",
+                                      d + "/walls.csv", d + "/map.txt"}));
+  EXPECT_EQ(MapFileLine(scenario), "map: /maps/ward.yaml\n");
+  std::ostringstream map;
+  map << std::ifstream(d + "/map.txt").rdbuf();
+  EXPECT_EQ(map.str(), "map: /maps/ward.yaml\n");
+  std::ostringstream walls;
+  walls << std::ifstream(d + "/walls.csv").rdbuf();
+  EXPECT_EQ(walls.str(), std::string(kWallsCsvHeader) + "\n0,0,0.2,0,0\n0,0,0.2,1,0\n");
+  for (const char* name : {"steps.csv", "agents.csv", "world.csv", "walls.csv", "map.txt"}) {
+    std::remove((d + "/" + name).c_str());
+  }
+  rmdir(dir);
 }
 
 TEST(OneLineTest, JoinsLines) {
