@@ -13,7 +13,8 @@
 # --workers N|IDS    predictor workers: enclaves worker_1..worker_N (default 2, 0..64), or
 #                    worker_<id> for each id of a comma-separated list of the workers'
 #                    --id values (e.g. w1,w2: worker_w1, worker_w2).
-# --robot            also an enclave for a real robot's driver (publishes odom, reads cmd_vel).
+# --robot            also an enclave for a real robot's driver (publishes odom, tf and map,
+#                    reads cmd_vel).
 # --operator         also an enclave for an operator's console (publishes goal_pose and
 #                    plan, reads the status, plan and marker topics).
 # --rtps-protection  governance rtps_protection_kind (default SIGN, as SROS2).
@@ -112,7 +113,8 @@ grants() {
   local pub=() sub=()
   case "$1" in
     simulator)  # sim_main.cc: the robot (odom, tf, clock) and a people tracker (detections)
-      pub=(rt/odom rt/tf rt/tf_static rt/sigmaplan/detections rt/sigmaplan/ground_truth rt/clock)
+      pub=(rt/odom rt/tf rt/tf_static rt/sigmaplan/detections rt/sigmaplan/ground_truth rt/clock
+           rt/map)
       sub=(rt/cmd_vel rt/sigmaplan/plan rt/sigmaplan/planner_status rt/odom) ;;
     estimator)  # estimator_main.cc
       pub=(rt/sigmaplan/beliefs rt/sigmaplan/estimator_status)
@@ -123,13 +125,14 @@ grants() {
       pub=(rt/cmd_vel rt/sigmaplan/plan rt/local_plan rt/sigmaplan/planner_status
            rt/sigmaplan/rollout_request rt/sigmaplan/sample_markers)
       sub=(rt/sigmaplan/beliefs rt/odom rt/tf rt/tf_static rt/goal_pose rt/plan
-           rt/sigmaplan/rollout_costs rt/sigmaplan/worker_status rt/cmd_vel) ;;
+           rt/sigmaplan/rollout_costs rt/sigmaplan/worker_status rt/cmd_vel rt/map) ;;
     worker_*)   # predictor_main.cc
       pub=(rt/sigmaplan/rollout_costs rt/sigmaplan/worker_status rt/sigmaplan/forecast
            rt/sigmaplan/forecast_markers)
-      sub=(rt/sigmaplan/rollout_request rt/sigmaplan/plan) ;;
-    robot)      # a real robot's driver and localiser in place of the simulator (docs/ROBOT.md)
-      pub=(rt/odom rt/tf rt/tf_static)
+      sub=(rt/sigmaplan/rollout_request rt/sigmaplan/plan rt/map) ;;
+    robot)      # a real robot's driver, localiser and map server in place of the simulator
+                # (docs/ROBOT.md)
+      pub=(rt/odom rt/tf rt/tf_static rt/map)
       sub=(rt/cmd_vel) ;;
     operator)   # goals (RViz "2D Goal Pose", a global planner's plan) and watching
       pub=(rt/goal_pose rt/plan)
@@ -137,7 +140,7 @@ grants() {
            rt/sigmaplan/beliefs rt/sigmaplan/estimator_status rt/sigmaplan/plan
            rt/sigmaplan/planner_status rt/sigmaplan/worker_status rt/sigmaplan/forecast
            rt/sigmaplan/forecast_markers rt/sigmaplan/sample_markers
-           rt/sigmaplan/ground_truth) ;;
+           rt/sigmaplan/ground_truth rt/map) ;;
     *) die "internal: no grants for role '$1'" ;;
   esac
   local t

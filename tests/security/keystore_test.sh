@@ -29,6 +29,7 @@ simulator   publish    rt/tf_static
 simulator   publish    rt/sigmaplan/detections
 simulator   publish    rt/sigmaplan/ground_truth
 simulator   publish    rt/clock
+simulator   publish    rt/map
 simulator   subscribe  rt/cmd_vel
 simulator   subscribe  rt/sigmaplan/plan
 simulator   subscribe  rt/sigmaplan/planner_status
@@ -52,15 +53,18 @@ planner     subscribe  rt/plan
 planner     subscribe  rt/sigmaplan/rollout_costs
 planner     subscribe  rt/sigmaplan/worker_status
 planner     subscribe  rt/cmd_vel
+planner     subscribe  rt/map
 worker_*    publish    rt/sigmaplan/rollout_costs
 worker_*    publish    rt/sigmaplan/worker_status
 worker_*    publish    rt/sigmaplan/forecast
 worker_*    publish    rt/sigmaplan/forecast_markers
 worker_*    subscribe  rt/sigmaplan/rollout_request
 worker_*    subscribe  rt/sigmaplan/plan
+worker_*    subscribe  rt/map
 robot       publish    rt/odom
 robot       publish    rt/tf
 robot       publish    rt/tf_static
+robot       publish    rt/map
 robot       subscribe  rt/cmd_vel
 operator    publish    rt/goal_pose
 operator    publish    rt/plan
@@ -81,6 +85,7 @@ operator    subscribe  rt/sigmaplan/forecast
 operator    subscribe  rt/sigmaplan/forecast_markers
 operator    subscribe  rt/sigmaplan/sample_markers
 operator    subscribe  rt/sigmaplan/ground_truth
+operator    subscribe  rt/map
 *           publish    ros_discovery_info
 *           subscribe  ros_discovery_info
 *           publish    rt/rosout
@@ -117,6 +122,7 @@ rt/odom                       simulator robot
 rt/tf                         simulator robot
 rt/tf_static                  simulator robot
 rt/goal_pose                  operator
+rt/map                        simulator robot
 EOF
 }
 
