@@ -648,34 +648,28 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     }
   }
   const T path_weight = static_cast<T>(params_.path_following.weight);
-  auto goal_cost = [&](T x, T y) {  // GoalAndPathCost's
-    T d2;
+  // GoalAndPathCost's, for every lane of a block.
+  auto goal_costs = [&](const LaneT& x, const LaneT& y, LaneT* out) {
     if (path != nullptr) {
-      T to_go;
-      const T off = path->Nearest(x, y, &to_go);
-      const T d = off + to_go;
-      return goal_weight * (linear ? d : d * d) + path_weight * off;
-    }
-    if (field != nullptr) {
-      const T d = field->Lookup<T>(x, y);
-      d2 = linear ? d : d * d;
-    } else {
-      const T gx = x - goal_x, gy = y - goal_y;
-      d2 = gx * gx + gy * gy;
-      if (linear) d2 = std::sqrt(d2);
-    }
-    return goal_weight * d2;
-  };
-  auto goal_costs = [&](const LaneT& x, const LaneT& y, LaneT* out) {  // goal_cost per lane
-    if (path == nullptr) {
-      for (int l = 0; l < N; ++l) (*out)[l] = goal_cost(x[l], y[l]);
+      LaneT off, to_go;
+      path->NearestLanes(x.v, y.v, N, off.v, to_go.v);
+      for (int l = 0; l < N; ++l) {
+        const T d = off[l] + to_go[l];
+        (*out)[l] = goal_weight * (linear ? d : d * d) + path_weight * off[l];
+      }
       return;
     }
-    LaneT off, to_go;
-    path->NearestLanes(x.v, y.v, N, off.v, to_go.v);
     for (int l = 0; l < N; ++l) {
-      const T d = off[l] + to_go[l];
-      (*out)[l] = goal_weight * (linear ? d : d * d) + path_weight * off[l];
+      T d2;
+      if (field != nullptr) {
+        const T d = field->Lookup<T>(x[l], y[l]);
+        d2 = linear ? d : d * d;
+      } else {
+        const T gx = x[l] - goal_x, gy = y[l] - goal_y;
+        d2 = gx * gx + gy * gy;
+        if (linear) d2 = std::sqrt(d2);
+      }
+      (*out)[l] = goal_weight * d2;
     }
   };
   long jittered = 0;

@@ -1,19 +1,16 @@
 #include "services/config/scenario_family.h"
 
-#include <google/protobuf/descriptor.h>
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "services/config/config_node.h"
 #include "services/config/scenario_config.h"
 #include "services/config/text_format_errors.h"
 
@@ -31,77 +28,8 @@ constexpr double kDefaultSpacing = 0.7;
 constexpr double kDefaultClearance = 1.0;
 constexpr char kInattentiveMode[] = "inattentive";
 
-template <typename T>
-std::string Show(T value) {
-  std::ostringstream os;
-  os << std::setprecision(12) << value;
-  return os.str();
-}
-
-/// A message of the parsed file, its field path and position, for the
-/// errors (the loader's Node in scenario_config.cc, reduced to what the
-/// groups need).
-class Place {
- public:
-  Place(const std::string* source, const pb::Message* message, const ParseInfoTree* tree,
-        std::string path, ParseLocation location)
-      : source_(source),
-        message_(message),
-        tree_(tree),
-        path_(std::move(path)),
-        location_(location) {}
-
-  Place Child(const pb::Message& child, const char* name, int index = -1) const {
-    const pb::FieldDescriptor* field = Field(name);
-    const ParseInfoTree* tree = tree_ ? tree_->GetTreeForNested(field, index) : nullptr;
-    return {source_, &child, tree, FieldPath(name, index), Location(field, index)};
-  }
-
-  [[noreturn]] void Fail(const char* name, const std::string& what) const {
-    const ParseLocation loc = Location(Field(name), -1);
-    throw ConfigError(Position(*source_, loc.line, loc.column) + ": " + FieldPath(name, -1) + ": " +
-                      what);
-  }
-
-  [[noreturn]] void FailHere(const std::string& what) const {
-    throw ConfigError(Position(*source_, location_.line, location_.column) + ": " + path_ + ": " +
-                      what);
-  }
-
- private:
-  const pb::FieldDescriptor* Field(const char* name) const {
-    const pb::FieldDescriptor* field = message_->GetDescriptor()->FindFieldByName(name);
-    if (field == nullptr) {
-      throw std::logic_error("scenario_family: no field " + std::string(name) + " in " +
-                             message_->GetDescriptor()->full_name());
-    }
-    return field;
-  }
-
-  ParseLocation Location(const pb::FieldDescriptor* field, int index) const {
-    if (field->is_repeated() && index < 0) {
-      if (message_->GetReflection()->FieldSize(*message_, field) == 0) return location_;
-      index = 0;
-    }
-    if (tree_ != nullptr) {
-      const ParseLocation loc = tree_->GetLocation(field, index);
-      if (loc.line >= 0) return loc;
-    }
-    return location_;
-  }
-
-  std::string FieldPath(const char* name, int index) const {
-    std::string p = path_.empty() ? std::string(name) : path_ + "." + name;
-    if (index >= 0) p += "[" + std::to_string(index) + "]";
-    return p;
-  }
-
-  const std::string* source_;
-  const pb::Message* message_;
-  const ParseInfoTree* tree_;
-  std::string path_;
-  ParseLocation location_;
-};
+using config_detail::Node;
+using config_detail::Show;
 
 // --- the generator -------------------------------------------------------------
 
@@ -145,14 +73,14 @@ struct Rect {
   double x_min{0.0}, x_max{0.0}, y_min{0.0}, y_max{0.0};
 };
 
-double Finite(const Place& place, const char* name, double value) {
+double Finite(const Node& place, const char* name, double value) {
   if (!std::isfinite(value)) place.Fail(name, "must be finite, got " + Show(value));
   return value;
 }
 
 /// Box `name` of `parent`; `area`: min < max on both axes (a region to draw in).
-Rect ReadBox(const Place& parent, const char* name, const cfg::Box& b, bool area) {
-  const Place place = parent.Child(b, name);
+Rect ReadBox(const Node& parent, const char* name, const cfg::Box& b, bool area) {
+  const Node place = parent.Child(b, name);
   if (!b.has_x_min()) place.Fail("x_min", "must be set");
   if (!b.has_x_max()) place.Fail("x_max", "must be set");
   if (!b.has_y_min()) place.Fail("y_min", "must be set");
@@ -175,8 +103,8 @@ Rect ReadBox(const Place& parent, const char* name, const cfg::Box& b, bool area
 
 enum class Bound { kNonNegative, kPositive };
 
-Interval ReadRange(const Place& parent, const char* name, const cfg::Range& m, Bound bound) {
-  const Place place = parent.Child(m, name);
+Interval ReadRange(const Node& parent, const char* name, const cfg::Range& m, Bound bound) {
+  const Node place = parent.Child(m, name);
   if (!m.has_min()) place.Fail("min", "must be set");
   if (!m.has_max()) place.Fail("max", "must be set");
   const Interval r{Finite(place, "min", m.min()), Finite(place, "max", m.max())};
@@ -197,9 +125,9 @@ struct Count {
   int hi{0};
 };
 
-Count ReadCount(const Place& parent, const cfg::CountRange* m, int limit, const char* what) {
+Count ReadCount(const Node& parent, const cfg::CountRange* m, int limit, const char* what) {
   if (m == nullptr) parent.Fail("count", "must be set");
-  const Place place = parent.Child(*m, "count");
+  const Node place = parent.Child(*m, "count");
   if (!m->has_min()) place.Fail("min", "must be set");
   if (!m->has_max()) place.Fail("max", "must be set");
   if (m->min() < 0) place.Fail("min", "must be >= 0, got " + Show(m->min()));
@@ -214,7 +142,7 @@ Count ReadCount(const Place& parent, const cfg::CountRange* m, int limit, const 
 }
 
 struct ObstacleGroup {
-  Place place;
+  Node place;
   Count count;
   Rect region;
   Interval radius;
@@ -222,7 +150,7 @@ struct ObstacleGroup {
 };
 
 struct CrowdGroup {
-  Place place;
+  Node place;
   Count count;
   Rect region;
   double spacing{kDefaultSpacing};
@@ -233,7 +161,7 @@ struct CrowdGroup {
   std::optional<Interval> enter_time;
 };
 
-double NonNegative(const Place& place, const char* name, double value) {
+double NonNegative(const Node& place, const char* name, double value) {
   Finite(place, name, value);
   if (!(value >= 0.0)) place.Fail(name, "must be >= 0, got " + Show(value));
   return value;
@@ -301,11 +229,11 @@ bool IsScenarioFamily(const cfg::Scenario& m) {
 cfg::Scenario DrawScenarioInstance(const cfg::Scenario& family, const ParseInfoTree* tree,
                                    const std::string& source_name,
                                    std::optional<std::uint64_t> seed) {
-  const Place root(&source_name, &family, tree, "", ParseLocation(0, 0));
-  const Place world = root.Child(family.world(), "world");
-  const Place agents = root.Child(family.agents(), "agents");
+  const Node root(&source_name, &family, tree, "", ParseLocation(0, 0));
+  const Node world = root.Child(family.world(), "world");
+  const Node agents = root.Child(family.agents(), "agents");
   if (!seed.has_value()) {
-    const Place first = family.world().random_obstacles_size() > 0
+    const Node first = family.world().random_obstacles_size() > 0
                             ? world.Child(family.world().random_obstacles(0), "random_obstacles", 0)
                             : agents.Child(family.agents().crowd(0), "crowd", 0);
     first.FailHere(
@@ -320,7 +248,7 @@ cfg::Scenario DrawScenarioInstance(const cfg::Scenario& family, const ParseInfoT
   long long most_obstacles = family.world().obstacles_size();
   for (int i = 0; i < family.world().random_obstacles_size(); ++i) {
     const cfg::RandomObstacles& m = family.world().random_obstacles(i);
-    const Place place = world.Child(m, "random_obstacles", i);
+    const Node place = world.Child(m, "random_obstacles", i);
     ObstacleGroup g{place, {}, {}, {}, kDefaultClearance};
     g.count = ReadCount(place, m.has_count() ? &m.count() : nullptr, kMaxFamilyObstacles,
                         "obstacles of an instance");
@@ -340,7 +268,7 @@ cfg::Scenario DrawScenarioInstance(const cfg::Scenario& family, const ParseInfoT
   long long most_people = family.agents().start_size() + family.agents().person_size();
   for (int i = 0; i < family.agents().crowd_size(); ++i) {
     const cfg::Crowd& m = family.agents().crowd(i);
-    const Place place = agents.Child(m, "crowd", i);
+    const Node place = agents.Child(m, "crowd", i);
     CrowdGroup g{place, {}, {}, kDefaultSpacing, {}, {}, {}, 0.0, {}};
     g.count = ReadCount(place, m.has_count() ? &m.count() : nullptr, kMaxFamilyPeople,
                         "people of an instance");

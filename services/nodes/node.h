@@ -126,6 +126,10 @@ struct NodeArgs {
 /// with it ("fastdds" or "cyclonedds"); --backend overrides it, and it
 /// overrides the pipeline file's transport.backend.
 inline constexpr const char* kBackendEnv = "SIGMAPLAN_DDS_BACKEND";
+/// [m] Odometry, beliefs, tf and maps further out (any axis) are refused by
+/// the planner and its workers alike: no robot or person is there, and every
+/// cost would be meaningless (float rollouts).
+inline constexpr double kMaxPositionCoordinate = 1e6;
 
 /// Parses argv for `role`: --config FILE, --domain ID, --backend NAME and
 /// the role's `extra` flags; "sim" also refuses a pipeline file naming a

@@ -30,9 +30,6 @@ namespace {
 constexpr const char* kRole = "planner";
 /// Goals further out than this [m] on either axis are refused.
 constexpr double kMaxGoalCoordinate = 1e6;
-/// [m] Odometry and beliefs further out (any axis) are refused: no robot or
-/// person is there, and every cost would be meaningless (float rollouts).
-constexpr double kMaxPositionCoordinate = 1e6;
 
 /// sigmaplan/sample_markers: how many sampled trajectories, how often.
 struct SampleMarkerFlags {

@@ -21,8 +21,6 @@ constexpr const char* kRole = "predictor";
 /// kMarkerLifetimeNs after the last forecast (a stopped planner's vanish).
 constexpr int kMarkerEvery = 10;
 constexpr std::int64_t kMarkerLifetimeNs = 1'000'000'000;
-/// [m] A map reaching further is refused (the planner's bound on positions).
-constexpr double kMaxMapCoordinate = 1e6;
 
 class WorkerNode {
  public:
@@ -151,7 +149,7 @@ class WorkerNode {
   /// A map on `map`, checked as the planner checks it; taken by the loop.
   void OnMap(const msgs::OccupancyGrid& m) {
     if (const std::optional<MapRejection> r =
-            CheckMap(m, config_.planner.frame_id, kMaxMapCoordinate)) {
+            CheckMap(m, config_.planner.frame_id, kMaxPositionCoordinate)) {
       Reject(r->counter, r->what);
       return;
     }

@@ -57,6 +57,18 @@ Participant& Get(const std::string& backend, const std::string& role) {
   return Participants::Get(backend, role);
 }
 
+/// Waits up to kMatchTimeout for `writer` and `reader` to match each other;
+/// whether they did.
+template <class W, class R>
+bool WaitForMatch(const W& writer, const R& reader) {
+  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
+  while ((writer.matched() < 1 || reader.matched() < 1) &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return writer.matched() >= 1 && reader.matched() >= 1;
+}
+
 /// Sends `message` from a to b and returns what b received.
 template <class T>
 T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, const T& message) {
@@ -69,12 +81,7 @@ T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, con
     cv.notify_all();
   });
   auto writer = a.CreateWriter<T>(topic, kRos2Default);
-  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
-  while ((writer->matched() < 1 || reader->matched() < 1) &&
-         std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  EXPECT_TRUE(writer->matched() >= 1 && reader->matched() >= 1) << "no match on " << topic;
+  EXPECT_TRUE(WaitForMatch(*writer, *reader)) << "no match on " << topic;
   EXPECT_TRUE(writer->Write(message));
   std::unique_lock<std::mutex> lock(mutex);
   EXPECT_TRUE(cv.wait_for(lock, kReceiveTimeout, [&] { return received.has_value(); }))
@@ -344,12 +351,7 @@ void RefusesLongWorkerIds(Participant& a, Participant& b, const std::string& top
         cv.notify_all();
       });
   auto writer = a.CreateWriter<T>(topic, kRos2Default);
-  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
-  while ((writer->matched() < 1 || reader->matched() < 1) &&
-         std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_TRUE(writer->matched() >= 1 && reader->matched() >= 1) << "no match on " << topic;
+  ASSERT_TRUE(WaitForMatch(*writer, *reader)) << "no match on " << topic;
   const std::string longest(msgs::kMaxWorkerIdLength, 'w');
   EXPECT_TRUE(writer->Write(make(longest + "w")));
   EXPECT_TRUE(writer->Write(make(longest)));
@@ -523,12 +525,7 @@ TEST_P(Transport, OccupancyGridOfTheWrongShapeIsRefused) {
                         });
   auto writer = Get(GetParam().writer, "a")
                     .CreateWriter<msgs::OccupancyGrid>("rt/test_map_shape", kRos2Default);
-  const auto give_up = std::chrono::steady_clock::now() + kMatchTimeout;
-  while ((writer->matched() < 1 || reader->matched() < 1) &&
-         std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_TRUE(writer->matched() >= 1 && reader->matched() >= 1);
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
   msgs::OccupancyGrid bad = SmallMap();
   bad.data.pop_back();
   EXPECT_TRUE(writer->Write(bad));
