@@ -59,6 +59,11 @@ class GoalField {
   T Lookup(T x, T y) const {
     return grid_.Lookup<T>(x, y);
   }
+  /// Lookup of N points at once (the batched rollouts' lanes), vectorised.
+  template <typename T, int N>
+  void LookupLanes(const T* x, const T* y, T* distance) const {
+    grid_.LookupLanes<T>(x, y, distance, N);
+  }
 
   const Eigen::Vector2d& goal() const { return goal_; }
   int nx() const { return grid_.nx(); }

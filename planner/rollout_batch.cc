@@ -307,106 +307,86 @@ void BatchRolloutEvaluator::AgentVelocity(const T* px, const T* py, const T* rx,
     hx[l] = nominal.ux[l];
     hy[l] = nominal.uy[l];
   }
-  bool any_field = false;  // whether a lane is within an obstacle's field
-  if (const DistanceField* map = params_.cost.map.get()) {
-    // With walls: lane by lane, the nearest circle by centre distance or the
-    // walls where they are closer (ObstacleField's choice).
+  // Squared distance to the nearest obstacle (sqrt is monotonic): the
+  // minimum over obstacles, with no per-lane bookkeeping of which one.
+  constexpr T kInf = std::numeric_limits<T>::infinity();
+  T best2[N];
+  for (int l = 0; l < N; ++l) best2[l] = kInf;
+  for (const Circle& c : obstacles_) {
+    const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
     for (int l = 0; l < N; ++l) {
-      T best2 = std::numeric_limits<T>::infinity(), ox = 0, oy = 0, orad = 0;
-      for (const Circle& c : obstacles_) {
-        const T cx = static_cast<T>(c.center.x()), cy = static_cast<T>(c.center.y());
-        const T dx = px[l] - cx, dy = py[l] - cy;
-        const T d2 = dx * dx + dy * dy;
-        if (d2 < best2) {
-          best2 = d2;
-          ox = cx;
-          oy = cy;
-          orad = static_cast<T>(c.radius);
-        }
-      }
-      const T best = std::sqrt(best2);
-      const bool circle = best < radius;
-      // The walls' direction (four more lookups) only where they count.
-      const T h = map->Lookup<T>(px[l], py[l]);
-      bool wall = false;
-      if (h < radius && (!circle || h < best - orad)) {
-        T gx, gy;
-        map->Gradient<T>(px[l], py[l], &gx, &gy);
-        const T g = std::sqrt(gx * gx + gy * gy);
-        if (g > T(0)) {
-          const T t = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor));
-          hx[l] += t * (gx / g);
-          hy[l] += t * (gy / g);
-          any_field = true;
-          wall = true;
-        }
-      }
-      if (!wall && circle) {
-        const T clearance = std::max(best - orad, distance_floor);
-        const T t = gain * fast::TanhNonNegative(T(1) / clearance);
-        const T inv = T(1) / std::max(best, distance_floor);
-        hx[l] += t * (px[l] - ox) * inv;
-        hy[l] += t * (py[l] - oy) * inv;
-        any_field = true;
-      }
+      const T dx = px[l] - cx, dy = py[l] - cy;
+      best2[l] = std::min(best2[l], dx * dx + dy * dy);
     }
-  } else if (!obstacles_.empty()) {
-    // Squared distance to the nearest obstacle (sqrt is monotonic): the
-    // minimum over obstacles, with no per-lane bookkeeping of which one.
-    const Circle& first = obstacles_.front();
-    const T fx = static_cast<T>(first.center.x()), fy = static_cast<T>(first.center.y());
-    T best2[N];
+  }
+  // No lane within the nearest obstacle's influence: the field is zero
+  // there (inv = 0), so its tanh and divisions are skipped.
+  // (Squared, with a margin above rounding; the lanes test exactly.)
+  const T radius2 = radius * radius * T(1.0001);
+  MaskInt<T> near = 0;
+  for (int l = 0; l < N; ++l) near |= best2[l] < radius2 ? 1 : 0;
+  T ox[N], oy[N], orad[N];  // read only where some lane is near (orad: also by the walls)
+  if (near == 0) {
+    for (int l = 0; l < N; ++l) orad[l] = T(0);
+  } else {
+    // Which obstacle: the first at that squared distance (bit for bit the
+    // same), found from the last back. Blends as 0/1 products: GCC makes
+    // a select of a running value a masked store, slow here.
+    const Circle& last = obstacles_.back();
     for (int l = 0; l < N; ++l) {
-      const T dx = px[l] - fx, dy = py[l] - fy;
-      best2[l] = dx * dx + dy * dy;
+      ox[l] = static_cast<T>(last.center.x());
+      oy[l] = static_cast<T>(last.center.y());
+      orad[l] = static_cast<T>(last.radius);
     }
-    for (size_t c = 1; c < obstacles_.size(); ++c) {
+    for (int c = static_cast<int>(obstacles_.size()) - 2; c >= 0; --c) {
       const T cx = static_cast<T>(obstacles_[c].center.x());
       const T cy = static_cast<T>(obstacles_[c].center.y());
+      const T cr = static_cast<T>(obstacles_[c].radius);
       for (int l = 0; l < N; ++l) {
         const T dx = px[l] - cx, dy = py[l] - cy;
-        best2[l] = std::min(best2[l], dx * dx + dy * dy);
+        const T is = dx * dx + dy * dy == best2[l] ? T(1) : T(0);
+        ox[l] = is * cx + (T(1) - is) * ox[l];
+        oy[l] = is * cy + (T(1) - is) * oy[l];
+        orad[l] = is * cr + (T(1) - is) * orad[l];
       }
     }
-    // No lane within the nearest obstacle's influence: the field is zero
-    // there (inv = 0), so its tanh and divisions are skipped.
-    // (Squared, with a margin above rounding; the lanes test exactly.)
-    const T radius2 = radius * radius * T(1.0001);
-    MaskInt<T> near = 0;
-    for (int l = 0; l < N; ++l) near |= best2[l] < radius2 ? 1 : 0;
-    const bool any_near = near != 0;
-    any_field = any_near;
-    if (any_near) {
-      // Which obstacle: the first at that squared distance (bit for bit the
-      // same), found from the last back. Blends as 0/1 products: GCC makes
-      // a select of a running value a masked store, slow here.
-      const Circle& last = obstacles_.back();
-      T ox[N], oy[N], orad[N];
-      for (int l = 0; l < N; ++l) {
-        ox[l] = static_cast<T>(last.center.x());
-        oy[l] = static_cast<T>(last.center.y());
-        orad[l] = static_cast<T>(last.radius);
-      }
-      for (int c = static_cast<int>(obstacles_.size()) - 2; c >= 0; --c) {
-        const T cx = static_cast<T>(obstacles_[c].center.x());
-        const T cy = static_cast<T>(obstacles_[c].center.y());
-        const T cr = static_cast<T>(obstacles_[c].radius);
-        for (int l = 0; l < N; ++l) {
-          const T dx = px[l] - cx, dy = py[l] - cy;
-          const T is = dx * dx + dy * dy == best2[l] ? T(1) : T(0);
-          ox[l] = is * cx + (T(1) - is) * ox[l];
-          oy[l] = is * cy + (T(1) - is) * oy[l];
-          orad[l] = is * cr + (T(1) - is) * orad[l];
-        }
-      }
-      for (int l = 0; l < N; ++l) {
-        const T best = std::sqrt(best2[l]);
-        const T clearance = std::max(best - orad[l], distance_floor);
-        const T t = gain * fast::TanhNonNegative(T(1) / clearance);
-        const T inv = best < radius ? T(1) / std::max(best, distance_floor) : T(0);
-        hx[l] += t * (px[l] - ox[l]) * inv;
-        hy[l] += t * (py[l] - oy[l]) * inv;
-      }
+  }
+  // The walls of a map: their distance and direction in every lane (one
+  // interpolation), used where some lane is within their influence.
+  const DistanceField* map = params_.cost.map.get();
+  T wall_distance[N], gx[N], gy[N];
+  MaskInt<T> wall_near = 0;
+  if (map != nullptr) {
+    map->AwayLanes<T, N>(px, py, wall_distance, gx, gy);
+    for (int l = 0; l < N; ++l) wall_near |= wall_distance[l] < radius ? 1 : 0;
+  }
+  const bool any_field = near != 0 || wall_near != 0;
+  T circle_weight[N];  // 1 where the nearest circle's field applies
+  for (int l = 0; l < N; ++l) circle_weight[l] = T(1);
+  if (wall_near != 0) {
+    // The walls where they are nearer than the nearest circle's boundary
+    // and have a direction (ObstacleField's choice); the circle elsewhere.
+    for (int l = 0; l < N; ++l) {
+      const T best = std::sqrt(best2[l]);
+      const T h = wall_distance[l];
+      const T g = std::sqrt(gx[l] * gx[l] + gy[l] * gy[l]);
+      const bool circle = best < radius;
+      const T wall = h < radius && g > T(0) && (!circle || h < best - orad[l]) ? T(1) : T(0);
+      const T tw = gain * fast::TanhNonNegative(T(1) / std::max(h, distance_floor));
+      const T along = wall * tw / (g > T(0) ? g : T(1));
+      hx[l] += along * gx[l];
+      hy[l] += along * gy[l];
+      circle_weight[l] = T(1) - wall;
+    }
+  }
+  if (near != 0) {
+    for (int l = 0; l < N; ++l) {
+      const T best = std::sqrt(best2[l]);
+      const T clearance = std::max(best - orad[l], distance_floor);
+      const T t = circle_weight[l] * gain * fast::TanhNonNegative(T(1) / clearance);
+      const T inv = best < radius ? T(1) / std::max(best, distance_floor) : T(0);
+      hx[l] += t * (px[l] - ox[l]) * inv;
+      hy[l] += t * (py[l] - oy[l]) * inv;
     }
   }
   // Mode: the first whose activations all hold. Masks are 0 / 1 values (not
@@ -659,17 +639,16 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       }
       return;
     }
+    if (field != nullptr) {
+      LaneT d;
+      field->LookupLanes<T, N>(x.v, y.v, d.v);
+      for (int l = 0; l < N; ++l) (*out)[l] = goal_weight * (linear ? d[l] : d[l] * d[l]);
+      return;
+    }
     for (int l = 0; l < N; ++l) {
-      T d2;
-      if (field != nullptr) {
-        const T d = field->Lookup<T>(x[l], y[l]);
-        d2 = linear ? d : d * d;
-      } else {
-        const T gx = x[l] - goal_x, gy = y[l] - goal_y;
-        d2 = gx * gx + gy * gy;
-        if (linear) d2 = std::sqrt(d2);
-      }
-      (*out)[l] = goal_weight * d2;
+      const T gx = x[l] - goal_x, gy = y[l] - goal_y;
+      const T d2 = gx * gx + gy * gy;
+      (*out)[l] = goal_weight * (linear ? std::sqrt(d2) : d2);
     }
   };
   long jittered = 0;
@@ -859,11 +838,11 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
     if (agents > 0) {
       if (cost.risk_form == RiskForm::kMin) {
         const T weight = static_cast<T>(AgentWeightAt(cost, k));
-        for (int l = 0; l < N; ++l) {
-          T lo = b->lcb[0][l];
-          for (int a = 1; a < agents; ++a) lo = std::min(lo, b->lcb[a][l]);
-          qh[l] = barrier(weight, lo);
+        LaneT lo = b->lcb[0];  // the minimum over agents, lanes innermost
+        for (int a = 1; a < agents; ++a) {
+          for (int l = 0; l < N; ++l) lo[l] = std::min(lo[l], b->lcb[a][l]);
         }
+        for (int l = 0; l < N; ++l) qh[l] = barrier(weight, lo[l]);
       } else {
         const T wa = static_cast<T>(AgentWeightAt(cost, k) / agents);
         for (int a = 0; a < agents; ++a) {
@@ -875,7 +854,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       LaneT clear = Broadcast(std::numeric_limits<T>::infinity());
       const T robot_radius = static_cast<T>(cost.robot_radius);
       if (cost.map) {
-        for (int l = 0; l < N; ++l) clear[l] = cost.map->Lookup<T>(rx[l], ry[l]) - robot_radius;
+        cost.map->LookupLanes<T, N>(rx.v, ry.v, clear.v);
+        for (int l = 0; l < N; ++l) clear[l] -= robot_radius;
       }
       for (const Circle& c : obstacles_) {
         const T sub = cost.obstacle_center_distance ? T(0) : static_cast<T>(c.radius);

@@ -93,10 +93,9 @@ Eigen::Vector2d ObstacleField(const AgentModelParams& params, const Eigen::Vecto
   const bool circle = nearest != nullptr && best < params.influence_radius;
   if (map != nullptr) {
     // The direction only where the walls are near and nearer than the circle.
-    const double h = map->Distance(p_agent);
+    double h, gx, gy;
+    map->Away(p_agent.x(), p_agent.y(), &h, &gx, &gy);
     if (h < params.influence_radius && (!circle || h < best - nearest->radius)) {
-      double gx, gy;
-      map->Gradient(p_agent.x(), p_agent.y(), &gx, &gy);
       const double g = std::sqrt(gx * gx + gy * gy);
       if (g > 0.0) {
         return params.gain * std::tanh(1.0 / std::max(h, kDistanceFloor)) *

@@ -47,22 +47,24 @@ class DistanceField {
     return grid_.Lookup<T>(x, y);
   }
 
-  /// The distance at (x, y) and the direction away from the nearest wall
-  /// (central differences half a cell either side; not normalised, zero
-  /// where the field is flat), in T: the people's obstacle field.
+  /// The distance at (x, y) and the direction away from the nearest wall:
+  /// the gradient of the interpolated distance (not normalised; zero where
+  /// the field is flat), from the same cell as the distance: the people's
+  /// obstacle field.
   template <typename T>
   void Away(T x, T y, T* distance, T* gx, T* gy) const {
-    *distance = Lookup<T>(x, y);
-    Gradient<T>(x, y, gx, gy);
+    *distance = grid_.LookupWithGradient<T>(x, y, gx, gy);
   }
 
-  /// Away's direction alone (four lookups): for callers that need it only
-  /// where the distance says a wall is near.
-  template <typename T>
-  void Gradient(T x, T y, T* gx, T* gy) const {
-    const T e = static_cast<T>(0.5 * resolution_);
-    *gx = Lookup<T>(x + e, y) - Lookup<T>(x - e, y);
-    *gy = Lookup<T>(x, y + e) - Lookup<T>(x, y - e);
+  /// Lookup of N points at once (the batched rollouts' lanes), vectorised.
+  template <typename T, int N>
+  void LookupLanes(const T* x, const T* y, T* distance) const {
+    grid_.LookupLanes<T>(x, y, distance, N);
+  }
+  /// Away of N points at once, vectorised.
+  template <typename T, int N>
+  void AwayLanes(const T* x, const T* y, T* distance, T* gx, T* gy) const {
+    grid_.LookupWithGradientLanes<T>(x, y, distance, gx, gy, N);
   }
 
   /// Whether the cell holding p is an obstacle (false outside the grid).

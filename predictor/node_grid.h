@@ -30,22 +30,34 @@ class NodeGrid {
   /// the grid plus the straight distance to it. Inline: hot loops call it.
   template <typename T>
   T Lookup(T x, T y) const {
-    const T h = static_cast<T>(h_);
-    const T x0 = static_cast<T>(x0_), y0 = static_cast<T>(y0_);
-    const T x1 = x0 + h * static_cast<T>(nx_ - 1), y1 = y0 + h * static_cast<T>(ny_ - 1);
-    // A NaN coordinate lands on the grid's edge and the straight part keeps
-    // the NaN (as fmin(fmax(x, x0), x1), but inline: fminf and fmaxf are
-    // calls without -ffinite-math-only).
-    const T cx = x > x0 ? (x < x1 ? x : x1) : x0, cy = y > y0 ? (y < y1 ? y : y1) : y0;
-    const T outside = std::sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy));
-    const T fx = (cx - x0) / h, fy = (cy - y0) / h;
-    const int i = std::min(static_cast<int>(fx), nx_ - 2);
-    const int j = std::min(static_cast<int>(fy), ny_ - 2);
-    const T tx = fx - static_cast<T>(i), ty = fy - static_cast<T>(j);
-    const T* v = Values<T>() + static_cast<std::size_t>(j) * nx_ + i;
-    const T bottom = v[0] + tx * (v[1] - v[0]);
-    const T top = v[nx_] + tx * (v[nx_ + 1] - v[nx_]);
-    return bottom + ty * (top - bottom) + outside;
+    return Frame<T>(*this).At(x, y);
+  }
+
+  /// Lookup of n points at once, out[l] = Lookup(x[l], y[l]): the same
+  /// arithmetic from locals, so that the compiler vectorises the loop (with
+  /// gathers) instead of reloading the members after every store.
+  template <typename T>
+  void LookupLanes(const T* __restrict x, const T* __restrict y, T* __restrict out,
+                   int n) const {
+    const Frame<T> frame(*this);
+    for (int l = 0; l < n; ++l) out[l] = frame.At(x[l], y[l]);
+  }
+
+  /// Lookup, and the gradient of the same interpolant: inside, the bilinear
+  /// patch's derivatives (constant across a cell along its own axis);
+  /// outside, the straight part's along an axis clamped to the grid.
+  template <typename T>
+  T LookupWithGradient(T x, T y, T* gx, T* gy) const {
+    return Frame<T>(*this).At(x, y, gx, gy);
+  }
+
+  /// LookupWithGradient of n points at once, vectorised as LookupLanes.
+  template <typename T>
+  void LookupWithGradientLanes(const T* __restrict x, const T* __restrict y,
+                               T* __restrict out, T* __restrict gx, T* __restrict gy,
+                               int n) const {
+    const Frame<T> frame(*this);
+    for (int l = 0; l < n; ++l) out[l] = frame.At(x[l], y[l], &gx[l], &gy[l]);
   }
 
   int nx() const { return nx_; }
@@ -64,6 +76,52 @@ class NodeGrid {
       return value_.data();
     }
   }
+
+  // The grid's geometry in T, and the values: what one lookup reads.
+  template <typename T>
+  struct Frame {
+    explicit Frame(const NodeGrid& g)
+        : x0(static_cast<T>(g.x0_)),
+          y0(static_cast<T>(g.y0_)),
+          h(static_cast<T>(g.h_)),
+          x1(x0 + h * static_cast<T>(g.nx_ - 1)),
+          y1(y0 + h * static_cast<T>(g.ny_ - 1)),
+          nx(g.nx_),
+          ny(g.ny_),
+          v(g.Values<T>()) {}
+
+    T At(T x, T y) const {
+      T gx, gy;
+      return At(x, y, &gx, &gy);  // the gradient's arithmetic is dead here: removed
+    }
+
+    T At(T x, T y, T* gx, T* gy) const {
+      // A NaN coordinate lands on the grid's edge and the straight part
+      // keeps the NaN (as fmin(fmax(x, x0), x1), but inline: fminf and fmaxf
+      // are calls without -ffinite-math-only).
+      const T cx = x > x0 ? (x < x1 ? x : x1) : x0, cy = y > y0 ? (y < y1 ? y : y1) : y0;
+      const T ox = x - cx, oy = y - cy;
+      const T outside = std::sqrt(ox * ox + oy * oy);
+      const T fx = (cx - x0) / h, fy = (cy - y0) / h;
+      const int i = std::min(static_cast<int>(fx), nx - 2);
+      const int j = std::min(static_cast<int>(fy), ny - 2);
+      const T tx = fx - static_cast<T>(i), ty = fy - static_cast<T>(j);
+      // 32-bit offsets (the grid has fewer than 2^31 nodes): gathers with
+      // 32-bit indices hold twice the lanes.
+      const int at = j * nx + i;
+      const T v00 = v[at], v10 = v[at + 1], v01 = v[at + nx], v11 = v[at + nx + 1];
+      const T bottom = v00 + tx * (v10 - v00);
+      const T top = v01 + tx * (v11 - v01);
+      const T inv_h = T(1) / h;
+      *gx = ox != T(0) ? ox / outside : ((v10 - v00) + ty * ((v11 - v01) - (v10 - v00))) * inv_h;
+      *gy = oy != T(0) ? oy / outside : (top - bottom) * inv_h;
+      return bottom + ty * (top - bottom) + outside;
+    }
+
+    T x0, y0, h, x1, y1;
+    int nx, ny;
+    const T* v;
+  };
 
   double x0_{0.0}, y0_{0.0}, h_{0.1};
   int nx_{0}, ny_{0};

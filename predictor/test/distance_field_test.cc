@@ -65,6 +65,52 @@ TEST(DistanceField, WallBoundaryAndUnknownCells) {
   EXPECT_NEAR(open.Distance({0.0, 0.0}), std::hypot(40, 40) * 0.05, 1e-12);
 }
 
+// Away's direction is the gradient of the interpolated distance: against
+// central differences of Distance (step 1e-6 m, inside one cell: the
+// interpolant is smooth there; error of the difference ~1e-10), inside and
+// outside the grid (seed printed); the lanes give the scalar values.
+TEST(DistanceField, AwayIsTheGradientOfTheDistance) {
+  constexpr std::uint32_t kSeed = 20261221;
+  constexpr double kStep = 1e-6;        // [m]
+  constexpr double kGradientTol = 1e-6;  // difference quotient: rounding / kStep
+  std::cout << "seed " << kSeed << "\n";
+  std::mt19937 rng(kSeed);
+  OccupancyGrid g = testing::FreeGrid(0.1, {-1.0, 2.0}, 30, 20);
+  for (int n = 0; n < 12; ++n) g.cells[rng() % g.cells.size()] = 100;
+  const DistanceField field(g);
+  std::uniform_real_distribution<double> ux(-2.0, 3.0), uy(1.0, 5.0);  // the grid: x [-1, 2], y [2, 4]
+  constexpr int kLanes = 8;
+  float xf[kLanes], yf[kLanes], df[kLanes], gxf[kLanes], gyf[kLanes];
+  int checked = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double x = ux(rng), y = uy(rng);
+    // Node lines are at cell centres: stay a step away from them.
+    const double fx = (x - (g.origin.x() + 0.05)) / 0.1, fy = (y - (g.origin.y() + 0.05)) / 0.1;
+    if (std::abs(fx - std::round(fx)) < 1e-3 || std::abs(fy - std::round(fy)) < 1e-3) continue;
+    double d, gx, gy;
+    field.Away(x, y, &d, &gx, &gy);
+    EXPECT_EQ(d, field.Distance({x, y}));
+    const double dx = (field.Distance({x + kStep, y}) - field.Distance({x - kStep, y})) / (2 * kStep);
+    const double dy = (field.Distance({x, y + kStep}) - field.Distance({x, y - kStep})) / (2 * kStep);
+    EXPECT_NEAR(gx, dx, kGradientTol) << x << ", " << y;
+    EXPECT_NEAR(gy, dy, kGradientTol) << x << ", " << y;
+    const int l = checked++ % kLanes;
+    xf[l] = static_cast<float>(x);
+    yf[l] = static_cast<float>(y);
+    if (l == kLanes - 1) {
+      field.AwayLanes<float, kLanes>(xf, yf, df, gxf, gyf);
+      for (int q = 0; q < kLanes; ++q) {
+        float d1, gx1, gy1;
+        field.Away(xf[q], yf[q], &d1, &gx1, &gy1);
+        EXPECT_EQ(df[q], d1);
+        EXPECT_EQ(gxf[q], gx1);
+        EXPECT_EQ(gyf[q], gy1);
+      }
+    }
+  }
+  EXPECT_GT(checked, 300);
+}
+
 TEST(DistanceField, RefusesBadGrids) {
   OccupancyGrid g;
   g.width = 4;
