@@ -699,18 +699,32 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           // until a lane's robot comes within attention range of a point
           // whose mode decides the step: then the block goes its own way.
           bool near = false;
-          if (switching != Switching::kNever) {
+          if (switching != Switching::kNever && attention_range2_ >= 0.0) {
             const Sigma2& shared = shared_sigma_[k][a];
             const int points = switching == Switching::kMean ? 1 : kSigma2;
+            auto point = [&](int i) -> const Eigen::Vector2d& {
+              return switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
+            };
+            // Any lane within range of a point: first of the disc around
+            // point 0 that holds them all (triangle inequality; a margin
+            // above rounding), then exactly.
+            double spread2 = 0.0;
+            for (int i = 1; i < points; ++i) {
+              spread2 = std::max(spread2, (point(i) - point(0)).squaredNorm());
+            }
+            const double reach = std::sqrt(attention_range2_) + std::sqrt(spread2);
             std::int64_t any = 0;
-            for (int i = 0; i < points; ++i) {
-              const Eigen::Vector2d p =
-                  switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
+            auto within = [&](const Eigen::Vector2d& p, double range2) {
               const double x = p.x(), y = p.y();
               for (int l = 0; l < N; ++l) {
                 const double tx = rx[l] - x, ty = ry[l] - y;
-                any |= tx * tx + ty * ty <= attention_range2_ ? 1 : 0;
+                any |= tx * tx + ty * ty <= range2 ? 1 : 0;
               }
+            };
+            within(point(0), reach * reach * (1.0 + 1e-9));
+            if (any != 0 && points > 1) {
+              any = 0;
+              for (int i = 0; i < points; ++i) within(point(i), attention_range2_);
             }
             near = any != 0;
           }
