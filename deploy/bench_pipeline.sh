@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Benchmark of the real-time pipeline on this host: case 1 for 60 s at
-# 20 Hz (1200 steps) with two predictor workers, for M = 500 and M = 2000.
+# Benchmark of the real-time pipeline on this host: case 1 (or, with
+# PIPELINE_CASE=hospital, case 2) for 60 s at 20 Hz (1200 steps) with two
+# predictor workers, for M = 500 and M = 2000.
 # Per M it reports detection -> cmd_vel latency p50/p99, missed periods and
 # control rate (from the simulator), and where the planner's time went: a
 # shard's round trip to a worker, the worker's compute time, the transport
@@ -13,6 +14,7 @@
 # and the planner over the run.
 # Usage: deploy/bench_pipeline.sh [M...]   (default: 500 2000)
 # Env: OUT (default out/bench_pipeline), SECONDS_PER_RUN (default 60),
+#      PIPELINE_CASE (case1, the default, or hospital),
 #      VENDOR_CONFIGS (default "fastdds"; e.g. "fastdds cyclonedds mixed"),
 #      SECURITY (default "off"; "off on" also runs every process with DDS
 #      Security: a keystore in OUT/keystore, deploy/security/),
@@ -71,7 +73,7 @@ for m in "${samples[@]}"; do
   run="${out}/${vendors}_m${m}"
   [ "${security}" = on ] && run="${out}/${vendors}_secure_m${m}"
   mkdir -p "${run}"
-  pipeline_long_run "${run}" "${steps}" -e "s/^  samples: .*/  samples: ${m}/"
+  pipeline_long_run "${run}" "${steps}" -e "s/^\( *\)samples: [0-9]*/\1samples: ${m}/"
   cfg="${run}/pipeline.pbtxt"
   echo "bench: ${vendors}, security ${security}, M = ${m}, ${seconds} s real time (logs in ${run}/)"
   PIPELINE_LOGS="${run}"

@@ -6,8 +6,9 @@
 #   pipeline_backend VENDORS ROLE      the --backend of ROLE in a vendor
 #                                      configuration (below)
 #   pipeline_role VENDORS NAME ROLE ARGS...  pipeline_start with that --backend
-#   pipeline_long_run DIR STEPS [SED_ARGS...]  case-1 configuration files
-#                                      for a run of STEPS steps (below)
+#   pipeline_long_run DIR STEPS [SED_ARGS...]  configuration files of case 1
+#                                      (or PIPELINE_CASE=hospital) for a run
+#                                      of STEPS steps (below)
 #   pipeline_check PREFIX SIM_STATUS   after the simulator ran (its log in
 #                                      ${PIPELINE_LOGS}/sim.log): each role no
 #                                      longer running and a failed simulator,
@@ -89,24 +90,40 @@ pipeline_role() {
   pipeline_start "${name}" "${role}" --backend "${backend}" "$@"
 }
 
-# pipeline_long_run DIR STEPS [SED_ARGS...]: DIR/scenario.pbtxt, case 1 of
-# the pipeline for STEPS steps with the goal out of reach (at the goal the
-# planner would stop planning), edited further by SED_ARGS (sed -e ...), and
-# DIR/pipeline.pbtxt naming it, all paths absolute. DIR must be absolute;
-# run from the repository root.
+# pipeline_long_run DIR STEPS [SED_ARGS...]: DIR/scenario.pbtxt, the
+# pipeline's scenario for STEPS steps, edited further by SED_ARGS (sed -e
+# ...), and DIR/pipeline.pbtxt naming it, all paths absolute. The scenario is
+# case 1 with the goal out of reach (at the goal the planner would stop
+# planning), or with PIPELINE_CASE=hospital the hospital as it is (robot 1's
+# goal far down the corridor). DIR must be absolute; run from the repository
+# root.
 pipeline_long_run() {
-  local dir="$1" steps="$2" root
+  local dir="$1" steps="$2" root scenario config
   shift 2
   root="$(pwd)"
-  sed -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
-    -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" "$@" \
-    deploy/config/case1_pipeline.pbtxt > "${dir}/scenario.pbtxt"
-  if ! grep -q "^goal { x: -100000" "${dir}/scenario.pbtxt"; then
-    echo "pipeline_long_run: no goal line to move in case1_pipeline.pbtxt" >&2
-    return 2
-  fi
+  case "${PIPELINE_CASE:-case1}" in
+    case1)
+      scenario=deploy/config/case1_pipeline.pbtxt config=deploy/config/pipeline_case1.pbtxt
+      sed -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
+        -e "s/^goal { .* }/goal { x: -100000 y: -100000 }/" "$@" "${scenario}" > "${dir}/scenario.pbtxt"
+      if ! grep -q "^goal { x: -100000" "${dir}/scenario.pbtxt"; then
+        echo "pipeline_long_run: no goal line to move in ${scenario}" >&2
+        return 2
+      fi
+      ;;
+    hospital)
+      scenario=deploy/config/hospital.pbtxt config=deploy/config/pipeline_hospital.pbtxt
+      sed -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
+        -e "s#map: \"hospital/#map: \"${root}/deploy/config/hospital/#" "$@" "${scenario}" \
+        > "${dir}/scenario.pbtxt"
+      ;;
+    *)
+      echo "pipeline_long_run: PIPELINE_CASE is case1 or hospital, not '${PIPELINE_CASE}'" >&2
+      return 2
+      ;;
+  esac
   sed -e "s#^scenario: .*#scenario: \"${dir}/scenario.pbtxt\"#" \
     -e "s#: \"\.\./dds/#: \"${root}/deploy/dds/#" \
     -e "s/^  steps: .*/  steps: ${steps}/" \
-    deploy/config/pipeline_case1.pbtxt > "${dir}/pipeline.pbtxt"
+    "${config}" > "${dir}/pipeline.pbtxt"
 }
