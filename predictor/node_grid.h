@@ -37,8 +37,7 @@ class NodeGrid {
   /// arithmetic from locals, so that the compiler vectorises the loop (with
   /// gathers) instead of reloading the members after every store.
   template <typename T>
-  void LookupLanes(const T* __restrict x, const T* __restrict y, T* __restrict out,
-                   int n) const {
+  void LookupLanes(const T* __restrict x, const T* __restrict y, T* __restrict out, int n) const {
     const Frame<T> frame(*this);
     for (int l = 0; l < n; ++l) out[l] = frame.At(x[l], y[l]);
   }
@@ -53,9 +52,8 @@ class NodeGrid {
 
   /// LookupWithGradient of n points at once, vectorised as LookupLanes.
   template <typename T>
-  void LookupWithGradientLanes(const T* __restrict x, const T* __restrict y,
-                               T* __restrict out, T* __restrict gx, T* __restrict gy,
-                               int n) const {
+  void LookupWithGradientLanes(const T* __restrict x, const T* __restrict y, T* __restrict out,
+                               T* __restrict gx, T* __restrict gy, int n) const {
     const Frame<T> frame(*this);
     for (int l = 0; l < n; ++l) out[l] = frame.At(x[l], y[l], &gx[l], &gy[l]);
   }

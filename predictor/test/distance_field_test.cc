@@ -71,14 +71,15 @@ TEST(DistanceField, WallBoundaryAndUnknownCells) {
 // outside the grid (seed printed); the lanes give the scalar values.
 TEST(DistanceField, AwayIsTheGradientOfTheDistance) {
   constexpr std::uint32_t kSeed = 20261221;
-  constexpr double kStep = 1e-6;        // [m]
+  constexpr double kStep = 1e-6;         // [m]
   constexpr double kGradientTol = 1e-6;  // difference quotient: rounding / kStep
   std::cout << "seed " << kSeed << "\n";
   std::mt19937 rng(kSeed);
   OccupancyGrid g = testing::FreeGrid(0.1, {-1.0, 2.0}, 30, 20);
   for (int n = 0; n < 12; ++n) g.cells[rng() % g.cells.size()] = 100;
   const DistanceField field(g);
-  std::uniform_real_distribution<double> ux(-2.0, 3.0), uy(1.0, 5.0);  // the grid: x [-1, 2], y [2, 4]
+  // The grid covers x in [-1, 2], y in [2, 4]; the points reach past it.
+  std::uniform_real_distribution<double> ux(-2.0, 3.0), uy(1.0, 5.0);
   constexpr int kLanes = 8;
   float xf[kLanes], yf[kLanes], df[kLanes], gxf[kLanes], gyf[kLanes];
   int checked = 0;
@@ -90,8 +91,10 @@ TEST(DistanceField, AwayIsTheGradientOfTheDistance) {
     double d, gx, gy;
     field.Away(x, y, &d, &gx, &gy);
     EXPECT_EQ(d, field.Distance({x, y}));
-    const double dx = (field.Distance({x + kStep, y}) - field.Distance({x - kStep, y})) / (2 * kStep);
-    const double dy = (field.Distance({x, y + kStep}) - field.Distance({x, y - kStep})) / (2 * kStep);
+    const double dx =
+        (field.Distance({x + kStep, y}) - field.Distance({x - kStep, y})) / (2 * kStep);
+    const double dy =
+        (field.Distance({x, y + kStep}) - field.Distance({x, y - kStep})) / (2 * kStep);
     EXPECT_NEAR(gx, dx, kGradientTol) << x << ", " << y;
     EXPECT_NEAR(gy, dy, kGradientTol) << x << ", " << y;
     const int l = checked++ % kLanes;

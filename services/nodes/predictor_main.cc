@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include "planner/mppi.h"
 #include "planner/rollout_worker.h"
@@ -28,8 +29,9 @@ class WorkerNode {
       : config_(config),
         id_(std::move(id)),
         base_params_hash_(config.params_hash),
-        worker_(std::make_unique<RolloutWorker>(
-            WorkerParams(config), config.scenario.predictor_model, config.scenario.obstacles)),
+        base_params_(WorkerParams(config)),
+        worker_(std::make_unique<RolloutWorker>(base_params_, config.scenario.predictor_model,
+                                                config.scenario.obstacles)),
         participant_(MakeParticipant(config, kRole + std::string("_") + id_, &counters_)) {
     using transport::RosTopic;
     const auto& q = transport::kRos2Default;
@@ -66,7 +68,15 @@ class WorkerNode {
   }
 
   // Readers first: their callbacks use the members declared after them.
-  ~WorkerNode() { readers_.clear(); }
+  ~WorkerNode() {
+    readers_.clear();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    map_cv_.notify_all();
+    if (map_thread_.joinable()) map_thread_.join();
+  }
 
   void Run() {
     {
@@ -91,29 +101,25 @@ class WorkerNode {
     Log(Role(), "started",
         "threads=" + std::to_string(config_.worker.threads) +
             " domain=" + std::to_string(config_.transport.domain_id));
+    // Maps are built on a thread of their own (hundreds of milliseconds for
+    // a building): the loop goes on with the old one meanwhile.
+    map_thread_ = std::thread([this] { BuildMaps(); });
     std::int64_t next_status = 0;
     while (!g_stop.load()) {
       std::optional<msgs::RolloutRequest> request;
       std::optional<msgs::PlanMsg> plan;
-      std::optional<msgs::OccupancyGrid> map;
+      std::optional<BuiltMap> built;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         const std::int64_t wait = std::max<std::int64_t>(next_status - SteadyNs(), 0);
         cv_.wait_for(lock, std::chrono::nanoseconds(wait),
-                     [this] { return request_ || plan_ || map_ || g_stop.load(); });
+                     [this] { return request_ || plan_ || built_ || g_stop.load(); });
         request.swap(request_);
         plan.swap(plan_);
-        map.swap(map_);
+        built.swap(built_);
       }
-      if (map) {
-        // Here, between two requests: shards that come meanwhile are late
-        // and the planner evaluates them itself. (The planner builds a map
-        // on a thread of its own for its control loop; a worker has none.)
-        try {
-          TakeMap(std::move(*map));
-        } catch (const std::exception& e) {
-          Reject("rejected_map_build", std::string("map not taken: ") + e.what());
-        }
+      if (built) {
+        TakeMap(std::move(*built));
         next_status = 0;  // the new hash at once
       }
       if (request) {
@@ -146,7 +152,7 @@ class WorkerNode {
     CountRejection(Role(), &counters_, counter, what);
   }
 
-  /// A map on `map`, checked as the planner checks it; taken by the loop.
+  /// A map on `map`, checked as the planner checks it; built by BuildMaps.
   void OnMap(const msgs::OccupancyGrid& m) {
     if (const std::optional<MapRejection> r =
             CheckMap(m, config_.planner.frame_id, kMaxPositionCoordinate)) {
@@ -160,29 +166,62 @@ class WorkerNode {
     }
     counters_.Add("maps_received");
     map_newest_ = m;
-    map_ = m;
-    cv_.notify_all();
+    map_ = m;  // a newer one replaces a map not yet built
+    map_cv_.notify_all();
   }
 
-  /// The walls of `m` as the planner makes them (BuildMapWalls) and an
-  /// evaluator on them; from now on this worker's parameter hash is the
-  /// planner's with the same map (MapParamsHash), so it gets shards again
-  /// once the planner has taken the map too.
-  void TakeMap(msgs::OccupancyGrid m) {
-    const std::int64_t t0 = SteadyNs();
-    const MapWalls walls = BuildMapWalls(m, config_.scenario.walls);
-    PlannerParams params = WorkerParams(config_);
-    params.cost.map = walls.field;
-    worker_ = std::make_unique<RolloutWorker>(params, config_.scenario.predictor_model,
-                                              config_.scenario.obstacles);
-    config_.scenario.planner.cost.map = walls.field;
-    config_.scenario.grid = walls.grid;
-    config_.params_hash = MapParamsHash(base_params_hash_, m);
+  /// A map's walls (BuildMapWalls, as the planner makes them) and an
+  /// evaluator on them, ready to take.
+  struct BuiltMap {
+    MapWalls walls;
+    std::unique_ptr<RolloutWorker> worker;
+    std::uint64_t params_hash;
+    std::string description;
+    std::int64_t build_ms;
+  };
+
+  /// The map thread: builds every map OnMap accepted (the newest when
+  /// several came meanwhile) from the parameters as loaded, never from the
+  /// loop's state.
+  void BuildMaps() {
+    while (true) {
+      msgs::OccupancyGrid m;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        map_cv_.wait(lock, [this] { return map_ || stopping_; });
+        if (stopping_) return;
+        m = std::move(*map_);
+        map_.reset();
+      }
+      try {
+        const std::int64_t t0 = SteadyNs();
+        BuiltMap built{BuildMapWalls(m, config_walls_), nullptr,
+                       MapParamsHash(base_params_hash_, m), DescribeMap(m), 0};
+        PlannerParams params = base_params_;
+        params.cost.map = built.walls.field;
+        built.worker = std::make_unique<RolloutWorker>(params, model_, obstacles_);
+        built.build_ms = (SteadyNs() - t0) / 1'000'000;
+        std::lock_guard<std::mutex> lock(mutex_);
+        built_ = std::move(built);  // a newer build replaces one not yet taken
+        cv_.notify_all();
+      } catch (const std::exception& e) {
+        Reject("rejected_map_build", std::string("map not taken: ") + e.what());
+      }
+    }
+  }
+
+  /// From now on this worker evaluates on the built map, and its parameter
+  /// hash is the planner's with the same map (MapParamsHash), so it gets
+  /// shards again once the planner has taken the map too.
+  void TakeMap(BuiltMap built) {
+    worker_ = std::move(built.worker);
+    config_.scenario.planner.cost.map = built.walls.field;
+    config_.scenario.grid = built.walls.grid;
+    config_.params_hash = built.params_hash;
     counters_.Add("maps_taken");
     Log(Role(), "map",
-        "taken from map: " + DescribeMap(m) + " in " +
-            std::to_string((SteadyNs() - t0) / 1'000'000) + " ms; parameters hash " +
-            std::to_string(config_.params_hash));
+        "taken from map: " + built.description + " (built in " + std::to_string(built.build_ms) +
+            " ms beside the loop); parameters hash " + std::to_string(config_.params_hash));
   }
 
   void Evaluate(const msgs::RolloutRequest& r) {
@@ -313,7 +352,12 @@ class WorkerNode {
 
   PipelineConfig config_;
   std::string id_;
-  const std::uint64_t base_params_hash_;   ///< as loaded: a map's hash is made on it
+  // As loaded, for the map thread (the loop changes config_ when it takes a map).
+  const std::uint64_t base_params_hash_;  ///< a map's hash is made on it
+  const PlannerParams base_params_;
+  const std::vector<Wall> config_walls_{config_.scenario.walls};
+  const AgentModelParams model_{config_.scenario.predictor_model};
+  const std::vector<Circle> obstacles_{config_.scenario.obstacles};
   std::unique_ptr<RolloutWorker> worker_;  ///< replaced when a map is taken
   Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
@@ -326,7 +370,11 @@ class WorkerNode {
   std::condition_variable cv_;
   std::optional<msgs::RolloutRequest> request_;
   std::optional<msgs::PlanMsg> plan_;
-  std::optional<msgs::OccupancyGrid> map_;         ///< to take
+  std::condition_variable map_cv_;  ///< wakes the map thread
+  bool stopping_{false};
+  std::thread map_thread_;
+  std::optional<msgs::OccupancyGrid> map_;         ///< to build
+  std::optional<BuiltMap> built_;                  ///< to take
   std::optional<msgs::OccupancyGrid> map_newest_;  ///< the newest accepted (none: no map)
   std::optional<RolloutInput> last_input_;
   bool forecaster_{false};
