@@ -195,11 +195,12 @@ class WorkerNode {
       }
       try {
         const std::int64_t t0 = SteadyNs();
-        BuiltMap built{BuildMapWalls(m, config_walls_), nullptr,
+        BuiltMap built{BuildMapWalls(m, config_.scenario.walls), nullptr,
                        MapParamsHash(base_params_hash_, m), DescribeMap(m), 0};
         PlannerParams params = base_params_;
         params.cost.map = built.walls.field;
-        built.worker = std::make_unique<RolloutWorker>(params, model_, obstacles_);
+        built.worker = std::make_unique<RolloutWorker>(params, config_.scenario.predictor_model,
+                                                       config_.scenario.obstacles);
         built.build_ms = (SteadyNs() - t0) / 1'000'000;
         std::lock_guard<std::mutex> lock(mutex_);
         built_ = std::move(built);  // a newer build replaces one not yet taken
@@ -352,12 +353,11 @@ class WorkerNode {
 
   PipelineConfig config_;
   std::string id_;
-  // As loaded, for the map thread (the loop changes config_ when it takes a map).
+  // As loaded, for the map thread: taking a map changes config_'s hash,
+  // planner cost and grid (never its walls, model or obstacles, which the
+  // map thread reads).
   const std::uint64_t base_params_hash_;  ///< a map's hash is made on it
   const PlannerParams base_params_;
-  const std::vector<Wall> config_walls_{config_.scenario.walls};
-  const AgentModelParams model_{config_.scenario.predictor_model};
-  const std::vector<Circle> obstacles_{config_.scenario.obstacles};
   std::unique_ptr<RolloutWorker> worker_;  ///< replaced when a map is taken
   Counters counters_;  // before the participant: its QoS events count here until it goes
   std::unique_ptr<transport::Participant> participant_;
