@@ -235,9 +235,11 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
   shared_sigma_.resize(horizon + 1);
   shared_mean_.resize(horizon + 1);
   shared_repaired_.resize(horizon);
+  shared_reach2_.resize(horizon + 1);
   for (int k = 0; k <= horizon; ++k) {
     shared_sigma_[k].resize(agents);
     shared_mean_[k].resize(agents);
+    shared_reach2_[k].resize(agents);
     if (k < horizon) shared_repaired_[k].resize(agents);
   }
   // The robot far from every agent: no point is attentive, and the robot's
@@ -286,6 +288,20 @@ void BatchRolloutEvaluator::ComputeSharedTrajectory() {
     for (int k = 0; k <= horizon; ++k) {
       for (int a = 0; a < agents; ++a)
         shared_mean_[k][a] = SigmaMean2(shared_sigma_[k][a], weights_);
+    }
+  }
+  // The attention test's first stage (EvaluateBlock): the disc around the
+  // first point that holds them all (triangle inequality; a margin above
+  // rounding), widened by the attention range.
+  for (int k = 0; k <= horizon; ++k) {
+    for (int a = 0; a < agents; ++a) {
+      double spread2 = 0.0;
+      if (switching != Switching::kMean) {
+        const Sigma2& s = shared_sigma_[k][a];
+        for (int i = 1; i < kSigma2; ++i) spread2 = std::max(spread2, (s[i] - s[0]).squaredNorm());
+      }
+      const double reach = std::sqrt(attention_range2_) + std::sqrt(spread2);
+      shared_reach2_[k][a] = attention_range2_ < 0.0 ? -1.0 : reach * reach * (1.0 + 1e-9);
     }
   }
 }
@@ -705,14 +721,8 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
             auto point = [&](int i) -> const Eigen::Vector2d& {
               return switching == Switching::kMean ? shared_mean_[k][a] : shared[i];
             };
-            // Any lane within range of a point: first of the disc around
-            // point 0 that holds them all (triangle inequality; a margin
-            // above rounding), then exactly.
-            double spread2 = 0.0;
-            for (int i = 1; i < points; ++i) {
-              spread2 = std::max(spread2, (point(i) - point(0)).squaredNorm());
-            }
-            const double reach = std::sqrt(attention_range2_) + std::sqrt(spread2);
+            // Any lane within range of a point: first within the disc that
+            // holds them all (shared_reach2_), then exactly.
             std::int64_t any = 0;
             auto within = [&](const Eigen::Vector2d& p, double range2) {
               const double x = p.x(), y = p.y();
@@ -721,7 +731,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
                 any |= tx * tx + ty * ty <= range2 ? 1 : 0;
               }
             };
-            within(point(0), reach * reach * (1.0 + 1e-9));
+            within(point(0), shared_reach2_[k][a]);
             if (any != 0 && points > 1) {
               any = 0;
               for (int i = 0; i < points; ++i) within(point(i), attention_range2_);

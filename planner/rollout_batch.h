@@ -100,6 +100,10 @@ class BatchRolloutEvaluator {
   std::vector<std::vector<Sigma2>> shared_sigma_;          ///< [step 0..H][agent]
   std::vector<std::vector<Eigen::Vector2d>> shared_mean_;  ///< [step 0..H][agent], ecut-mean
   std::vector<std::vector<char>> shared_repaired_;         ///< [step 0..H-1][agent]
+  /// [step 0..H][agent]: the squared reach of the disc around the point the
+  /// attention test starts from (shared_sigma_[k][a][0], or the mean) that
+  /// holds every point the test checks, plus the attention range; -1: none.
+  std::vector<std::vector<double>> shared_reach2_;
   /// Squared distance beyond which no point is attentive, with a margin
   /// above the precision's rounding; negative: no attentive mode.
   double attention_range2_{0.0};
@@ -119,7 +123,7 @@ class BatchRolloutEvaluator {
   template <typename T>
   static void SetNominalLane(int l, const Nominal& n, NominalLanes<T>* out);
   std::vector<Nominal> nominal_;
-  Workspace shared_workspace_;  ///< of ComputeSharedTrajectory
+  Workspace shared_workspace_;                   ///< of ComputeSharedTrajectory
   std::shared_ptr<const GoalField> goal_field_;  ///< with cost.geodesic_goal; unused with a path
   PolylineDistance<double> path_double_;         ///< to input.path, if it has points
   PolylineDistance<float> path_float_;
