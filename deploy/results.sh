@@ -65,11 +65,11 @@ suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity plain \
   --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0 \
   --set linear_goal=false --set goal_weight=2 --set noise_correlation=0
 suite paper "${episodes}" ecut-aware,ecut-unaware,const-velocity main
-# The realistic profile seen through a tracker five times as sure of each
-# person's position (sigma 0.1 m instead of 0.22 m; docs/PLANNING.md, "The
-# tracker's uncertainty").
+# The realistic profile seen through a tracker less sure of each person's
+# position: the paper's 0.05 m² (sigma 0.22 m instead of 0.14 m;
+# docs/PLANNING.md, "The tracker's uncertainty").
 suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity tracker \
-  --set belief_variance=0.01
+  --set belief_variance=0.05
 # ecut-mean (double precision only: about 5-10 ms an iteration in the
 # crowds) on fewer instances, beside ecut-aware on the same ones. mc-20
 # (120-150 ms an iteration in a crowd of 20 on 2 cores: no 20 Hz) is not

@@ -107,6 +107,7 @@ const StepMetrics& RecordStep(const World& world, const Eigen::Vector2d& u, doub
   summary.min_agent_distance = std::min(summary.min_agent_distance, m.min_agent_distance);
   summary.min_agent_clearance = std::min(summary.min_agent_clearance, m.min_agent_clearance);
   summary.contact_steps += m.min_agent_clearance < 0.0;
+  summary.contact_steps_before_goal += !summary.goal_reached && m.min_agent_clearance < 0.0;
   summary.min_obstacle_distance = std::min(summary.min_obstacle_distance, m.min_obstacle_distance);
   for (size_t i = 0; i < kViolationThresholds.size(); ++i) {
     summary.agent_steps_below[i] += m.min_agent_distance < kViolationThresholds[i];

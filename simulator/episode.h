@@ -48,6 +48,10 @@ struct EpisodeSummary {
   /// Steps with a contact: some person's body overlaps the robot's
   /// (min_agent_clearance < 0, each person with their own radius).
   int contact_steps{0};
+  /// Of them, those before the goal was first reached (all of them if it
+  /// never was): the robot's doing, where a contact after the goal can be
+  /// a person walking into the robot parked at it.
+  int contact_steps_before_goal{0};
   double min_obstacle_distance{0.0};
   /// Steps whose agent (obstacle) distance is below kViolationThresholds[i].
   std::array<int, 3> agent_steps_below{};

@@ -97,6 +97,8 @@ VariantStats Aggregate(const std::string& variant, const std::vector<EpisodeSumm
     s.obstacle_steps_below += e.obstacle_steps_below[0];
     if (e.contact_steps > 0) ++s.contact_episodes;
     s.contact_steps += e.contact_steps;
+    if (e.contact_steps_before_goal > 0) ++s.contact_episodes_before_goal;
+    s.contact_steps_before_goal += e.contact_steps_before_goal;
     min_agent.push_back(e.min_agent_distance);
     min_obstacle.push_back(e.min_obstacle_distance);
     cost.push_back(e.cumulative_cost);
@@ -177,8 +179,9 @@ std::string FormatEpisodeSummary(const EpisodeInfo& info, const EpisodeResult& r
      << ThresholdList() << " m\n";
   os << "obstacle violations:   " << s.obstacle_steps_below[0] << " steps below "
      << Threshold(kViolationThresholds[0]) << " m\n";
-  os << "contacts:              " << s.contact_steps
-     << " steps (bodies overlap: each person's own radius), min clearance "
+  os << "contacts:              " << s.contact_steps << " steps, "
+     << s.contact_steps_before_goal
+     << " before the goal (bodies overlap: each person's own radius), min clearance "
      << FormatFixed(s.min_agent_clearance, 3) << " m\n";
   os << "cumulative cost:       " << FormatFixed(s.cumulative_cost, 3) << "\n";
   os << "cumulative Q_c:        " << FormatFixed(s.cumulative_qc, 3) << "\n";
@@ -205,21 +208,23 @@ std::string FormatEvalSummary(const EvalInfo& info, const std::vector<VariantSta
      << thresholds << " m, or to an obstacle boundary below " << obstacle_threshold
      << " m; \"episodes\" counts episodes with at least one such step, \"steps\" sums them\n";
   os << "- contacts: steps where the robot's body overlaps a person's (centre distance below "
-        "cost.robot_radius + the person's radius), episodes / steps as for violations\n";
+        "cost.robot_radius + the person's radius), episodes / steps as for violations; in "
+        "brackets those before the goal was reached (after it, the robot stands at its goal)\n";
   os << "- bands: mean ± 1.96·std over episodes (population std); distances are each "
         "episode's minimum, costs each episode's final cumulative value\n\n";
 
   os << "| variant | episodes | agent viol. episodes (<" << thresholds
      << " m) | agent viol. steps (<" << thresholds << " m) | obstacle viol. episodes / steps (<"
      << obstacle_threshold
-     << " m) | contact episodes / steps | min agent dist [m] | min obstacle dist [m] | final cum. "
+     << " m) | contact episodes / steps (before the goal) | min agent dist [m] | min obstacle dist [m] | final cum. "
         "cost | final cum. Q_c "
         "| goal reached | mean time to goal [s] | planner ms/iter mean | planner ms/iter max |\n";
   os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const VariantStats& v : variants) {
     os << "| " << v.variant << " | " << v.episodes << " | " << SlashList(v.agent_episodes_below)
        << " | " << SlashList(v.agent_steps_below) << " | " << v.obstacle_episodes_below << " / "
-       << v.obstacle_steps_below << " | " << v.contact_episodes << " / " << v.contact_steps << " | "
+       << v.obstacle_steps_below << " | " << v.contact_episodes << " / " << v.contact_steps << " ("
+       << v.contact_episodes_before_goal << " / " << v.contact_steps_before_goal << ") | "
        << FormatBand(v.min_agent_distance, 3) << " | " << FormatBand(v.min_obstacle_distance, 3)
        << " | " << FormatBand(v.cumulative_cost, 2) << " | " << FormatBand(v.cumulative_qc, 2)
        << " | " << v.goal_reached << "/" << v.episodes << " | "

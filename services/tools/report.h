@@ -43,6 +43,9 @@ struct VariantStats {
   /// contact steps summed over episodes.
   int contact_episodes{0};
   int contact_steps{0};
+  /// The same for the contacts before the goal (contact_steps_before_goal).
+  int contact_episodes_before_goal{0};
+  int contact_steps_before_goal{0};
   Band min_agent_distance;     ///< over episodes of the per-episode minimum
   Band min_obstacle_distance;  ///< over episodes of the per-episode minimum
   Band cumulative_cost;        ///< final cumulative cost

@@ -225,12 +225,19 @@ TEST(Episode, ContactsUseEachPersonsRadius) {
   EXPECT_NEAR(r.steps[0].min_agent_clearance, -0.05, 1e-12);
   EXPECT_NEAR(r.steps[0].min_agent_distance, 0.45, 1e-12);
   EXPECT_EQ(r.summary.contact_steps, 1);
+  // The robot stands at its goal: reached at this step, so the next
+  // contact is one after the goal.
+  EXPECT_EQ(r.summary.contact_steps_before_goal, 1);
+  EXPECT_TRUE(r.summary.goal_reached);
   // The true stage cost measures each person with their radius too.
   double total, qc;
   const std::vector<double> radii{0.2, 0.3};
   TrueStageCost(s.planner.cost, s.obstacles, Eigen::Vector2d::Zero(), r.steps[0].agents, &total,
                 &qc, &radii);
   EXPECT_EQ(r.steps[0].stage_cost, total);
+  RecordStep(world, world.Step(Eigen::Vector2d::Zero()), 0.0, 0.0, &r);
+  EXPECT_EQ(r.summary.contact_steps, 2);
+  EXPECT_EQ(r.summary.contact_steps_before_goal, 1);
 
   s.agents[1].radius = 0.1;  // B: 0.45 - 0.3 = 0.15; A's 0.1 is the closest
   World smaller(s, 1);

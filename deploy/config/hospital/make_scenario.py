@@ -9,8 +9,8 @@ data beside this file: the map (map.yaml), the people's waypoint routes
 
 Every person starts at the first waypoint of their route and walks it in a
 loop (social-force people, the second case study's ground truth); the
-planner's values are those of the authors' code for that case (see the
-comments in the output).
+planner's values are those of the authors' code for that case except
+where the comments in the output say why not.
 """
 
 import argparse
@@ -84,21 +84,29 @@ agents {{
 }}
 # People walk their routes as social-force agents at 1 m/s (at most 1.5x);
 # the planner predicts the nearest four with the paper's model and each
-# person's estimated velocity as their nominal one.
+# person's estimated velocity as their nominal one. Its gain is not the
+# authors' 0.8 but 0.275, the least-squares fit of the model's yield
+# g tanh(1/d) to a social-force person's over 0.5-1.5 m
+# (deploy/suite/families.py social_force_gain): these people hardly step
+# aside, and a planner expecting g = 0.8 lets them come into contact.
 truth_social_force {{}}
 sensor {{ position_std: 0.05 }}
 tracker {{ kind: KALMAN measurement_std: 0.05 }}
 prediction {{ nominal_from_belief: true max_predicted: 4 }}  # the nearest 4, as the paper
 predictor_model {{
-  gain: 0.8 influence_radius: 2.0 u_max: 1.5
+  gain: 0.275 influence_radius: 2.0 u_max: 1.5
   noise {{ state_dependent {{ alpha: 0.1 beta: 1.0 }} }}
 }}
 truth_model {{
   u_nominal {{ x: 1.0 y: 0.0 }}
   noise {{ state_dependent {{ alpha: 0.1 beta: 1.0 }} }}
 }}
+# Sampling noise sigma = 1 on v and omega: the authors' 4 I (sigma = 2)
+# clipped to the bounds (1 m/s, 1.5 rad/s) leaves most draws at a bound,
+# and the mean of the clipped draws held the robot to about 0.45 m/s; with
+# sigma = 0.5 robot 2 no longer finds its way out of its room.
 mppi {{
-  samples: 500 horizon: 50 noise_variance: 4.0 lambda: 0.03 normalize_costs: true
+  samples: 500 horizon: 50 noise_variance: 1.0 lambda: 0.03 normalize_costs: true
   target_ess: 0.05 initial_control {{ x: 0.5 y: 0.0 }} seed: 1 threads: 1 precision: FLOAT
 }}
 cost {{

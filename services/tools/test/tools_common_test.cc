@@ -202,10 +202,13 @@ TEST(AggregateTest, EpisodesAndStepsBelow) {
   EXPECT_EQ(s.contact_episodes, 0);
   std::vector<EpisodeSummary> touching = e;
   touching[0].contact_steps = 3;
+  touching[0].contact_steps_before_goal = 2;
   touching[2].contact_steps = 1;
   const VariantStats t = Aggregate("ecut-aware", touching);
   EXPECT_EQ(t.contact_episodes, 2);
   EXPECT_EQ(t.contact_steps, 4);
+  EXPECT_EQ(t.contact_episodes_before_goal, 1);
+  EXPECT_EQ(t.contact_steps_before_goal, 2);
   EXPECT_DOUBLE_EQ(s.min_agent_distance.mean, 0.5);
   EXPECT_DOUBLE_EQ(s.cumulative_cost.mean, 20.0);
   EXPECT_DOUBLE_EQ(s.cumulative_cost.half_width, 1.96 * std::sqrt(200.0 / 3.0));
@@ -262,7 +265,7 @@ TEST(FormatTest, EvalSummaryHasOneRowPerVariant) {
   info.command_line = "sigmaplan-eval --x";
   const std::string md =
       FormatEvalSummary(info, {Aggregate("ecut-aware", e), Aggregate("mc-20", e)});
-  EXPECT_NE(md.find("\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0 / 0 | 0.400 ± 0.000 |"),
+  EXPECT_NE(md.find("\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0 / 0 (0 / 0) | 0.400 ± 0.000 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("\n| mc-20 | 1 |"), std::string::npos) << md;
