@@ -179,8 +179,7 @@ std::string FormatEpisodeSummary(const EpisodeInfo& info, const EpisodeResult& r
      << ThresholdList() << " m\n";
   os << "obstacle violations:   " << s.obstacle_steps_below[0] << " steps below "
      << Threshold(kViolationThresholds[0]) << " m\n";
-  os << "contacts:              " << s.contact_steps << " steps, "
-     << s.contact_steps_before_goal
+  os << "contacts:              " << s.contact_steps << " steps, " << s.contact_steps_before_goal
      << " before the goal (bodies overlap: each person's own radius), min clearance "
      << FormatFixed(s.min_agent_clearance, 3) << " m\n";
   os << "cumulative cost:       " << FormatFixed(s.cumulative_cost, 3) << "\n";
@@ -216,8 +215,8 @@ std::string FormatEvalSummary(const EvalInfo& info, const std::vector<VariantSta
   os << "| variant | episodes | agent viol. episodes (<" << thresholds
      << " m) | agent viol. steps (<" << thresholds << " m) | obstacle viol. episodes / steps (<"
      << obstacle_threshold
-     << " m) | contact episodes / steps (before the goal) | min agent dist [m] | min obstacle dist [m] | final cum. "
-        "cost | final cum. Q_c "
+     << " m) | contact episodes / steps (before the goal) | min agent dist [m] | "
+        "min obstacle dist [m] | final cum. cost | final cum. Q_c "
         "| goal reached | mean time to goal [s] | planner ms/iter mean | planner ms/iter max |\n";
   os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const VariantStats& v : variants) {

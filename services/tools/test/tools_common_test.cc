@@ -265,8 +265,10 @@ TEST(FormatTest, EvalSummaryHasOneRowPerVariant) {
   info.command_line = "sigmaplan-eval --x";
   const std::string md =
       FormatEvalSummary(info, {Aggregate("ecut-aware", e), Aggregate("mc-20", e)});
-  EXPECT_NE(md.find("\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0 / 0 (0 / 0) | 0.400 ± 0.000 |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find(
+          "\n| ecut-aware | 1 | 0 / 0 / 1 | 0 / 0 / 1 | 0 / 0 | 0 / 0 (0 / 0) | 0.400 ± 0.000 |"),
+      std::string::npos)
       << md;
   EXPECT_NE(md.find("\n| mc-20 | 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("1m12s"), std::string::npos) << md;
