@@ -47,8 +47,11 @@ for _ in $(seq 100); do
 done
 grep -q "recording 11 topics" "${out}/record.err" || fail "sigmaplan-record did not start"
 
+# --delay 1: a Fast DDS writer that reports its Cyclone DDS reader matched
+# can still lose its first sample to it (one of 25 on two topics, once in a
+# CI run); the player waits a second after the match before it plays.
 timeout 60 "${BAG_BIN}/sigmaplan-bag" play "${out}/sent" --config "${CONFIG}" --domain "${DOMAIN}" \
-  --backend "${PLAYER}" --wait-matched 20 > "${out}/play.out" 2> "${out}/play.err" ||
+  --backend "${PLAYER}" --wait-matched 20 --delay 1 > "${out}/play.out" 2> "${out}/play.err" ||
   fail "sigmaplan-bag play failed"
 cat "${out}/play.out"
 grep -q "no reader matched" "${out}/play.err" && fail "a writer of the player was not matched"

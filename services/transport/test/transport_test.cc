@@ -69,9 +69,14 @@ bool WaitForMatch(const W& writer, const R& reader) {
   return writer.matched() >= 1 && reader.matched() >= 1;
 }
 
-/// Sends `message` from a to b and returns what b received.
+/// Sends `message` from a to b and returns what b received. It is written
+/// again every kRewritePeriod until it arrives: right after both sides
+/// report the match, a Fast DDS writer's first sample to a Cyclone DDS
+/// reader was seen lost on a loaded machine (once in a CI run), and what
+/// this checks is the types' mapping, not one-shot delivery.
 template <class T>
 T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, const T& message) {
+  constexpr auto kRewritePeriod = std::chrono::seconds(1);
   std::mutex mutex;
   std::condition_variable cv;
   std::optional<T> received;
@@ -82,10 +87,15 @@ T RoundTripBetween(Participant& a, Participant& b, const std::string& topic, con
   });
   auto writer = a.CreateWriter<T>(topic, kRos2Default);
   EXPECT_TRUE(WaitForMatch(*writer, *reader)) << "no match on " << topic;
-  EXPECT_TRUE(writer->Write(message));
   std::unique_lock<std::mutex> lock(mutex);
-  EXPECT_TRUE(cv.wait_for(lock, kReceiveTimeout, [&] { return received.has_value(); }))
-      << "nothing received on " << topic;
+  const auto give_up = std::chrono::steady_clock::now() + kReceiveTimeout;
+  while (!received.has_value() && std::chrono::steady_clock::now() < give_up) {
+    lock.unlock();
+    EXPECT_TRUE(writer->Write(message));
+    lock.lock();
+    cv.wait_for(lock, kRewritePeriod, [&] { return received.has_value(); });
+  }
+  EXPECT_TRUE(received.has_value()) << "nothing received on " << topic;
   return received.value_or(T{});
 }
 
