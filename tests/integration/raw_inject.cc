@@ -1283,7 +1283,7 @@ int main(int argc, char** argv) {
   // faster) and every reliable sample acknowledged.
   for (Target& t : targets)
     t.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
-  std::lock_guard<std::mutex> sent_lock(sent_mutex);
+  std::unique_lock<std::mutex> sent_lock(sent_mutex);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   // ---- report ----
@@ -1305,7 +1305,7 @@ int main(int argc, char** argv) {
   }
   std::printf("sent %llu raw samples in all\n", static_cast<unsigned long long>(total));
   for (const Extreme& e : extremes) std::printf("typed %-32s x%d\n", e.name.c_str(), e.sent);
-  std::lock_guard<std::mutex> lock(seen.mutex);
+  std::unique_lock<std::mutex> lock(seen.mutex);
   for (const auto& [who, counters] : seen.counters) {
     for (const auto& [name, count] : counters) {
       if (name.rfind("rejected", 0) == 0 || name.rfind("costs_for_old", 0) == 0 ||
@@ -1376,6 +1376,11 @@ int main(int argc, char** argv) {
   }
   std::printf("%s\n", ok ? "every refusal counted" : "MISSING counts");
   std::fflush(stdout);
+  // Unlocked before the readers go: deleting a reader waits for its
+  // callback, which may be waiting for seen.mutex (held here, that was a
+  // deadlock whenever a status arrived during the teardown).
+  lock.unlock();
+  sent_lock.unlock();
   // The typed endpoints before their participant, the raw one last.
   planner_reader.reset();
   estimator_reader.reset();
