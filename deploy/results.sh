@@ -60,10 +60,11 @@ suite() {
     --variants "${variants}" --out "${out}/suite_${profile}_${tag}" "$@" > /dev/null
 }
 suite realistic "${episodes}" ecut-aware,ecut-unaware,const-velocity main
-# The same people with the paper's planner settings: what the six options change.
+# The same people with the paper's planner settings: what the seven options change.
 suite realistic "${slow}" ecut-aware,ecut-unaware,const-velocity plain \
   --set risk_discount=1 --set target_ess=0 --set geodesic=false --set barrier_range=0 \
-  --set linear_goal=false --set goal_weight=2 --set noise_correlation=0
+  --set linear_goal=false --set goal_weight=2 --set noise_correlation=0 \
+  --set obstruction_weight=0
 suite paper "${episodes}" ecut-aware,ecut-unaware,const-velocity main
 # The realistic profile seen through a tracker less sure of each person's
 # position: the paper's 0.05 m² (sigma 0.22 m instead of 0.14 m;

@@ -92,6 +92,8 @@ void ValidatePlannerParams(const PlannerParams& p) {
   RequireParam(c.barrier_range > 0.0, "cost.barrier_range", "> 0", c.barrier_range);
   RequireParam(std::isfinite(c.risk_discount) && c.risk_discount > 0.0 && c.risk_discount <= 1.0,
                "cost.risk_discount", "in (0, 1]", c.risk_discount);
+  RequireParam(NonNegative(c.obstruction_weight), "cost.obstruction_weight", ">= 0",
+               c.obstruction_weight);
   RequireParam(Positive(c.geodesic_resolution), "cost.geodesic_resolution", "> 0", c.geodesic_resolution);
   RequireParam(NonNegative(c.geodesic_clearance), "cost.geodesic_clearance", ">= 0", c.geodesic_clearance);
   ValidatePathFollowingParams(p.path_following);

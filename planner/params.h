@@ -75,6 +75,11 @@ struct CostParams {
   /// first predicted step) is weighted delta^k. 1: the paper (undiscounted);
   /// < 1: far, wide forecasts weigh less (the plan is redone every period).
   double risk_discount{1.0};
+  /// gamma_o >= 0: every horizon step k also costs gamma_o delta^k times
+  /// the sum over people of Obstruction (planner/rollout.h): how much the
+  /// robot stands in their way, so that it waits beside a door rather than
+  /// in front of it. 0: the paper.
+  double obstruction_weight{0.0};
   /// The goal cost on the distance around the obstacles (planner/goal_field.h)
   /// instead of the straight one. false: the paper.
   bool geodesic_goal{false};

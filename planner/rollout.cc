@@ -147,6 +147,11 @@ double AgentWeightAt(const CostParams& cost, int k) {
                                    : cost.agent_weight * std::pow(cost.risk_discount, k);
 }
 
+double ObstructionWeightAt(const CostParams& cost, int k) {
+  return cost.risk_discount == 1.0 ? cost.obstruction_weight
+                                   : cost.obstruction_weight * std::pow(cost.risk_discount, k);
+}
+
 double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
                   double agent_weight) {
   // w (1 - d/R)² / d with d floored, zero beyond R = barrier_range: w / d
@@ -366,8 +371,19 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
                                           sigma_weights.data(), kSigma2);
     }
     const double qc = GoalAndPathCost(cost, goal_field_.get(), path_weight, path, p_next);
-    const double qh =
+    double qh =
         SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next), AgentWeightAt(cost, k));
+    if (cost.obstruction_weight > 0.0) {
+      double obstruction = 0.0;
+      for (int a = 0; a < agents; ++a) {
+        const Eigen::Vector2d mean =
+            monte_carlo ? ParticleMean(cloud[a]) : SigmaMean2(sigma[a], w);
+        const Eigen::Vector2d t = p_next - mean;
+        const Eigen::Vector2d& way = Context(a).model->u_nominal;
+        obstruction += Obstruction(t.x(), t.y(), way.x(), way.y(), model_.influence_radius);
+      }
+      qh += ObstructionWeightAt(cost, k) * obstruction;
+    }
     const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
     total += qc + qh + qu;
     if (trace != nullptr) {

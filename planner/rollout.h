@@ -7,12 +7,16 @@
 // faster path is tested against.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "planner/fast_math.h"
 #include "planner/goal_field.h"
 #include "planner/params.h"
 #include "predictor/agent_model.h"
@@ -105,6 +109,29 @@ double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obst
 
 /// gamma2 at horizon step k: agent_weight * risk_discount^k.
 double AgentWeightAt(const CostParams& cost, int k);
+
+/// gamma_o at horizon step k: obstruction_weight * risk_discount^k.
+double ObstructionWeightAt(const CostParams& cost, int k);
+
+/// How much the robot stands in a person's way (cost.obstruction_weight;
+/// docs/PLANNING.md, "Standing in people's way"): with (tx, ty) the robot's offset from the person's
+/// predicted mean and (ux, uy) the person's nominal velocity, tanh(1/d)
+/// max(0, cos theta) within `range` of the person and 0 beyond it, d = |t|
+/// (floored at kDistanceFloor) and theta the angle between the person's way
+/// and the robot. The part against their way of the push an attentive
+/// person gets from the robot (per unit gain): the slowdown the robot
+/// forces on someone who yields to it. In [0, 1]; 0 for a person standing
+/// still. Branch-free: the batched rollouts use it on every lane.
+template <typename T>
+inline T Obstruction(T tx, T ty, T ux, T uy, T range) {
+  const T d = std::max(std::sqrt(tx * tx + ty * ty), static_cast<T>(kDistanceFloor));
+  const T speed = std::sqrt(ux * ux + uy * uy);
+  // |t . u| <= d speed, so the quotient is in [0, 1] with the floor too.
+  const T ahead = std::max(tx * ux + ty * uy, T(0)) /
+                  std::max(d * speed, std::numeric_limits<T>::min());
+  const T within = d < range ? T(1) : T(0);
+  return within * ahead * fast::TanhNonNegative(T(1) / d);
+}
 
 /// Q_h from the per-agent LCBs and the obstacle clearance, in the configured
 /// form, with `agent_weight` in place of gamma2 (AgentWeightAt in rollouts,

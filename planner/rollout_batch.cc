@@ -697,6 +697,9 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   LaneT ry = Broadcast(static_cast<T>(input_.robot.y()));
   LaneT rt = Broadcast(static_cast<T>(input_.robot.z()));
   LaneT total = Broadcast(T(0));
+  LaneT obstruct;  // Obstruction summed over the agents, each step
+  const T obstruction_weight = static_cast<T>(cost.obstruction_weight);
+  const T obstruction_range = static_cast<T>(model_.influence_radius);
   const double inv_noise = 1.0 / params_.mppi.noise_variance;
   for (int k = 0; k < horizon; ++k) {
     // Controls of the lanes (padding lanes repeat the last sample).
@@ -798,7 +801,9 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       }
     }
     // Stage cost at the new state.
+    obstruct = Broadcast(T(0));
     for (int a = 0; a < agents; ++a) {
+      T px[kSigma2][N], py[kSigma2][N];  // ECUT and const-velocity: the agent's points
       LaneT& lcb = b->lcb[a];
       const T radii = static_cast<T>(radii_[a]);  // DistanceLcb's robot_radius + agent radius
       if (monte_carlo) {
@@ -826,7 +831,6 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
         }
       } else {
         // The lanes' own points, or the points all lanes share (broadcast).
-        T px[kSigma2][N], py[kSigma2][N];
         if (ecut && b->diverged[a]) {
           for (int i = 0; i < kSigma2; ++i) {
             for (int l = 0; l < N; ++l) {
@@ -857,6 +861,31 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           lcb[l] = mu - risk_alpha * std::sqrt(std::max(var, T(0)));
         }
       }
+      if (obstruction_weight > T(0)) {
+        // The agent's predicted mean in every lane: its points' or particles'.
+        LaneT mx = Broadcast(T(0)), my = Broadcast(T(0));
+        if (monte_carlo) {
+          const T wk = T(1) / static_cast<T>(particles);
+          for (int j = 0; j < particles; ++j) {
+            for (int l = 0; l < N; ++l) {
+              mx[l] += wk * b->px[a * particles + j][l];
+              my[l] += wk * b->py[a * particles + j][l];
+            }
+          }
+        } else {
+          for (int i = 0; i < kSigma2; ++i) {
+            for (int l = 0; l < N; ++l) {
+              mx[l] += sigma_w[i] * px[i][l];
+              my[l] += sigma_w[i] * py[i][l];
+            }
+          }
+        }
+        const NominalLanes<T>& u = b->nominal[a];
+        for (int l = 0; l < N; ++l) {
+          obstruct[l] +=
+              Obstruction(rx[l] - mx[l], ry[l] - my[l], u.ux[l], u.uy[l], obstruction_range);
+        }
+      }
     }
     LaneT qh = Broadcast(T(0));
     if (agents > 0) {
@@ -873,6 +902,10 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
           for (int l = 0; l < N; ++l) qh[l] += barrier(wa, b->lcb[a][l]);
         }
       }
+    }
+    if (obstruction_weight > T(0)) {
+      const T w = static_cast<T>(ObstructionWeightAt(cost, k));
+      for (int l = 0; l < N; ++l) qh[l] += w * obstruct[l];
     }
     if (!obstacles_.empty() || cost.map) {
       LaneT clear = Broadcast(std::numeric_limits<T>::infinity());

@@ -57,6 +57,7 @@ class Profile:
     # [m²] per axis: the position variance of every belief (agents.belief_variance;
     # docs/PLANNING.md, "The tracker's uncertainty").
     belief_variance: float = 0.05
+    obstruction_weight: float = 0.0  # cost.obstruction_weight
 
 
 PROFILES = {
@@ -67,14 +68,17 @@ PROFILES = {
     # keeps 5 % of the samples effective, the goal cost is linear in the
     # distance around the obstacles (weight 20 per metre), every barrier
     # ends 2 m from its person or obstacle, and the sampling noise is
-    # correlated over the horizon (rho = 0.95). People seen without noise
+    # correlated over the horizon (rho = 0.95), and standing in a walking
+    # person's way costs 10 per unit of the yield it forces on them (the
+    # doorway's standoff). People seen without noise
     # get beliefs of a tracker sure of their position to sigma = 0.14 m
     # (0.02 m² per axis; the paper's 0.05 m² is sigma = 0.22 m)
     # (docs/PLANNING.md).
     "realistic": Profile("realistic", (1.0, 1.5), "state_dependent { alpha: 0.1 beta: 1.0 }",
                          1.0, 2.0, 1.2, 0.3, 0.6, 0.5, 0.8, 0.05, 20.0, 15.0, True, 2.0, 0.0,
                          linear_goal=True, fit_social_force=True, noise_correlation=0.95,
-                         person_radius_min=0.2, person_radius_max=0.35, belief_variance=0.02),
+                         person_radius_min=0.2, person_radius_max=0.35, belief_variance=0.02,
+                         obstruction_weight=10.0),
     # The paper's people (3 m/s nominal, alpha = 4/dt) and planner, with the
     # goal weight 2 of the pipeline scenario; point bodies, and a person
     # closer than 0.3 m counted as a collision.
@@ -388,6 +392,7 @@ mppi {{
 cost {{
   goal_weight: {profile.goal_weight} agent_weight: 10 obstacle_weight: 10
   risk_alpha: 1.96 risk_form: MIN risk_discount: {profile.risk_discount}
+  obstruction_weight: {profile.obstruction_weight}
   robot_radius: {profile.radius} agent_radius: {profile.radius + profile.margin}{options}
 }}
 """

@@ -127,6 +127,67 @@ TEST(SafetyCost, RiskDiscountWeighsStepKByDeltaToTheK) {
   EXPECT_DOUBLE_EQ(SafetyCost(cost, {1.0}, 2.0, AgentWeightAt(cost, 3)), 1.25 + 2.0);
 }
 
+// Obstruction's hand-computed values: a person at the origin walking along
+// +x at 1.2 m/s, the range 2 m.
+TEST(Obstruction, HandComputedCases) {
+  constexpr double kTol = 1e-14;  // fast::TanhNonNegative against std::tanh
+  auto at = [](double x, double y, double ux = 1.2, double uy = 0.0) {
+    return Obstruction(x, y, ux, uy, 2.0);
+  };
+  EXPECT_NEAR(at(1.0, 0.0), std::tanh(1.0), kTol);  // straight in their way
+  EXPECT_NEAR(at(0.5, 0.0), std::tanh(2.0), kTol);
+  // 45 degrees off their way at sqrt(2) m: tanh(1/sqrt 2) cos 45.
+  EXPECT_NEAR(at(1.0, 1.0), std::tanh(1.0 / std::sqrt(2.0)) / std::sqrt(2.0), kTol);
+  EXPECT_NEAR(at(1.0, -1.0), at(1.0, 1.0), kTol);
+  EXPECT_EQ(at(0.0, 1.0), 0.0);    // beside them
+  EXPECT_EQ(at(-1.0, 0.0), 0.0);   // behind them
+  EXPECT_EQ(at(2.0, 0.0), 0.0);    // at the range: outside
+  EXPECT_GT(at(1.99, 0.0), 0.45);  // just inside: tanh(1/1.99), the model's step
+  EXPECT_EQ(at(1.0, 0.0, 0.0, 0.0), 0.0);  // standing still: no way to be in
+  // On the person: the distance floor, and no direction (0 / floor).
+  EXPECT_EQ(at(0.0, 0.0), 0.0);
+  // The same in float, to its precision.
+  EXPECT_NEAR(Obstruction(1.0f, 1.0f, 1.2f, 0.0f, 2.0f), at(1.0, 1.0), 1e-6);
+}
+
+// Manufactured solution: one person from (2, 0) walking towards -x at 1 m/s
+// (const-velocity, so their mean is known), the robot standing still with
+// no other cost. In their way at (1, 0), step k costs w tanh(1/d_k) with
+// d_k = 1 - 0.05 (k + 1) the distance after k + 1 steps; beside them at
+// (2, 1.5) (then behind their front) nothing; with w = 0 nothing.
+TEST(RolloutEvaluator, ObstructionCostsStandingInAPersonsWay) {
+  constexpr double kTol = 1e-12;  // sigma points of the forecast and back, fast tanh
+  Case1Problem problem;
+  problem.params.mppi.samples = 1;
+  problem.params.mppi.horizon = 10;
+  problem.params.cost.goal_weight = 0.0;
+  problem.params.cost.agent_weight = 0.0;
+  problem.params.prediction = ParsePredictionVariant("const-velocity");
+  problem.params.prediction.nominal_from_belief = true;
+  problem.obstacles.clear();
+  AgentBelief person;
+  person.mean = {2.0, 0.0};
+  person.cov = 0.01 * Eigen::Matrix2d::Identity();
+  person.velocity = {-1.0, 0.0};
+  ControlSamples still;
+  still.ux = Eigen::MatrixXd::Zero(1, problem.params.mppi.horizon);
+  still.uy = still.ux;
+  auto cost_at = [&](double weight, double x, double y) {
+    problem.params.cost.obstruction_weight = weight;
+    RolloutInput input = problem.Input(1, 1);
+    input.agents = {person};
+    input.robot = {x, y, 0.0};
+    RolloutEvaluator evaluator(problem.params, problem.model, problem.obstacles);
+    evaluator.SetInput(input);
+    return evaluator.EvaluateSample(still, 0, nullptr, nullptr);
+  };
+  double want = 0.0;
+  for (int k = 0; k < problem.params.mppi.horizon; ++k) want += 5.0 * std::tanh(1.0 / (0.95 - 0.05 * k));
+  EXPECT_NEAR(cost_at(5.0, 1.0, 0.0), want, kTol * want);
+  EXPECT_EQ(cost_at(5.0, 2.0, 1.5), 0.0);
+  EXPECT_EQ(cost_at(0.0, 1.0, 0.0), 0.0);
+}
+
 TEST(ObstacleClearance, BoundaryOrCentre) {
   CostParams cost;
   const std::vector<Circle> obs{Circle{{3.0, 0.0}, 1.0}, Circle{{0.0, 5.0}, 2.0}};
@@ -280,6 +341,15 @@ void Walls(PlannerParams* p, AgentModelParams*) {
   p->cost.robot_radius = 0.2;
 }
 void NearestThree(PlannerParams* p, AgentModelParams*) { p->prediction.max_predicted = 3; }
+void Courteous(PlannerParams* p, AgentModelParams* m) {
+  Discounted(p, m);
+  p->cost.obstruction_weight = 25.0;
+}
+void CourteousOwnWays(PlannerParams* p, AgentModelParams* m) {
+  Courteous(p, m);
+  p->prediction.nominal_from_belief = true;
+  p->prediction.max_predicted = 3;
+}
 void Unicycle(PlannerParams* p, AgentModelParams*) {
   p->robot.kind = RobotKind::kUnicycle;
   p->robot.u_max = {1.5, 2.0};
@@ -372,7 +442,11 @@ INSTANTIATE_TEST_SUITE_P(
                           BatchCase{"unaware_nearest3", "ecut-unaware", NearestThree},
                           BatchCase{"mc_nearest3", "mc-4", NearestThree},
                           BatchCase{"cv_nearest3", "const-velocity", NearestThree},
-                          BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum}),
+                          BatchCase{"mc_discounted_sum", "mc-4", DiscountedSum},
+                          BatchCase{"aware_courteous", "ecut-aware", Courteous},
+                          BatchCase{"aware_courteous_own_ways", "ecut-aware", CourteousOwnWays},
+                          BatchCase{"mc_courteous", "mc-4", Courteous},
+                          BatchCase{"cv_courteous", "const-velocity", Courteous}),
         ::testing::Values(RolloutPrecision::kDouble, RolloutPrecision::kFloat)),
     [](const auto& p) {
       const bool single = std::get<1>(p.param) == RolloutPrecision::kFloat;

@@ -523,6 +523,7 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
     node.Fail("risk_discount", "must be <= 1, got " + Show(out->risk_discount));
   }
   SP_BOOL(c, linear_goal, out->linear_goal);
+  SP_DOUBLE(node, c, obstruction_weight, Rule::kNonNegative, out->obstruction_weight);
   if (c.has_geodesic_goal()) {
     const Node gn = node.Child(c.geodesic_goal(), "geodesic_goal");
     const cfg::GeodesicGoal& g = c.geodesic_goal();

@@ -465,6 +465,13 @@ TEST(ScenarioConfigErrors, OtherRanges) {
             "t.pbtxt:1:8: cost.barrier_range: must be > 0, got -1");
   EXPECT_EQ(ErrorOf("cost { goal_weight: -1 }"),
             "t.pbtxt:1:8: cost.goal_weight: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("cost { obstruction_weight: -2 }"),
+            "t.pbtxt:1:8: cost.obstruction_weight: must be >= 0, got -2");
+  EXPECT_EQ(ErrorOf("cost { obstruction_weight: nan }"),
+            "t.pbtxt:1:8: cost.obstruction_weight: must be finite, got nan");
+  EXPECT_EQ(ParseScenarioText("cost { obstruction_weight: 250 }", "t.pbtxt")
+                .planner.cost.obstruction_weight,
+            250.0);
   EXPECT_EQ(ErrorOf("predictor_model { noise { state_dependent { beta: 0 } } }"),
             "t.pbtxt:1:45: predictor_model.noise.state_dependent.beta: must be > 0, got 0");
   EXPECT_EQ(ErrorOf("predictor_model { noise {} }"),
