@@ -142,14 +142,21 @@ double ObstacleClearance(const CostParams& cost, const std::vector<Circle>& obst
   return best;
 }
 
+namespace {
+
+/// weight * risk_discount^k (the weight itself when undiscounted).
+double DiscountedAt(const CostParams& cost, double weight, int k) {
+  return cost.risk_discount == 1.0 ? weight : weight * std::pow(cost.risk_discount, k);
+}
+
+}  // namespace
+
 double AgentWeightAt(const CostParams& cost, int k) {
-  return cost.risk_discount == 1.0 ? cost.agent_weight
-                                   : cost.agent_weight * std::pow(cost.risk_discount, k);
+  return DiscountedAt(cost, cost.agent_weight, k);
 }
 
 double ObstructionWeightAt(const CostParams& cost, int k) {
-  return cost.risk_discount == 1.0 ? cost.obstruction_weight
-                                   : cost.obstruction_weight * std::pow(cost.risk_discount, k);
+  return DiscountedAt(cost, cost.obstruction_weight, k);
 }
 
 double SafetyCost(const CostParams& cost, const std::vector<double>& lcbs, double clearance,
