@@ -15,6 +15,10 @@ void ValidateGoalCheckerParams(const GoalCheckerParams& p) {
                "goal_yaw_tolerance", "in (0, pi] or negative (not checked)", p.yaw_tolerance);
   RequireParam(std::isfinite(p.rotate_gain) && p.rotate_gain > 0.0, "goal_rotate_gain", "> 0",
                p.rotate_gain);
+  RequireParam(std::isfinite(p.give_way_time) && p.give_way_time >= 0.0, "goal_give_way_time",
+               ">= 0", p.give_way_time);
+  RequireParam(std::isfinite(p.give_way_margin) && p.give_way_margin >= 0.0,
+               "goal_give_way_margin", ">= 0", p.give_way_margin);
 }
 
 GoalChecker::GoalChecker(const GoalCheckerParams& params) : params_(params) {
@@ -27,7 +31,15 @@ double AngleDifference(double a, double b) {
   return d - M_PI;
 }
 
-GoalState GoalChecker::Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal) {
+GoalState GoalChecker::Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal,
+                              bool person_coming) {
+  if (person_coming && (reached_ || giving_way_)) {
+    giving_way_ = true;
+    reached_ = false;
+    xy_reached_ = false;
+    return GoalState::kGivingWay;
+  }
+  giving_way_ = false;
   if (reached_) return GoalState::kReached;
   if (!xy_reached_) {
     xy_reached_ = (robot.head<2>() - goal.position).norm() <= params_.xy_tolerance;
@@ -48,6 +60,23 @@ Eigen::Vector2d GoalChecker::TurnCommand(const RobotParams& robot_params,
   const double omega = params_.rotate_gain * AngleDifference(*goal.yaw, robot.z());
   const double bound = robot_params.u_max.y();
   return {0.0, std::max(-bound, std::min(bound, omega))};
+}
+
+bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
+                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs) {
+  if (params.give_way_time <= 0.0) return false;
+  for (const AgentBelief& b : beliefs) {
+    if (!b.mean.allFinite() || !b.velocity.allFinite()) continue;
+    // The closest approach of mean + t velocity, t in [0, give_way_time].
+    const Eigen::Vector2d offset = b.mean - robot;
+    const double speed2 = b.velocity.squaredNorm();
+    const double t = speed2 > 0.0
+                         ? std::clamp(-offset.dot(b.velocity) / speed2, 0.0, params.give_way_time)
+                         : 0.0;
+    const double reach = cost.robot_radius + AgentRadius(cost, b) + params.give_way_margin;
+    if ((offset + t * b.velocity).norm() < reach) return true;
+  }
+  return false;
 }
 
 }  // namespace sigmaplan

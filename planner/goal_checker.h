@@ -4,8 +4,10 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "planner/params.h"
+#include "planner/rollout.h"
 
 namespace sigmaplan {
 
@@ -13,6 +15,12 @@ struct GoalCheckerParams {
   double xy_tolerance{0.2};    ///< [m], > 0: arrived within this distance
   double yaw_tolerance{-1.0};  ///< [rad], in (0, pi]; < 0: heading not checked
   double rotate_gain{2.0};     ///< [1/s], > 0: omega = gain * heading error while turning
+  /// [s] >= 0: at the goal, how far ahead a person walking on at their
+  /// belief's velocity is checked for walking into the robot (then it gives
+  /// way, PersonComing); 0: the robot stays stopped whatever comes (Nav2).
+  double give_way_time{2.0};
+  /// [m] >= 0: "into the robot" is closer than the two bodies' radii plus this.
+  double give_way_margin{0.2};
 };
 /// Throws std::invalid_argument naming the field.
 void ValidateGoalCheckerParams(const GoalCheckerParams& params);
@@ -27,6 +35,7 @@ enum class GoalState {
   kApproaching,  ///< farther than xy_tolerance: MPPI drives
   kTurning,      ///< within xy_tolerance, heading not yet: turn in place
   kReached,      ///< done: zero command until a new goal
+  kGivingWay,    ///< was reached, but a person is coming into the robot: MPPI drives
 };
 
 class GoalChecker {
@@ -45,7 +54,12 @@ class GoalChecker {
   /// once reached, it stays reached until Reset. The heading is checked only
   /// where the goal has one, yaw_tolerance >= 0 and the robot can turn
   /// (unicycle): a single integrator keeps the heading it has.
-  GoalState Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal);
+  /// `person_coming` (PersonComing) unlatches a reached goal: kGivingWay,
+  /// and once they are past the goal is checked again from the start
+  /// (reached where the robot is still within xy_tolerance, else MPPI
+  /// drives it back).
+  GoalState Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal,
+                   bool person_coming = false);
 
   /// The in-place turn towards the goal's heading (unicycle u = (0, omega)),
   /// omega bounded by u_max; zero for a goal without heading.
@@ -56,7 +70,15 @@ class GoalChecker {
   GoalCheckerParams params_;
   bool xy_reached_{false};
   bool reached_{false};
+  bool giving_way_{false};
 };
+
+/// Whether a person comes into a robot standing at `robot` within
+/// give_way_time: their belief's mean moved on at its velocity comes closer
+/// than cost.robot_radius + their radius (AgentRadius) + give_way_margin.
+/// False for give_way_time 0 and for beliefs that are not finite.
+bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
+                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs);
 
 /// a - b wrapped into [-pi, pi).
 double AngleDifference(double a, double b);

@@ -140,6 +140,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
   PathFollower follower(params.path_following, params.cost.robot_radius, scenario.obstacles,
                         params.cost.map.get());
   bool path_pending = params.path_following.enabled;
+  GoalState goal_state = GoalState::kApproaching;
 
   EpisodeResult result = StartEpisode(scenario);
   World world(scenario, options.seed);
@@ -168,13 +169,18 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     }
     const Eigen::Vector3d robot = world.robot();
     // As the planner process: MPPI until the goal checker says arrived,
-    // then (after a unicycle's turn to the goal heading) a zero command.
+    // then (after a unicycle's turn to the goal heading) a zero command,
+    // MPPI again while a person is coming into the robot there.
     Eigen::Vector2d command = Eigen::Vector2d::Zero();
     Eigen::Matrix2Xd controls = Eigen::Matrix2Xd::Zero(2, params.mppi.horizon);
     double ms = 0.0;
     bool sampled = false;  // an MPPI iteration ran and planned
-    const GoalState goal_state = goal_checker.Update(params.robot.kind, robot, goal);
-    if (goal_state == GoalState::kApproaching) {
+    const GoalState before = goal_state;
+    goal_state = goal_checker.Update(
+        params.robot.kind, robot, goal,
+        PersonComing(scenario.goal_checker, params.cost, robot.head<2>(), beliefs));
+    if (goal_state == GoalState::kGivingWay && before == GoalState::kReached) planner.Reset();
+    if (goal_state == GoalState::kApproaching || goal_state == GoalState::kGivingWay) {
       if (path_pending) {
         path_pending = false;
         std::string error;

@@ -65,6 +65,61 @@ TEST(GoalChecker, TurnCommandTakesTheShortWayAndIsBounded) {
             Eigen::Vector2d::Zero());
 }
 
+TEST(GoalChecker, GivesWayToAPersonComingThenChecksTheGoalAgain) {
+  GoalChecker checker({0.2, -1.0, 2.0});
+  const Goal goal{{0.0, 0.0}, std::nullopt};
+  const auto kind = RobotKind::kSingleIntegrator;
+  // Not reached yet: a person coming changes nothing (MPPI drives anyway).
+  EXPECT_EQ(checker.Update(kind, {1.0, 0.0, 0.0}, goal, true), GoalState::kApproaching);
+  ASSERT_EQ(checker.Update(kind, {0.1, 0.0, 0.0}, goal), GoalState::kReached);
+  EXPECT_EQ(checker.Update(kind, {0.1, 0.0, 0.0}, goal, true), GoalState::kGivingWay);
+  EXPECT_EQ(checker.Update(kind, {0.6, 0.0, 0.0}, goal, true), GoalState::kGivingWay);
+  // They are past: out of the tolerance, back to the goal, then reached.
+  EXPECT_EQ(checker.Update(kind, {0.6, 0.0, 0.0}, goal), GoalState::kApproaching);
+  EXPECT_EQ(checker.Update(kind, {0.6, 0.0, 0.0}, goal, true), GoalState::kApproaching);
+  EXPECT_EQ(checker.Update(kind, {0.15, 0.0, 0.0}, goal), GoalState::kReached);
+  // Given way without leaving the tolerance: reached again at once.
+  EXPECT_EQ(checker.Update(kind, {0.15, 0.0, 0.0}, goal, true), GoalState::kGivingWay);
+  EXPECT_EQ(checker.Update(kind, {0.1, 0.0, 0.0}, goal), GoalState::kReached);
+}
+
+// Robot radius 0.3, person radius 0.25, margin 0.2: "into the robot" is a
+// centre closer than 0.75 m within give_way_time = 2 s.
+TEST(PersonComing, StraightLineClosestApproachWithinTheTime) {
+  const GoalCheckerParams params{0.2, -1.0, 2.0, 2.0, 0.2};
+  CostParams cost;
+  cost.robot_radius = 0.3;
+  cost.agent_radius = 0.25;
+  const Eigen::Vector2d robot(1.0, 1.0);
+  auto person = [&](Eigen::Vector2d offset, Eigen::Vector2d velocity) {
+    AgentBelief b;
+    b.mean = robot + offset;
+    b.velocity = velocity;
+    return std::vector<AgentBelief>{b};
+  };
+  // Head-on at 1 m/s from 2.7 m: 0.7 m away after 2 s (in); from 2.8 m,
+  // 0.8 m (out).
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({2.7, 0.0}, {-1.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({2.8, 0.0}, {-1.0, 0.0})));
+  // Passing beside: the closest approach is the lateral offset.
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({1.0, 0.74}, {-1.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({1.0, 0.76}, {-1.0, 0.0})));
+  // Walking away from within reach, or standing there: in (it is now).
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({0.7, 0.0}, {1.0, 0.0})));
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({0.0, -0.7}, {0.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({0.8, 0.0}, {1.0, 0.0})));
+  // Their own radius where the belief has one: 0.5 m reaches 1.0 m.
+  std::vector<AgentBelief> big = person({0.95, 0.0}, {0.0, 0.0});
+  big[0].radius = 0.5;
+  EXPECT_TRUE(PersonComing(params, cost, robot, big));
+  // Non-finite beliefs are not people coming; give_way_time 0 never gives way.
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({NAN, 0.0}, {-1.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({2.0, 0.0}, {-INFINITY, 0.0})));
+  const GoalCheckerParams off{0.2, -1.0, 2.0, 0.0, 0.2};
+  EXPECT_FALSE(PersonComing(off, cost, robot, person({0.0, 0.0}, {0.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, {}));
+}
+
 TEST(GoalChecker, AngleDifferenceWraps) {
   EXPECT_NEAR(AngleDifference(0.1, 2 * M_PI - 0.1), 0.2, kTight);
   EXPECT_NEAR(AngleDifference(-3.0, 3.0), 2 * M_PI - 6.0, kTight);
@@ -77,6 +132,9 @@ TEST(GoalChecker, RejectsBadParameters) {
   EXPECT_THROW(GoalChecker({0.2, 4.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(GoalChecker({0.2, 0.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(GoalChecker({0.2, 0.1, -1.0}), std::invalid_argument);
+  EXPECT_THROW(GoalChecker({0.2, 0.1, 2.0, -0.1, 0.2}), std::invalid_argument);
+  EXPECT_THROW(GoalChecker({0.2, 0.1, 2.0, INFINITY, 0.2}), std::invalid_argument);
+  EXPECT_THROW(GoalChecker({0.2, 0.1, 2.0, 2.0, NAN}), std::invalid_argument);
   try {
     GoalChecker({0.2, 4.0, 2.0});
   } catch (const std::invalid_argument& e) {

@@ -585,6 +585,8 @@ Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& so
   if (s.goal_checker.yaw_tolerance > M_PI) {
     root.Fail("goal_yaw_tolerance", "must be <= pi, got " + Show(s.goal_checker.yaw_tolerance));
   }
+  SP_DOUBLE(root, m, goal_give_way_time, Rule::kNonNegative, s.goal_checker.give_way_time);
+  SP_DOUBLE(root, m, goal_give_way_margin, Rule::kNonNegative, s.goal_checker.give_way_margin);
   if (m.has_world()) {
     ReadWorld(root.Child(m.world(), "world"), m.world(), source_name, &s);
   }
@@ -710,6 +712,7 @@ Scenario ParseRobotText(const std::string& text, const std::string& source_name)
     throw ConfigError(
         (errors.empty() ? source_name + ": cannot parse the robot file" : errors.Joined()) +
         " (a robot file holds only name, dt, goal_tolerance, goal_yaw_tolerance, "
+        "goal_give_way_time, goal_give_way_margin, "
         "world, robot, predictor_model, mppi, cost, prediction, tracker and path_following: "
         "docs/ROBOT.md)");
   }

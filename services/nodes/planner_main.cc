@@ -715,7 +715,20 @@ class PlannerNode {
       return;
     }
     const Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
-    goal_state_ = goal_checker_.Update(config_.scenario.planner.robot.kind, robot, *goal_);
+    const GoalState before = goal_state_;
+    goal_state_ = goal_checker_.Update(
+        config_.scenario.planner.robot.kind, robot, *goal_,
+        PersonComing(config_.scenario.goal_checker, config_.scenario.planner.cost,
+                     robot.head<2>(), Agents(*beliefs_)));
+    if (goal_state_ == GoalState::kGivingWay && before == GoalState::kReached) {
+      planner_->Reset();  // from rest: the warm start is stale
+      const std::uint64_t n = counters_.Add("gave_way_at_goal");
+      if (IsPowerOfTen(n)) {
+        Log(kRole, "giving_way",
+            "at the goal, a person is coming into the robot: planning again (" +
+                std::to_string(n) + " times so far)");
+      }
+    }
     if (goal_state_ == GoalState::kReached) {
       char reason[160];
       std::snprintf(reason, sizeof reason, "goal (%.3f, %.3f) reached: robot at (%.3f, %.3f)",
@@ -739,6 +752,16 @@ class PlannerNode {
     if (own_path_pending_) PlanOwnPath(robot.head<2>());
     planner_->SetPath(path_follower_.Update(robot.head<2>()));
     Plan(status, late, lock);
+  }
+
+  /// The planner's view of a beliefs message.
+  static std::vector<AgentBelief> Agents(const msgs::AgentBeliefs& beliefs) {
+    std::vector<AgentBelief> agents;
+    agents.reserve(beliefs.agents.size());
+    for (const msgs::AgentBeliefMsg& b : beliefs.agents) {
+      agents.push_back({b.position, b.covariance, b.velocity});
+    }
+    return agents;
   }
 
   /// Beliefs are late this long after the last plan: 1.5 periods.
@@ -772,10 +795,7 @@ class PlannerNode {
       }
     }
     const std::int64_t odom_stamp = odom_->header.stamp_ns;
-    std::vector<AgentBelief> agents;
-    for (const msgs::AgentBeliefMsg& b : beliefs.agents) {
-      agents.push_back({b.position, b.covariance, b.velocity});
-    }
+    const std::vector<AgentBelief> agents = Agents(beliefs);
     status.detection_stamp_ns = beliefs.detection_stamp_ns;
     PlanResult result;
     if (!planner_->Begin(robot, agents, &result)) {

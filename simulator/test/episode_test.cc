@@ -202,6 +202,43 @@ TEST(SocialForceAgents, ObstaclesRepelAndSpeedIsBounded) {
 // 0.5 - 0.4 = 0.1, no contact (closer than the 0.6 m of two 0.3 m bodies
 // all the same); B at (0, 0.45) with the default cost.agent_radius 0.3:
 // 0.45 - 0.5 = -0.05, a contact.
+// A person who does not stop for the robot (gain 0) walks straight at it
+// while it stands at its goal: it stays and is walked into with
+// goal_give_way_time 0 (Nav2's stop), and steps aside with the default 2 s.
+TEST(Episode, GivesWayAtTheGoalToAPersonWalkingIntoIt) {
+  Scenario s = testing::SmallCase1(160);
+  s.planner.mppi.samples = 256;
+  s.obstacles.clear();
+  s.robot_start = {0.0, 0.0, 0.0};
+  s.planner.cost.goal = {0.0, 0.0};
+  s.planner.cost.goal_weight = 2.0;
+  s.planner.cost.robot_radius = 0.2;
+  s.planner.cost.agent_radius = 0.2;
+  for (AgentModelParams* m : {&s.truth.model, &s.predictor_model}) {
+    m->u_nominal = {-1.0, 0.0};
+    m->gain = 0.0;
+    m->noise_alpha = 0.1;  // a realistic person's, not the paper's 80
+  }
+  s.agents.assign(1, AgentStart{});
+  s.agents[0].position = {3.0, 0.05};
+  Scenario stays = s;
+  stays.goal_checker.give_way_time = 0.0;
+  const EpisodeResult stayed = RunEpisode(stays, EpisodeOptions{});
+  ASSERT_TRUE(stayed.summary.goal_reached);
+  EXPECT_GT(stayed.summary.contact_steps, 0);
+  for (const StepMetrics& m : stayed.steps) EXPECT_EQ(m.command, Eigen::Vector2d::Zero());
+
+  ASSERT_EQ(s.goal_checker.give_way_time, 2.0);  // the default
+  const EpisodeResult gave_way = RunEpisode(s, EpisodeOptions{});
+  EXPECT_EQ(gave_way.summary.contact_steps, 0);
+  EXPECT_GT(gave_way.summary.min_agent_clearance, 0.0);
+  // The person is 5 m past the goal at the end: the robot is back at it
+  // (within the tolerance, plus the last step's travel).
+  EXPECT_GT((gave_way.steps[60].robot - s.robot_start).head<2>().norm(), 0.5);
+  EXPECT_LT(gave_way.steps.back().robot.head<2>().norm(), s.goal_checker.xy_tolerance + 0.05);
+  EXPECT_EQ(gave_way.steps.back().command, Eigen::Vector2d::Zero());
+}
+
 TEST(Episode, ContactsUseEachPersonsRadius) {
   Scenario s = testing::SmallCase1(2);
   s.obstacles.clear();

@@ -526,6 +526,20 @@ TEST(ScenarioConfig, GoalYawTolerance) {
             0.25);
 }
 
+TEST(ScenarioConfig, GoalGiveWay) {
+  const GoalCheckerParams defaults = ParseScenarioText("", "t.pbtxt").goal_checker;
+  EXPECT_EQ(defaults.give_way_time, 2.0);
+  EXPECT_EQ(defaults.give_way_margin, 0.2);
+  const GoalCheckerParams set =
+      ParseScenarioText("goal_give_way_time: 0 goal_give_way_margin: 0.5", "t.pbtxt").goal_checker;
+  EXPECT_EQ(set.give_way_time, 0.0);
+  EXPECT_EQ(set.give_way_margin, 0.5);
+  EXPECT_EQ(ErrorOf("goal_give_way_time: -1"),
+            "t.pbtxt:1:1: goal_give_way_time: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf("\n goal_give_way_margin: nan"),
+            "t.pbtxt:2:2: goal_give_way_margin: must be finite, got nan");
+}
+
 TEST(ScenarioConfigErrors, SizesAreBounded) {
   EXPECT_EQ(ErrorOf("mppi { samples: 1000000000 }"),
             "t.pbtxt:1:8: mppi.samples: must be <= 1000000, got 1000000000");
