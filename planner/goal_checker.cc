@@ -63,17 +63,25 @@ Eigen::Vector2d GoalChecker::TurnCommand(const RobotParams& robot_params,
 }
 
 bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
-                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs) {
+                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs,
+                  bool giving_way) {
   if (params.give_way_time <= 0.0) return false;
   for (const AgentBelief& b : beliefs) {
     if (!b.mean.allFinite() || !b.velocity.allFinite()) continue;
-    // The closest approach of mean + t velocity, t in [0, give_way_time].
-    const Eigen::Vector2d offset = b.mean - robot;
     const double speed2 = b.velocity.squaredNorm();
-    const double t = speed2 > 0.0
-                         ? std::clamp(-offset.dot(b.velocity) / speed2, 0.0, params.give_way_time)
-                         : 0.0;
+    if (speed2 < kGiveWayMinSpeed * kGiveWayMinSpeed) continue;  // standing
+    const Eigen::Vector2d offset = b.mean - robot;
+    const double along = offset.dot(b.velocity);
+    if (along >= 0.0) continue;  // walking away, or past already
     const double reach = cost.robot_radius + AgentRadius(cost, b) + params.give_way_margin;
+    if (giving_way) {
+      // Still coming towards the robot and near enough to reach it within
+      // twice give_way_time, whatever their heading's noise.
+      if (offset.norm() < reach + 2.0 * std::sqrt(speed2) * params.give_way_time) return true;
+      continue;
+    }
+    // The closest approach of mean + t velocity, t in [0, give_way_time].
+    const double t = std::min(-along / speed2, params.give_way_time);
     if ((offset + t * b.velocity).norm() < reach) return true;
   }
   return false;

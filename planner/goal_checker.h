@@ -47,7 +47,11 @@ class GoalChecker {
   void Reset() {
     xy_reached_ = false;
     reached_ = false;
+    giving_way_ = false;
   }
+
+  /// Whether the last Update gave way (PersonComing's hysteresis).
+  bool giving_way() const { return giving_way_; }
 
   /// The state for the robot at `robot` [x, y, theta]. Once within
   /// xy_tolerance that part stays met (the robot may drift while turning);
@@ -73,12 +77,22 @@ class GoalChecker {
   bool giving_way_{false};
 };
 
-/// Whether a person comes into a robot standing at `robot` within
-/// give_way_time: their belief's mean moved on at its velocity comes closer
-/// than cost.robot_radius + their radius (AgentRadius) + give_way_margin.
-/// False for give_way_time 0 and for beliefs that are not finite.
+/// People slower than this [m/s] are standing: they walk into no one, and a
+/// robot that gave way to them at its goal would never settle there.
+inline constexpr double kGiveWayMinSpeed = 0.3;
+
+/// Whether a person walks into a robot standing at `robot` within
+/// give_way_time: they walk (kGiveWayMinSpeed or faster) towards it, and
+/// their belief's mean moved on at its velocity comes closer than
+/// cost.robot_radius + their radius (AgentRadius) + give_way_margin. With
+/// `giving_way` (GoalChecker::giving_way) it goes on while they walk
+/// towards it from closer than that plus the distance they walk in twice
+/// give_way_time, whatever their heading: a noisy velocity would otherwise
+/// stop and restart the give-way every period. False for give_way_time 0 and for beliefs
+/// that are not finite.
 bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
-                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs);
+                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs,
+                  bool giving_way = false);
 
 /// a - b wrapped into [-pi, pi).
 double AngleDifference(double a, double b);

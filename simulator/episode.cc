@@ -178,7 +178,8 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     const GoalState before = goal_state;
     goal_state = goal_checker.Update(
         params.robot.kind, robot, goal,
-        PersonComing(scenario.goal_checker, params.cost, robot.head<2>(), beliefs));
+        PersonComing(scenario.goal_checker, params.cost, robot.head<2>(), beliefs,
+                     goal_checker.giving_way()));
     if (goal_state == GoalState::kGivingWay && before == GoalState::kReached) planner.Reset();
     if (goal_state == GoalState::kApproaching || goal_state == GoalState::kGivingWay) {
       if (path_pending) {

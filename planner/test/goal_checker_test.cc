@@ -101,22 +101,33 @@ TEST(PersonComing, StraightLineClosestApproachWithinTheTime) {
   // 0.8 m (out).
   EXPECT_TRUE(PersonComing(params, cost, robot, person({2.7, 0.0}, {-1.0, 0.0})));
   EXPECT_FALSE(PersonComing(params, cost, robot, person({2.8, 0.0}, {-1.0, 0.0})));
+  // Giving way already: walking towards the robot from within 0.75 + 4 m
+  // (twice the time at 1 m/s), whatever their heading; not once past or away.
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({4.7, 0.0}, {-0.8, 0.6}), true));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({2.7, 0.0}, {-0.8, 0.6})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({4.8, 0.0}, {-0.8, 0.6}), true));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({1.0, 0.0}, {0.0, 1.0}), true));
   // Passing beside: the closest approach is the lateral offset.
   EXPECT_TRUE(PersonComing(params, cost, robot, person({1.0, 0.74}, {-1.0, 0.0})));
   EXPECT_FALSE(PersonComing(params, cost, robot, person({1.0, 0.76}, {-1.0, 0.0})));
-  // Walking away from within reach, or standing there: in (it is now).
-  EXPECT_TRUE(PersonComing(params, cost, robot, person({0.7, 0.0}, {1.0, 0.0})));
-  EXPECT_TRUE(PersonComing(params, cost, robot, person({0.0, -0.7}, {0.0, 0.0})));
-  EXPECT_FALSE(PersonComing(params, cost, robot, person({0.8, 0.0}, {1.0, 0.0})));
-  // Their own radius where the belief has one: 0.5 m reaches 1.0 m.
-  std::vector<AgentBelief> big = person({0.95, 0.0}, {0.0, 0.0});
+  // Within reach and coming closer: in. Walking away from within reach,
+  // standing there or drifting slower than kGiveWayMinSpeed: out (they
+  // walk into no one).
+  EXPECT_TRUE(PersonComing(params, cost, robot, person({0.7, 0.0}, {-0.3, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({0.7, 0.0}, {1.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({0.0, -0.7}, {0.0, 0.0})));
+  EXPECT_FALSE(PersonComing(params, cost, robot, person({0.7, 0.0}, {-0.29, 0.0})));
+  // Their own radius where the belief has one: 0.5 m reaches 1.0 m, so
+  // from 2.95 m at 1 m/s (0.95 m after 2 s).
+  std::vector<AgentBelief> big = person({2.95, 0.0}, {-1.0, 0.0});
+  EXPECT_FALSE(PersonComing(params, cost, robot, big));
   big[0].radius = 0.5;
   EXPECT_TRUE(PersonComing(params, cost, robot, big));
   // Non-finite beliefs are not people coming; give_way_time 0 never gives way.
   EXPECT_FALSE(PersonComing(params, cost, robot, person({NAN, 0.0}, {-1.0, 0.0})));
   EXPECT_FALSE(PersonComing(params, cost, robot, person({2.0, 0.0}, {-INFINITY, 0.0})));
   const GoalCheckerParams off{0.2, -1.0, 2.0, 0.0, 0.2};
-  EXPECT_FALSE(PersonComing(off, cost, robot, person({0.0, 0.0}, {0.0, 0.0})));
+  EXPECT_FALSE(PersonComing(off, cost, robot, person({0.5, 0.0}, {-1.0, 0.0})));
   EXPECT_FALSE(PersonComing(params, cost, robot, {}));
 }
 

@@ -148,6 +148,12 @@ add_test(NAME pipeline_map_same
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/map_same_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} 181 fastdds)
 set_tests_properties(pipeline_map_same PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# At the goal the planner gives way to a person walking into the robot
+# (domain 185).
+add_test(NAME pipeline_give_way
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/give_way_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 185 fastdds)
+set_tests_properties(pipeline_give_way PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
 # Recording (services/bag): sigmaplan-bag play -> sigmaplan-record of known
 # messages on each backend and across the two; and the real-time pipeline
 # recorded for 3 s.
