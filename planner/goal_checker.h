@@ -38,6 +38,23 @@ enum class GoalState {
   kGivingWay,    ///< was reached, but a person is coming into the robot: MPPI drives
 };
 
+/// People slower than this [m/s] are standing: they walk into no one, and a
+/// robot that gave way to them at its goal would never settle there.
+inline constexpr double kGiveWayMinSpeed = 0.3;
+
+/// Whether a person walks into a robot standing at `robot` within
+/// give_way_time: they walk (kGiveWayMinSpeed or faster) towards it, and
+/// their belief's mean moved on at its velocity comes closer than
+/// cost.robot_radius + their radius (AgentRadius) + give_way_margin. With
+/// `giving_way` (GoalChecker::Update passes its own) it goes on while they
+/// walk towards it from closer than that plus the distance they walk in
+/// twice give_way_time, whatever their heading: a noisy velocity would
+/// otherwise stop and restart the give-way every period. False for
+/// give_way_time 0 and for beliefs that are not finite.
+bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
+                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs,
+                  bool giving_way = false);
+
 class GoalChecker {
  public:
   /// Throws std::invalid_argument on invalid parameters.
@@ -50,9 +67,6 @@ class GoalChecker {
     giving_way_ = false;
   }
 
-  /// Whether the last Update gave way (PersonComing's hysteresis).
-  bool giving_way() const { return giving_way_; }
-
   /// The state for the robot at `robot` [x, y, theta]. Once within
   /// xy_tolerance that part stays met (the robot may drift while turning);
   /// once reached, it stays reached until Reset. The heading is checked only
@@ -64,6 +78,13 @@ class GoalChecker {
   /// drives it back).
   GoalState Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal,
                    bool person_coming = false);
+  /// The same, with `person_coming` from PersonComing on `people` (with this
+  /// checker's parameters and hysteresis).
+  GoalState Update(RobotKind kind, const Eigen::Vector3d& robot, const Goal& goal,
+                   const CostParams& cost, const std::vector<AgentBelief>& people) {
+    return Update(kind, robot, goal,
+                  PersonComing(params_, cost, robot.head<2>(), people, giving_way_));
+  }
 
   /// The in-place turn towards the goal's heading (unicycle u = (0, omega)),
   /// omega bounded by u_max; zero for a goal without heading.
@@ -77,22 +98,7 @@ class GoalChecker {
   bool giving_way_{false};
 };
 
-/// People slower than this [m/s] are standing: they walk into no one, and a
-/// robot that gave way to them at its goal would never settle there.
-inline constexpr double kGiveWayMinSpeed = 0.3;
 
-/// Whether a person walks into a robot standing at `robot` within
-/// give_way_time: they walk (kGiveWayMinSpeed or faster) towards it, and
-/// their belief's mean moved on at its velocity comes closer than
-/// cost.robot_radius + their radius (AgentRadius) + give_way_margin. With
-/// `giving_way` (GoalChecker::giving_way) it goes on while they walk
-/// towards it from closer than that plus the distance they walk in twice
-/// give_way_time, whatever their heading: a noisy velocity would otherwise
-/// stop and restart the give-way every period. False for give_way_time 0 and for beliefs
-/// that are not finite.
-bool PersonComing(const GoalCheckerParams& params, const CostParams& cost,
-                  const Eigen::Vector2d& robot, const std::vector<AgentBelief>& beliefs,
-                  bool giving_way = false);
 
 /// a - b wrapped into [-pi, pi).
 double AngleDifference(double a, double b);

@@ -176,10 +176,7 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
     double ms = 0.0;
     bool sampled = false;  // an MPPI iteration ran and planned
     const GoalState before = goal_state;
-    goal_state = goal_checker.Update(
-        params.robot.kind, robot, goal,
-        PersonComing(scenario.goal_checker, params.cost, robot.head<2>(), beliefs,
-                     goal_checker.giving_way()));
+    goal_state = goal_checker.Update(params.robot.kind, robot, goal, params.cost, beliefs);
     if (goal_state == GoalState::kGivingWay && before == GoalState::kReached) planner.Reset();
     if (goal_state == GoalState::kApproaching || goal_state == GoalState::kGivingWay) {
       if (path_pending) {

@@ -716,10 +716,8 @@ class PlannerNode {
     }
     const Eigen::Vector3d robot(odom_->pose.x, odom_->pose.y, odom_->pose.yaw);
     const GoalState before = goal_state_;
-    goal_state_ = goal_checker_.Update(
-        config_.scenario.planner.robot.kind, robot, *goal_,
-        PersonComing(config_.scenario.goal_checker, config_.scenario.planner.cost,
-                     robot.head<2>(), Agents(*beliefs_), goal_checker_.giving_way()));
+    goal_state_ = goal_checker_.Update(config_.scenario.planner.robot.kind, robot, *goal_,
+                                       config_.scenario.planner.cost, Agents(*beliefs_));
     if (goal_state_ == GoalState::kGivingWay && before == GoalState::kReached) {
       planner_->Reset();  // from rest: the warm start is stale
       const std::uint64_t n = counters_.Add("gave_way_at_goal");
