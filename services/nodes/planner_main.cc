@@ -120,8 +120,10 @@ class PlannerNode {
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
         RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); },
         error(topics::kGoalPose)));
+    // Global paths and maps can be megabytes: taken on their own threads,
+    // they delay no beliefs, odometry or costs; only the newest counts.
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::Path>(
-        RosTopic(topics::kGlobalPlan), q,
+        RosTopic(topics::kGlobalPlan), transport::OnOwnThread(q, 1),
         [this](const msgs::Path& m, const transport::SampleInfo& info) { OnGlobalPlan(m, info); },
         error(topics::kGlobalPlan)));
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::RolloutCosts>(
@@ -147,8 +149,8 @@ class PlannerNode {
       map_current_ = map_newest_;
     }
     readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
-        RosTopic(topics::kMap), kMapQos, [this](const msgs::OccupancyGrid& m) { OnMap(m); },
-        error(topics::kMap)));
+        RosTopic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
+        [this](const msgs::OccupancyGrid& m) { OnMap(m); }, error(topics::kMap)));
     map_thread_ = std::thread([this] { BuildMaps(); });
   }
 
@@ -470,15 +472,17 @@ class PlannerNode {
   }
 
   /// A global path: its end is the goal; with path_following, the path is
-  /// followed. Our own path (published on the same topic) is ignored.
+  /// followed. Our own path (published on the same topic) is ignored. The
+  /// poses are checked before the planner's mutex is taken: a path can have
+  /// msgs::kMaxPathPoses of them.
   void OnGlobalPlan(const msgs::Path& m, const transport::SampleInfo& info) {
     if (ParticipantOf(info) == own_prefix_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
     if (m.poses.empty()) {
       Reject("rejected_plan_empty", "global path with no pose");
       return;
     }
     std::vector<Eigen::Vector2d> points;
+    points.reserve(m.poses.size());
     for (const msgs::PoseStamped& p : m.poses) {
       const Eigen::Vector2d q(p.pose.x, p.pose.y);
       if (!q.allFinite() || q.cwiseAbs().maxCoeff() > kMaxGoalCoordinate) {
@@ -490,13 +494,21 @@ class PlannerNode {
     }
     msgs::PoseStamped end = m.poses.back();  // the goal: where the global path ends
     if (end.header.frame_id.empty()) end.header.frame_id = m.header.frame_id;
-    if (!SetGoal(end) || !following()) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    // A global planner republishes its path (Nav2's, about every second): a
+    // goal the same as the one in use is not set again, so a reached goal
+    // stays reached; only the path is taken.
+    const bool same_goal = goal_ && goal_->position == points.back() &&
+                           goal_->yaw == end.pose.yaw &&
+                           end.header.frame_id == config_.planner.frame_id;
+    if (!same_goal && !SetGoal(end)) return;
+    // Counted; logged the first time and every power of ten.
+    const std::uint64_t paths = counters_.Add("global_paths");
+    if (!following()) return;
     global_path_ = points;
     path_follower_.SetPath(std::move(points));
     own_path_pending_ = false;
-    // Counted; logged the first time and every power of ten (a global
-    // planner may publish a path every second).
-    if (IsPowerOfTen(counters_.Add("global_paths"))) {
+    if (IsPowerOfTen(paths)) {
       Log(kRole, "path", std::to_string(m.poses.size()) + " poses from a global planner, " +
                              std::to_string(path_follower_.path().length()) + " m");
     }

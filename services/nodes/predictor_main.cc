@@ -50,8 +50,10 @@ class WorkerNode {
           cv_.notify_all();
         },
         error(topics::kRolloutRequest)));
+    // Plans (for forecasts) and maps on their own threads: a large or
+    // flooded one delays no rollout request. Only the newest counts.
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
-        RosTopic(topics::kPlan), q,
+        RosTopic(topics::kPlan), transport::OnOwnThread(q, 1),
         [this](const msgs::PlanMsg& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           plan_ = m;
@@ -63,8 +65,8 @@ class WorkerNode {
       map_newest_ = MapMessage(*config.scenario.grid, {0, config.planner.frame_id}, 0);
     }
     readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
-        RosTopic(topics::kMap), kMapQos, [this](const msgs::OccupancyGrid& m) { OnMap(m); },
-        error(topics::kMap)));
+        RosTopic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
+        [this](const msgs::OccupancyGrid& m) { OnMap(m); }, error(topics::kMap)));
   }
 
   // Readers first: their callbacks use the members declared after them.

@@ -2,8 +2,9 @@
 # is its own library: both vendors' generated headers have the same paths
 # ("geometry_msgs/msg/Twist.h"), so no translation unit may see both trees.
 # The layer links them PRIVATE: its users see neither.
-# The Participant base (its ROS 2 node announcement), shared by the backends.
-sigmaplan_add_library(sigmaplan_transport_base SOURCES participant.cc DEPS Eigen3::Eigen Threads::Threads)
+# The Participant base (its ROS 2 node announcement) and the readers' own
+# delivery threads, shared by the backends.
+sigmaplan_add_library(sigmaplan_transport_base SOURCES participant.cc delivery_thread.cc DEPS Eigen3::Eigen Threads::Threads)
 sigmaplan_add_library(sigmaplan_transport_fastdds
   SOURCES fastdds/fastdds_participant.cc fastdds/fastdds_convert.cc fastdds/cdr_bounds.cc
   DEPS sigmaplan_transport_base sigmaplan_msgs_fastdds Eigen3::Eigen Threads::Threads)
@@ -31,6 +32,9 @@ if(SIGMAPLAN_BUILD_TESTS)
   target_compile_definitions(transport_test PRIVATE SIGMAPLAN_TEST_DOMAIN=101
     SIGMAPLAN_LOOPBACK_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds_loopback.xml"
     SIGMAPLAN_CYCLONEDDS_LOOPBACK="${PROJECT_SOURCE_DIR}/deploy/dds/cyclonedds_loopback.xml")
+
+  sigmaplan_add_test(delivery_thread_test SOURCES test/delivery_thread_test.cc
+                     DEPS sigmaplan_transport_base)
 
   # The sequence-length walk of Fast DDS readers against the generated
   # serialiser (no DDS).

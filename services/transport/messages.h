@@ -182,6 +182,13 @@ struct AgentBeliefs {
   std::vector<AgentBeliefMsg> agents;
 };
 
+/// The most poses a path (nav_msgs/Path on `plan`) may have, on either
+/// backend: 200 m at a millimetre apart, a hundred times a real global
+/// plan's. Fast DDS refuses larger samples by their size (MaxSampleBytes);
+/// Cyclone DDS delivers up to kMaxAnySampleBytes, so the conversion of both
+/// checks the count too.
+inline constexpr std::size_t kMaxPathPoses = 200'000;
+
 /// The longest worker id [bytes] a reader accepts (WorkerStatus, a request's
 /// shards, RolloutCosts, a planner's WorkerHealth): the planner keeps up to
 /// 64 ids and lists them in every PlannerStatus, which a 1 MiB id from a
@@ -381,7 +388,7 @@ inline std::uint32_t MaxSampleBytes(MessageType type) {
       return 4 * kMiB;
     case MessageType::kOccupancyGrid:  // kMaxMapTopicCells bytes of cells, a header's KiB
       return 16 * kMiB + 64 * kKiB;
-    case MessageType::kPath:  // ~160 000 poses
+    case MessageType::kPath:  // ~230 000 poses of 72 bytes (kMaxPathPoses)
     case MessageType::kRolloutCosts:
       return 16 * kMiB;
     case MessageType::kMarkerArray:

@@ -22,13 +22,35 @@ namespace sigmaplan::transport {
 enum class Reliability { kReliable, kBestEffort };
 enum class Durability { kVolatile, kTransientLocal };
 
+/// Which thread takes a reader's samples, converts them and runs its
+/// callback (not a DDS policy: a peer never sees it).
+enum class Delivery {
+  /// The backend's receive thread, shared with the participant's other
+  /// readers: the least latency, for small samples that must not wait.
+  kReceiveThread,
+  /// A thread of the reader's own, which the receive thread only wakes: a
+  /// large or slow sample on this topic (a global plan, a map, a peer's
+  /// flood) then delays no other topic's samples (docs/FAULTS.md).
+  kOwnThread,
+};
+
 /// Every QoS policy the services set; all are set explicitly on both sides,
-/// since vendor defaults differ (docs/DDS.md).
+/// since vendor defaults differ (docs/DDS.md). A reader's resource limits
+/// follow from the depth: it keeps at most `depth` samples (of one
+/// instance), each at most msgs::MaxSampleBytes of its type.
 struct Qos {
   Reliability reliability{Reliability::kReliable};
   Durability durability{Durability::kVolatile};
-  int depth{10};  ///< KEEP_LAST depth, > 0
+  int depth{10};                                ///< KEEP_LAST depth, > 0
+  Delivery delivery{Delivery::kReceiveThread};  ///< readers only
 };
+
+/// `q` for a reader delivered on its own thread, keeping at most `depth` samples.
+constexpr Qos OnOwnThread(Qos q, int depth) {
+  q.delivery = Delivery::kOwnThread;
+  q.depth = depth;
+  return q;
+}
 
 /// rclcpp::QoS(10): what a ROS 2 node uses unless told otherwise.
 inline constexpr Qos kRos2Default{Reliability::kReliable, Durability::kVolatile, 10};

@@ -60,6 +60,14 @@ inline bool CheckWorkerId(const std::string& id, std::size_t max_length, const c
   return false;
 }
 
+/// False with *error set if a path has more than `max_poses` poses
+/// (msgs::kMaxPathPoses).
+inline bool CheckPathPoses(std::size_t poses, std::size_t max_poses, std::string* error) {
+  if (poses <= max_poses) return true;
+  *error = "path of " + std::to_string(poses) + " poses, at most " + std::to_string(max_poses);
+  return false;
+}
+
 /// False with *error set unless an occupancy grid's data holds its width x
 /// height cells.
 inline bool CheckGridShape(std::uint32_t width, std::uint32_t height, std::size_t cells,

@@ -93,6 +93,13 @@ add_test(NAME pipeline_lossy_link
           ${PROJECT_SOURCE_DIR} 178 fastdds)
 set_tests_properties(pipeline_lossy_link PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+# Large, well-formed global plans flooding the planner while it plans: the
+# control path keeps its rate and latency (Fast DDS, domain 186).
+add_test(NAME pipeline_large_samples
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/large_samples_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} 186 fastdds)
+set_tests_properties(pipeline_large_samples PROPERTIES
+  TIMEOUT 300 PROCESSORS 2 LABELS integration)
 # Malformed and adversarial samples on every topic while the pipeline runs
 # (raw_inject): Fast DDS only, and with Cyclone DDS built also mixed (the
 # simulator and the estimator read on Cyclone DDS the raw bytes a Fast DDS

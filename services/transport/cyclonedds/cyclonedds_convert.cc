@@ -223,7 +223,8 @@ void ToWire(const msgs::Path& in, Wire<msgs::Path>::Type* out, Arena* arena) {
   for (std::size_t i = 0; i < in.poses.size(); ++i)
     PoseStampedToWire(in.poses[i], &poses[i], arena);
 }
-bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string*) {
+bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string* error) {
+  if (!wire::CheckPathPoses(in.poses._length, msgs::kMaxPathPoses, error)) return false;
   HeaderFromWire(in.header, &out->header);
   out->poses.resize(in.poses._length);
   for (std::uint32_t i = 0; i < in.poses._length; ++i) {

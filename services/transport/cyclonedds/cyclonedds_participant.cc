@@ -2,10 +2,12 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <tuple>
@@ -13,6 +15,7 @@
 
 #include "services/transport/backend.h"
 #include "services/transport/cyclonedds/cyclonedds_convert.h"
+#include "services/transport/delivery_thread.h"
 
 namespace sigmaplan::transport {
 namespace {
@@ -51,6 +54,8 @@ void ApplyQos(const Qos& q, bool writer, dds_qos_t* qos) {
     const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
     dds_qset_data_representation(qos, 1, &xcdr1);
     dds_qset_lifespan(qos, DDS_INFINITY);
+  } else {
+    dds_qset_resource_limits(qos, q.depth, 1, q.depth);  // Qos: one keyless instance
   }
 }
 
@@ -237,6 +242,9 @@ class CycloneReader final : public RawReader {
     ApplyQos(q, /*writer=*/false, qos.qos);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &CycloneReader::OnDataAvailable);
+    if (q.delivery == Delivery::kOwnThread) {
+      delivery_ = std::make_unique<DeliveryThread>([this] { TakeAll(notified_reader_.load()); });
+    }
     dds_lset_requested_incompatible_qos(
         listener, [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* self) {
           static_cast<CycloneReader*>(self)->Report(QosEvent::Kind::kRequestedIncompatibleQos,
@@ -262,8 +270,12 @@ class CycloneReader final : public RawReader {
       throw std::runtime_error("cannot create a reader on " + topic + ": " + Reason(reader_));
     }
   }
-  // dds_delete waits for a listener call in progress.
-  ~CycloneReader() override { dds_delete(reader_); }
+  // dds_delete waits for a listener call in progress; the delivery thread,
+  // which takes from the reader, ends first.
+  ~CycloneReader() override {
+    if (delivery_) delivery_->Stop();
+    dds_delete(reader_);
+  }
 
   int matched() const override {
     dds_subscription_matched_status_t status{};
@@ -275,7 +287,15 @@ class CycloneReader final : public RawReader {
 
  private:
   static void OnDataAvailable(dds_entity_t reader, void* arg) {
-    static_cast<CycloneReader*>(arg)->TakeAll(reader);
+    auto* self = static_cast<CycloneReader*>(arg);
+    if (self->delivery_) {
+      // reader_ may not be set yet: the first samples (transient local) can
+      // come while dds_create_reader runs.
+      self->notified_reader_.store(reader);
+      self->delivery_->Notify();
+    } else {
+      self->TakeAll(reader);
+    }
   }
 
   void TakeAll(dds_entity_t reader) {
@@ -324,9 +344,11 @@ class CycloneReader final : public RawReader {
 
   Context* context_;
   std::string topic_;
-  std::map<dds_instance_handle_t, Guid> writer_guids_;  ///< listener thread only
+  std::map<dds_instance_handle_t, Guid> writer_guids_;  ///< the taking thread only
   std::function<void(const void*, const SampleInfo&)> on_message_;
   ErrorCallback on_error_;
+  std::unique_ptr<DeliveryThread> delivery_;      ///< Delivery::kOwnThread
+  std::atomic<dds_entity_t> notified_reader_{0};  ///< the entity the listener was called for
   dds_entity_t reader_{0};
 };
 

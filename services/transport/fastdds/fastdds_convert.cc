@@ -203,6 +203,7 @@ void ToWire(const msgs::Path& in, Wire<msgs::Path>::Type* out) {
   for (size_t i = 0; i < in.poses.size(); ++i) ToWire(in.poses[i], &out->poses()[i]);
 }
 bool FromWire(const Wire<msgs::Path>::Type& in, msgs::Path* out, std::string* error) {
+  if (!wire::CheckPathPoses(in.poses().size(), msgs::kMaxPathPoses, error)) return false;
   HeaderFromWire(in.header(), &out->header);
   out->poses.resize(in.poses().size());
   for (size_t i = 0; i < in.poses().size(); ++i) FromWire(in.poses()[i], &out->poses[i], error);

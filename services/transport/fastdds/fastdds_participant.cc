@@ -1,6 +1,7 @@
 #include "services/transport/fastdds/fastdds_participant.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -15,11 +16,13 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <initializer_list>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <utility>
 
 #include "services/transport/backend.h"
+#include "services/transport/delivery_thread.h"
 #include "services/transport/fastdds/cdr_bounds.h"
 #include "services/transport/fastdds/fastdds_convert.h"
 
@@ -49,6 +52,15 @@ void ApplyQos(const Qos& q, dds::ReliabilityQosPolicy* reliability,
 /// boost::interprocess "owner died" and terminate (seen when the planner was
 /// SIGKILLed): off, samples go over the configured transport (UDP).
 void NoDataSharing(dds::DataSharingQosPolicy* policy) { policy->off(); }
+
+/// A reader keeps at most `depth` samples of its one instance (the topics
+/// are keyless), whatever the library's defaults (5000 samples).
+void LimitToDepth(int depth, dds::ResourceLimitsQosPolicy* limits) {
+  limits->max_samples = depth;
+  limits->max_instances = 1;
+  limits->max_samples_per_instance = depth;
+  limits->allocated_samples = std::min(limits->allocated_samples, depth);
+}
 
 /// Samples this thread failed to deserialise, and the last reason: set by
 /// GuardedPubSub inside DataReader::take_next_sample, read by the FastReader
@@ -239,6 +251,10 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     if (typename fastdds::Wire<T>::PubSub().is_bounded()) {
       qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
     }
+    LimitToDepth(q.depth, &qos.resource_limits());
+    if (q.delivery == Delivery::kOwnThread) {
+      delivery_ = std::make_unique<DeliveryThread>([this] { Drain(notified_reader_.load()); });
+    }
     reader_ = context->subscriber->create_datareader(
         context->GetTopic<T>(topic), qos, this,
         dds::StatusMask::data_available() << dds::StatusMask::requested_incompatible_qos()
@@ -246,8 +262,10 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
                                           << dds::StatusMask::requested_deadline_missed());
     if (reader_ == nullptr) throw std::runtime_error("cannot create a reader on " + topic);
   }
+  // The delivery thread, which takes from the reader, ends before it goes.
   ~FastReader() override {
     reader_->set_listener(nullptr);
+    if (delivery_) delivery_->Stop();
     context_->subscriber->delete_datareader(reader_);
   }
 
@@ -278,6 +296,17 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   }
 
   void on_data_available(dds::DataReader* reader) override {
+    if (delivery_) {
+      // reader_ may not be set yet: the first samples (transient local) can
+      // come while create_datareader runs.
+      notified_reader_.store(reader);
+      delivery_->Notify();
+    } else {
+      Drain(reader);
+    }
+  }
+
+  void Drain(dds::DataReader* reader) {
     typename fastdds::Wire<T>::Type wire;
     dds::SampleInfo info;
     // A sample that fails to deserialise is dropped by the take, which then
@@ -310,6 +339,8 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   std::string topic_;
   std::function<void(const void*, const SampleInfo&)> on_message_;
   ErrorCallback on_error_;
+  std::unique_ptr<DeliveryThread> delivery_;                ///< Delivery::kOwnThread
+  std::atomic<dds::DataReader*> notified_reader_{nullptr};  ///< as the listener was called
   dds::DataReader* reader_{nullptr};
 };
 

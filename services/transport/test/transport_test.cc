@@ -549,33 +549,129 @@ TEST_P(Transport, OccupancyGridOfTheWrongShapeIsRefused) {
       << errors[0];
 }
 
-// Transient local, keep last 1 (a map server's QoS): a reader made after the
-// map was written gets it, and only the newest.
-TEST_P(Transport, LateReaderGetsTheTransientLocalMap) {
-  constexpr Qos kMap{Reliability::kReliable, Durability::kTransientLocal, 1};
-  auto writer =
-      Get(GetParam().writer, "a").CreateWriter<msgs::OccupancyGrid>("rt/test_map_late", kMap);
-  msgs::OccupancyGrid old_map = SmallMap();
-  old_map.data[0] = 100;
-  EXPECT_TRUE(writer->Write(old_map));
-  EXPECT_TRUE(writer->Write(SmallMap()));
+// A path of more than msgs::kMaxPathPoses poses is refused on both backends
+// (within Fast DDS's byte ceiling, which Cyclone DDS does not apply), one at
+// the bound is delivered. Each vendor with itself: these 14 MB samples, of
+// about 220 UDP fragments each, did not cross between the vendors within
+// 10 s (docs/DDS.md, "Large samples").
+TEST_P(Transport, PathOfTooManyPosesIsRefused) {
+  if (GetParam().writer != GetParam().reader) GTEST_SKIP() << "14 MB samples across vendors";
   std::mutex mutex;
   std::condition_variable cv;
-  std::vector<msgs::OccupancyGrid> maps;
+  std::vector<std::size_t> paths;  // poses of each path received
+  std::vector<std::string> errors;
   auto reader = Get(GetParam().reader, "b")
-                    .CreateReader<msgs::OccupancyGrid>("rt/test_map_late", kMap,
-                                                       [&](const msgs::OccupancyGrid& m) {
-                                                         std::lock_guard<std::mutex> lock(mutex);
-                                                         maps.push_back(m);
-                                                         cv.notify_all();
-                                                       });
+                    .CreateReader<msgs::Path>(
+                        "rt/test_path_poses", kRos2Default,
+                        [&](const msgs::Path& m) {
+                          std::lock_guard<std::mutex> lock(mutex);
+                          paths.push_back(m.poses.size());
+                          cv.notify_all();
+                        },
+                        [&](const std::string& what) {
+                          std::lock_guard<std::mutex> lock(mutex);
+                          errors.push_back(what);
+                          cv.notify_all();
+                        });
+  auto writer =
+      Get(GetParam().writer, "a").CreateWriter<msgs::Path>("rt/test_path_poses", kRos2Default);
+  ASSERT_TRUE(WaitForMatch(*writer, *reader));
+  msgs::Path path;
+  path.poses.resize(msgs::kMaxPathPoses + 1);
+  EXPECT_TRUE(writer->Write(path));
+  path.poses.pop_back();
+  EXPECT_TRUE(writer->Write(path));
   std::unique_lock<std::mutex> lock(mutex);
-  ASSERT_TRUE(cv.wait_for(lock, kMatchTimeout, [&] { return !maps.empty(); }));
+  EXPECT_TRUE(
+      cv.wait_for(lock, kReceiveTimeout, [&] { return !paths.empty() && !errors.empty(); }));
+  ASSERT_EQ(paths.size(), 1u);
+  EXPECT_EQ(paths[0], msgs::kMaxPathPoses);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("path of 200001 poses, at most 200000"), std::string::npos) << errors[0];
+}
+
+// Transient local, keep last 1 (a map server's QoS): a reader made after the
+// map was written gets it, and only the newest.
+// On a reader's own thread too: there the first samples can arrive while
+// the reader is being made.
+TEST_P(Transport, LateReaderGetsTheTransientLocalMap) {
+  constexpr Qos kMap{Reliability::kReliable, Durability::kTransientLocal, 1};
+  for (const Qos& reader_qos : {kMap, OnOwnThread(kMap, 1)}) {
+    const std::string topic = reader_qos.delivery == Delivery::kOwnThread
+                                  ? "rt/test_map_late_own_thread"
+                                  : "rt/test_map_late";
+    auto writer = Get(GetParam().writer, "a").CreateWriter<msgs::OccupancyGrid>(topic, kMap);
+    msgs::OccupancyGrid old_map = SmallMap();
+    old_map.data[0] = 100;
+    EXPECT_TRUE(writer->Write(old_map));
+    EXPECT_TRUE(writer->Write(SmallMap()));
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::vector<msgs::OccupancyGrid> maps;
+    auto on_map = [&](const msgs::OccupancyGrid& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      maps.push_back(m);
+      cv.notify_all();
+    };
+    auto reader =
+        Get(GetParam().reader, "b").CreateReader<msgs::OccupancyGrid>(topic, reader_qos, on_map);
+    std::unique_lock<std::mutex> lock(mutex);
+    ASSERT_TRUE(cv.wait_for(lock, kMatchTimeout, [&] { return !maps.empty(); })) << topic;
+    lock.unlock();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // nothing else comes
+    lock.lock();
+    ASSERT_EQ(maps.size(), 1u) << topic;
+    EXPECT_EQ(maps[0].data, SmallMap().data) << topic;
+  }
+}
+
+// A reader on its own thread whose callback does not return (a sample that
+// takes long to handle) holds up no other reader of the participant: the
+// other topic's sample is delivered while it waits. Had both been on the
+// receive thread, the second sample would have waited for the first
+// callback (checked: the test then fails on every pair of backends).
+TEST_P(Transport, AReaderOnItsOwnThreadHoldsUpNoOtherTopic) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool slow_entered = false, fast_received = false, slow_done = false;
+  bool fast_during_slow = false;  // the fast sample came while the slow callback ran
+  auto on_slow = [&](const msgs::Twist&) {
+    std::unique_lock<std::mutex> lock(mutex);
+    slow_entered = true;
+    cv.notify_all();
+    cv.wait_for(lock, kReceiveTimeout, [&] { return fast_received; });
+    fast_during_slow = fast_received;
+    slow_done = true;
+    cv.notify_all();
+  };
+  auto on_fast = [&](const msgs::Twist&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    fast_received = true;
+    cv.notify_all();
+  };
+  Participant& b = Get(GetParam().reader, "b");
+  auto slow =
+      b.CreateReader<msgs::Twist>("rt/test_own_thread_slow", OnOwnThread(kRos2Default, 1), on_slow);
+  auto fast = b.CreateReader<msgs::Twist>("rt/test_own_thread_fast", kRos2Default, on_fast);
+  Participant& a = Get(GetParam().writer, "a");
+  auto slow_writer = a.CreateWriter<msgs::Twist>("rt/test_own_thread_slow", kRos2Default);
+  auto fast_writer = a.CreateWriter<msgs::Twist>("rt/test_own_thread_fast", kRos2Default);
+  ASSERT_TRUE(WaitForMatch(*slow_writer, *slow));
+  ASSERT_TRUE(WaitForMatch(*fast_writer, *fast));
+  std::unique_lock<std::mutex> lock(mutex);
+  const auto give_up = std::chrono::steady_clock::now() + kReceiveTimeout;
+  while (!slow_entered && std::chrono::steady_clock::now() < give_up) {
+    lock.unlock();
+    EXPECT_TRUE(slow_writer->Write(msgs::Twist{}));
+    lock.lock();
+    cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return slow_entered; });
+  }
+  ASSERT_TRUE(slow_entered) << "nothing received on the slow topic";
   lock.unlock();
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // nothing else comes
+  EXPECT_TRUE(fast_writer->Write(msgs::Twist{}));
   lock.lock();
-  ASSERT_EQ(maps.size(), 1u);
-  EXPECT_EQ(maps[0].data, SmallMap().data);
+  cv.wait_for(lock, kReceiveTimeout, [&] { return slow_done; });
+  EXPECT_TRUE(fast_during_slow) << "the fast topic waited for the slow topic's callback";
 }
 
 TEST_P(Transport, ParticipantEntitiesInfo) {
