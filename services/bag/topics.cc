@@ -14,7 +14,7 @@ namespace topics = nodes::topics;
 
 TopicSpec Spec(const char* ros_name, MessageType type,
                const transport::Qos& qos = transport::kRos2Default) {
-  return {std::string("/") + ros_name, type, qos};
+  return {transport::ResolveRosName("/", ros_name), type, qos};
 }
 
 std::vector<std::string> Split(const std::string& text, char separator) {

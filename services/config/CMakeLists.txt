@@ -3,7 +3,7 @@
 sigmaplan_add_library(sigmaplan_config
   SOURCES text_format_errors.cc scenario_config.cc scenario_family.cc recording.cc pipeline_config.cc
           map_file.cc
-  DEPS sigmaplan_config_proto sigmaplan_planner Eigen3::Eigen)
+  DEPS sigmaplan_config_proto sigmaplan_planner sigmaplan_transport_base Eigen3::Eigen)
 
 sigmaplan_add_test(scenario_config_test
   SOURCES test/scenario_config_test.cc

@@ -222,6 +222,18 @@ PipelineConfig LoadPipelineFile(const std::string& path) {
     }
     if (c.node_prefix.size() > 200) transport.Fail("node_prefix", "is longer than 200 characters");
   }
+  if (p.transport().has_ros_namespace()) {
+    c.transport.ros_namespace = p.transport().ros_namespace();
+    if (!transport::IsRosNamespace(c.transport.ros_namespace)) {
+      transport.Fail("ros_namespace", "\"" + c.transport.ros_namespace +
+                                          "\" is not a ROS 2 namespace (\"/\", or \"/robot1\", "
+                                          "\"/a/b\": letters, digits and '_', no token starting "
+                                          "with a digit, no trailing '/')");
+    }
+    if (c.transport.ros_namespace.size() > 200) {
+      transport.Fail("ros_namespace", "is longer than 200 characters");
+    }
+  }
 
   const Checker estimator(path, p.estimator(), nested("estimator"), "estimator");
   c.estimator.publish_rate_hz = p.estimator().publish_rate_hz();

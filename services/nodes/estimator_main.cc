@@ -21,13 +21,12 @@ class EstimatorNode {
         tracker_(config.scenario.tracker),
         stamps_(config.estimator.max_future_stamp_ns, config.estimator.stamp_resync_after),
         participant_(MakeParticipant(config, kRole, &counters_)) {
-    using transport::RosTopic;
-    beliefs_ = participant_->CreateWriter<msgs::AgentBeliefs>(RosTopic(topics::kBeliefs),
+    beliefs_ = participant_->CreateWriter<msgs::AgentBeliefs>(participant_->Topic(topics::kBeliefs),
                                                               transport::kRos2Default);
-    status_ = participant_->CreateWriter<msgs::EstimatorStatus>(RosTopic(topics::kEstimatorStatus),
-                                                                transport::kRos2Default);
+    status_ = participant_->CreateWriter<msgs::EstimatorStatus>(
+        participant_->Topic(topics::kEstimatorStatus), transport::kRos2Default);
     reader_ = participant_->CreateReader<msgs::AgentDetections>(
-        RosTopic(topics::kDetections),
+        participant_->Topic(topics::kDetections),
         config.estimator.detections_best_effort ? transport::kSensorData : transport::kRos2Default,
         [this](const msgs::AgentDetections& m) { OnDetections(m); },
         MalformedCounter(kRole, &counters_, topics::kDetections));

@@ -190,14 +190,15 @@ inline constexpr transport::Qos kTfStaticReaderQos{transport::Reliability::kReli
 inline constexpr transport::Qos kMapQos{transport::Reliability::kReliable,
                                         transport::Durability::kTransientLocal, 1};
 
-/// Topic names (ROS 2 names; the wire name is transport::RosTopic(name)).
+/// Topic names (ROS 2 names, relative unless they start with '/'; the wire
+/// name is Participant::Topic(name): resolved in transport.ros_namespace).
 namespace topics {
 inline constexpr const char* kCmdVel = "cmd_vel";
 inline constexpr const char* kOdom = "odom";
 inline constexpr const char* kGoalPose = "goal_pose";
 inline constexpr const char* kGlobalPlan = "plan";
 inline constexpr const char* kLocalPlan = "local_plan";
-inline constexpr const char* kClock = "clock";
+inline constexpr const char* kClock = "/clock";  // one clock per domain, in every namespace
 inline constexpr const char* kTf = "tf";
 inline constexpr const char* kTfStatic = "tf_static";
 inline constexpr const char* kMap = "map";

@@ -79,20 +79,22 @@ class PlannerNode {
       goal_ = Goal{config.scenario.planner.cost.goal, {}};
       own_path_pending_ = following();
     }
-    using transport::RosTopic;
     const auto& q = transport::kRos2Default;
-    cmd_vel_ = participant_->CreateWriter<msgs::Twist>(RosTopic(topics::kCmdVel), q);
-    plan_ = participant_->CreateWriter<msgs::PlanMsg>(RosTopic(topics::kPlan), q);
-    local_plan_ = participant_->CreateWriter<msgs::Path>(RosTopic(topics::kLocalPlan), q);
+    cmd_vel_ = participant_->CreateWriter<msgs::Twist>(participant_->Topic(topics::kCmdVel), q);
+    plan_ = participant_->CreateWriter<msgs::PlanMsg>(participant_->Topic(topics::kPlan), q);
+    local_plan_ =
+        participant_->CreateWriter<msgs::Path>(participant_->Topic(topics::kLocalPlan), q);
     if (following()) {
-      global_plan_ = participant_->CreateWriter<msgs::Path>(RosTopic(topics::kGlobalPlan), q);
+      global_plan_ =
+          participant_->CreateWriter<msgs::Path>(participant_->Topic(topics::kGlobalPlan), q);
     }
-    status_ = participant_->CreateWriter<msgs::PlannerStatus>(RosTopic(topics::kPlannerStatus), q);
-    request_ = participant_->CreateWriter<msgs::RolloutRequest>(RosTopic(topics::kRolloutRequest),
-                                                                transport::kRollout);
+    status_ = participant_->CreateWriter<msgs::PlannerStatus>(
+        participant_->Topic(topics::kPlannerStatus), q);
+    request_ = participant_->CreateWriter<msgs::RolloutRequest>(
+        participant_->Topic(topics::kRolloutRequest), transport::kRollout);
     if (sample_flags_.count > 0) {
-      sample_markers_ =
-          participant_->CreateWriter<msgs::MarkerArray>(RosTopic(topics::kSampleMarkers), q);
+      sample_markers_ = participant_->CreateWriter<msgs::MarkerArray>(
+          participant_->Topic(topics::kSampleMarkers), q);
       // Lifetime: a few periods of the array, so a stopped planner's vanish
       // and a live planner's never flicker.
       sample_options_.count = sample_flags_.count;
@@ -104,43 +106,43 @@ class PlannerNode {
     // reliable reader would hold every later sample back while a lost one
     // is sent again (docs/FAULTS.md, lossy links). Matches any writer.
     readers_.push_back(participant_->CreateReader<msgs::AgentBeliefs>(
-        RosTopic(topics::kBeliefs), transport::kSensorData,
+        participant_->Topic(topics::kBeliefs), transport::kSensorData,
         [this](const msgs::AgentBeliefs& m) { OnBeliefs(m); }, error(topics::kBeliefs)));
     // Best effort: matches the reliable and the best-effort odometry of
     // robot drivers (docs/ROS2.md, QoS).
     readers_.push_back(participant_->CreateReader<msgs::Odometry>(
-        RosTopic(topics::kOdom), transport::kSensorData,
+        participant_->Topic(topics::kOdom), transport::kSensorData,
         [this](const msgs::Odometry& m) { OnOdometry(m); }, error(topics::kOdom)));
     readers_.push_back(participant_->CreateReader<msgs::TfMessage>(
-        RosTopic(topics::kTf), kTfQos, [this](const msgs::TfMessage& m) { OnTf(m, false); },
-        error(topics::kTf)));
+        participant_->Topic(topics::kTf), kTfQos,
+        [this](const msgs::TfMessage& m) { OnTf(m, false); }, error(topics::kTf)));
     readers_.push_back(participant_->CreateReader<msgs::TfMessage>(
-        RosTopic(topics::kTfStatic), kTfStaticReaderQos,
+        participant_->Topic(topics::kTfStatic), kTfStaticReaderQos,
         [this](const msgs::TfMessage& m) { OnTf(m, true); }, error(topics::kTfStatic)));
     readers_.push_back(participant_->CreateReader<msgs::PoseStamped>(
-        RosTopic(topics::kGoalPose), q, [this](const msgs::PoseStamped& m) { OnGoal(m); },
-        error(topics::kGoalPose)));
+        participant_->Topic(topics::kGoalPose), q,
+        [this](const msgs::PoseStamped& m) { OnGoal(m); }, error(topics::kGoalPose)));
     // Global paths and maps can be megabytes: taken on their own threads,
     // they delay no beliefs, odometry or costs; only the newest counts.
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::Path>(
-        RosTopic(topics::kGlobalPlan), transport::OnOwnThread(q, 1),
+        participant_->Topic(topics::kGlobalPlan), transport::OnOwnThread(q, 1),
         [this](const msgs::Path& m, const transport::SampleInfo& info) { OnGlobalPlan(m, info); },
         error(topics::kGlobalPlan)));
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::RolloutCosts>(
-        RosTopic(topics::kRolloutCosts), transport::kRollout,
+        participant_->Topic(topics::kRolloutCosts), transport::kRollout,
         [this](const msgs::RolloutCosts& m, const transport::SampleInfo& info) {
           OnCosts(m, info);
         },
         error(topics::kRolloutCosts)));
     readers_.push_back(participant_->CreateReaderWithInfo<msgs::WorkerStatus>(
-        RosTopic(topics::kWorkerStatus), q,
+        participant_->Topic(topics::kWorkerStatus), q,
         [this](const msgs::WorkerStatus& m, const transport::SampleInfo& info) {
           OnWorker(m, info);
         },
         error(topics::kWorkerStatus)));
     // Our own cmd_vel writer matches it: one writer expected.
     cmd_vel_watch_reader_ = participant_->CreateReader<msgs::Twist>(
-        RosTopic(topics::kCmdVel), q, [](const msgs::Twist&) {}, error(topics::kCmdVel));
+        participant_->Topic(topics::kCmdVel), q, [](const msgs::Twist&) {}, error(topics::kCmdVel));
     cmd_vel_watch_.emplace(cmd_vel_watch_reader_.get(), topics::kCmdVel, 1);
     // The map of the scenario, if any: the same one from `map` (the
     // simulator's) changes nothing.
@@ -149,7 +151,7 @@ class PlannerNode {
       map_current_ = map_newest_;
     }
     readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
-        RosTopic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
+        participant_->Topic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
         [this](const msgs::OccupancyGrid& m) { OnMap(m); }, error(topics::kMap)));
     map_thread_ = std::thread([this] { BuildMaps(); });
   }

@@ -33,16 +33,18 @@ class WorkerNode {
         worker_(std::make_unique<RolloutWorker>(base_params_, config.scenario.predictor_model,
                                                 config.scenario.obstacles)),
         participant_(MakeParticipant(config, kRole + std::string("_") + id_, &counters_)) {
-    using transport::RosTopic;
     const auto& q = transport::kRos2Default;
-    costs_ = participant_->CreateWriter<msgs::RolloutCosts>(RosTopic(topics::kRolloutCosts),
-                                                            transport::kRollout);
-    status_ = participant_->CreateWriter<msgs::WorkerStatus>(RosTopic(topics::kWorkerStatus), q);
-    forecast_ = participant_->CreateWriter<msgs::AgentForecast>(RosTopic(topics::kForecast), q);
-    markers_ = participant_->CreateWriter<msgs::MarkerArray>(RosTopic(topics::kForecastMarkers), q);
+    costs_ = participant_->CreateWriter<msgs::RolloutCosts>(
+        participant_->Topic(topics::kRolloutCosts), transport::kRollout);
+    status_ = participant_->CreateWriter<msgs::WorkerStatus>(
+        participant_->Topic(topics::kWorkerStatus), q);
+    forecast_ =
+        participant_->CreateWriter<msgs::AgentForecast>(participant_->Topic(topics::kForecast), q);
+    markers_ = participant_->CreateWriter<msgs::MarkerArray>(
+        participant_->Topic(topics::kForecastMarkers), q);
     auto error = [this](const char* topic) { return MalformedCounter(Role(), &counters_, topic); };
     readers_.push_back(participant_->CreateReader<msgs::RolloutRequest>(
-        RosTopic(topics::kRolloutRequest), transport::kRollout,
+        participant_->Topic(topics::kRolloutRequest), transport::kRollout,
         [this](const msgs::RolloutRequest& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (request_) counters_.Add("requests_superseded");
@@ -53,7 +55,7 @@ class WorkerNode {
     // Plans (for forecasts) and maps on their own threads: a large or
     // flooded one delays no rollout request. Only the newest counts.
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
-        RosTopic(topics::kPlan), transport::OnOwnThread(q, 1),
+        participant_->Topic(topics::kPlan), transport::OnOwnThread(q, 1),
         [this](const msgs::PlanMsg& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           plan_ = m;
@@ -65,7 +67,7 @@ class WorkerNode {
       map_newest_ = MapMessage(*config.scenario.grid, {0, config.planner.frame_id}, 0);
     }
     readers_.push_back(participant_->CreateReader<msgs::OccupancyGrid>(
-        RosTopic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
+        participant_->Topic(topics::kMap), transport::OnOwnThread(kMapQos, 1),
         [this](const msgs::OccupancyGrid& m) { OnMap(m); }, error(topics::kMap)));
   }
 

@@ -36,19 +36,19 @@ class SimNode {
         world_(config.scenario, config.simulator.seed),
         participant_(MakeParticipant(config, kRole, &counters_)),
         out_dir_(std::move(out_dir)) {
-    using transport::RosTopic;
     const auto& q = transport::kRos2Default;
-    odom_ = participant_->CreateWriter<msgs::Odometry>(RosTopic(topics::kOdom), q);
-    detections_ =
-        participant_->CreateWriter<msgs::AgentDetections>(RosTopic(topics::kDetections), q);
-    truth_ = participant_->CreateWriter<msgs::AgentStates>(RosTopic(topics::kGroundTruth), q);
-    clock_ = participant_->CreateWriter<msgs::Clock>(RosTopic(topics::kClock), q);
-    tf_ = participant_->CreateWriter<msgs::TfMessage>(RosTopic(topics::kTf), kTfQos);
+    odom_ = participant_->CreateWriter<msgs::Odometry>(participant_->Topic(topics::kOdom), q);
+    detections_ = participant_->CreateWriter<msgs::AgentDetections>(
+        participant_->Topic(topics::kDetections), q);
+    truth_ =
+        participant_->CreateWriter<msgs::AgentStates>(participant_->Topic(topics::kGroundTruth), q);
+    clock_ = participant_->CreateWriter<msgs::Clock>(participant_->Topic(topics::kClock), q);
+    tf_ = participant_->CreateWriter<msgs::TfMessage>(participant_->Topic(topics::kTf), kTfQos);
     if (HasOdomFrame()) {
       // The localiser's map -> odom, constant here: the simulated odometry
       // does not drift.
-      tf_static_ = participant_->CreateWriter<msgs::TfMessage>(RosTopic(topics::kTfStatic),
-                                                               kTfStaticWriterQos);
+      tf_static_ = participant_->CreateWriter<msgs::TfMessage>(
+          participant_->Topic(topics::kTfStatic), kTfStaticWriterQos);
       const Eigen::Vector3d& o = config_.simulator.odom_offset;
       tf_static_->Write(msgs::TfMessage{{{{WallNs(), config_.simulator.frame_id},
                                           config_.simulator.odom_frame,
@@ -57,7 +57,8 @@ class SimNode {
     if (config_.scenario.grid) {
       // The world's map as the planner sees it (the walls drawn in), once:
       // transient local, so a planner, worker or RViz started later gets it.
-      map_ = participant_->CreateWriter<msgs::OccupancyGrid>(RosTopic(topics::kMap), kMapQos);
+      map_ = participant_->CreateWriter<msgs::OccupancyGrid>(participant_->Topic(topics::kMap),
+                                                             kMapQos);
       const std::int64_t now = WallNs();
       const msgs::OccupancyGrid map =
           MapMessage(*config_.scenario.grid, {now, config_.simulator.frame_id}, now);
@@ -70,7 +71,7 @@ class SimNode {
     // lost one is sent again (over a lossy link, for hundreds of ms). It
     // matches reliable writers too.
     readers_.push_back(participant_->CreateReader<msgs::Twist>(
-        RosTopic(topics::kCmdVel), transport::kSensorData,
+        participant_->Topic(topics::kCmdVel), transport::kSensorData,
         [this](const msgs::Twist& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!m.linear.allFinite() || !m.angular.allFinite()) {
@@ -87,7 +88,7 @@ class SimNode {
         },
         error(topics::kCmdVel)));
     readers_.push_back(participant_->CreateReader<msgs::PlanMsg>(
-        RosTopic(topics::kPlan), q,
+        participant_->Topic(topics::kPlan), q,
         [this](const msgs::PlanMsg& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           plans_.push_back(m);
@@ -98,7 +99,8 @@ class SimNode {
     // In real time only the newest status matters (best effort, as cmd_vel);
     // in lockstep every status answers a step: reliable.
     readers_.push_back(participant_->CreateReader<msgs::PlannerStatus>(
-        RosTopic(topics::kPlannerStatus), config_.simulator.lockstep ? q : transport::kSensorData,
+        participant_->Topic(topics::kPlannerStatus),
+        config_.simulator.lockstep ? q : transport::kSensorData,
         [this](const msgs::PlannerStatus& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           status_ = m;
@@ -116,7 +118,7 @@ class SimNode {
     // One planner drives the robot (readers_[0] reads cmd_vel); our own
     // odometry writer matches the watch: one writer each.
     odom_watch_reader_ = participant_->CreateReader<msgs::Odometry>(
-        RosTopic(topics::kOdom), q, [](const msgs::Odometry&) {}, error(topics::kOdom));
+        participant_->Topic(topics::kOdom), q, [](const msgs::Odometry&) {}, error(topics::kOdom));
     watches_.emplace_back(readers_[0].get(), topics::kCmdVel, 1);
     watches_.emplace_back(odom_watch_reader_.get(), topics::kOdom, 1);
   }

@@ -3,6 +3,7 @@
 // ROS 2 node. Its own library, which every backend links (transport.cc,
 // which links the backends, cannot be it).
 #include <algorithm>
+#include <cctype>
 #include <iterator>
 #include <stdexcept>
 
@@ -63,6 +64,36 @@ msgs::Gid GidOf(const Guid& guid) {
   msgs::Gid gid{};
   std::copy(guid.begin(), guid.end(), gid.begin());
   return gid;
+}
+
+bool IsRosNamespace(const std::string& ns) {
+  if (ns == "/") return true;
+  if (ns.size() < 2 || ns.front() != '/' || ns.back() == '/') return false;
+  bool token_start = true;
+  for (std::size_t i = 1; i < ns.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(ns[i]);
+    if (c == '/') {
+      if (token_start) return false;  // "//"
+      token_start = true;
+      continue;
+    }
+    if (!(std::isalnum(c) != 0 || c == '_') || (token_start && std::isdigit(c) != 0)) return false;
+    token_start = false;
+  }
+  return true;
+}
+
+std::string ResolveRosName(const std::string& ns, const std::string& ros_name) {
+  if (!ros_name.empty() && ros_name[0] == '/') return ros_name;
+  return (ns == "/" ? std::string("/") : ns + "/") + ros_name;
+}
+
+Participant::Participant(const std::string& ros_namespace) : ros_namespace_(ros_namespace) {
+  if (!IsRosNamespace(ros_namespace_)) {
+    throw std::runtime_error("'" + ros_namespace_ +
+                             "' is not a ROS 2 namespace (\"/\" or \"/name\", \"/a/b\": letters, "
+                             "digits, '_', no token starting with a digit)");
+  }
 }
 
 void Participant::AnnounceRosNode(const std::string& node_namespace, const std::string& node_name) {

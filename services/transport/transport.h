@@ -109,9 +109,23 @@ struct ParticipantOptions {
   std::string security_enclave;
   /// The ROS 2 enclave name announced in USER_DATA ("enclave=<name>;").
   std::string enclave_name{"/"};
+  /// The ROS 2 namespace in which Participant::Topic resolves relative topic
+  /// names ("/robot1": "cmd_vel" is "/robot1/cmd_vel"), as a ROS 2 node in
+  /// that namespace does; "/": none. IsRosNamespace must hold.
+  std::string ros_namespace{"/"};
   /// QoS events of every writer and reader; empty: not reported.
   QosEventCallback on_qos_event;
 };
+
+/// Whether `ns` is a ROS 2 namespace: "/", or "/" followed by tokens of
+/// letters, digits and '_' (not starting with a digit) joined by '/', with
+/// no trailing '/'.
+bool IsRosNamespace(const std::string& ns);
+
+/// The absolute ROS 2 name of `ros_name` in the namespace `ns`: a relative
+/// name ("cmd_vel") is put in it ("/robot1/cmd_vel"), an absolute one
+/// ("/clock") is kept.
+std::string ResolveRosName(const std::string& ns, const std::string& ros_name);
 
 /// The backends this build has, e.g. {"fastdds", "cyclonedds"}.
 const std::vector<std::string>& Backends();
@@ -189,6 +203,15 @@ class Participant {
 
   virtual Guid guid() const = 0;
 
+  /// ParticipantOptions::ros_namespace.
+  const std::string& ros_namespace() const { return ros_namespace_; }
+
+  /// The wire name of the ROS 2 topic `ros_name` resolved in this
+  /// participant's namespace: RosTopic(ResolveRosName(ros_namespace(), ros_name)).
+  std::string Topic(const std::string& ros_name) const {
+    return RosTopic(ResolveRosName(ros_namespace_, ros_name));
+  }
+
   /// Announces this participant as the ROS 2 node `node_namespace` +
   /// `node_name`, as ROS 2 Humble's rmw implementations do: a
   /// rmw_dds_common/ParticipantEntitiesInfo on kRosDiscoveryTopic (reliable,
@@ -231,6 +254,9 @@ class Participant {
   }
 
  protected:
+  /// Throws std::runtime_error unless IsRosNamespace(ros_namespace).
+  explicit Participant(const std::string& ros_namespace);
+
   /// A backend's destructor calls this first: the announcement's writer
   /// goes before the backend's entities.
   void CloseRosNode();
@@ -246,6 +272,7 @@ class Participant {
   void AddToRosNode(const Guid& guid, bool writer);
   void PublishRosNode();  ///< with ros_node_mutex_ held
 
+  const std::string ros_namespace_;
   std::mutex ros_node_mutex_;
   msgs::NodeEntitiesInfo ros_node_;  ///< entities are listed before the node is announced
   std::unique_ptr<RawWriter> ros_discovery_writer_;  ///< set by AnnounceRosNode

@@ -100,6 +100,20 @@ add_test(NAME pipeline_large_samples
           ${PROJECT_SOURCE_DIR} 186 fastdds)
 set_tests_properties(pipeline_large_samples PROPERTIES
   TIMEOUT 300 PROCESSORS 2 LABELS integration)
+# Two pipelines in two ROS 2 namespaces on one domain (domains 188, 189).
+set(namespace_vendors fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  list(APPEND namespace_vendors cyclonedds)
+endif()
+set(domain 188)
+foreach(vendors ${namespace_vendors})
+  add_test(NAME pipeline_namespace_${vendors}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/namespace_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+  set_tests_properties(pipeline_namespace_${vendors} PROPERTIES
+    TIMEOUT 300 PROCESSORS 2 LABELS integration)
+  math(EXPR domain "${domain} + 1")
+endforeach()
 # Malformed and adversarial samples on every topic while the pipeline runs
 # (raw_inject): Fast DDS only, and with Cyclone DDS built also mixed (the
 # simulator and the estimator read on Cyclone DDS the raw bytes a Fast DDS

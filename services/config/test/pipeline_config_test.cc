@@ -274,6 +274,26 @@ TEST_F(PipelineConfigFiles, RosGraphAndNodePrefix) {
                 "node name (letters, digits and '_', not starting with a digit)");
 }
 
+TEST_F(PipelineConfigFiles, RosNamespace) {
+  File("s.pbtxt", Slurp(kScenario));
+  EXPECT_EQ(LoadPipelineFile(File("d.pbtxt", "scenario: \"s.pbtxt\"\n")).transport.ros_namespace,
+            "/");
+  EXPECT_EQ(LoadPipelineFile(File("n.pbtxt",
+                                  "scenario: \"s.pbtxt\"\ntransport { ros_namespace: "
+                                  "\"/fleet/robot_1\" }\n"))
+                .transport.ros_namespace,
+            "/fleet/robot_1");
+  const std::string why =
+      "is not a ROS 2 namespace (\"/\", or \"/robot1\", \"/a/b\": letters, digits and '_', no "
+      "token starting with a digit, no trailing '/')";
+  for (const char* bad : {"robot1", "/robot1/", "/1robot", "//robot1", "/ro-bot", ""}) {
+    EXPECT_EQ(ErrorOf("scenario: \"s.pbtxt\"\ntransport {\n  ros_namespace: \"" + std::string(bad) +
+                      "\"\n}\n"),
+              dir_ + "/p.pbtxt:3:3: transport.ros_namespace: \"" + bad + "\" " + why)
+        << bad;
+  }
+}
+
 TEST_F(PipelineConfigFiles, OdometryFramesAndTransforms) {
   File("s.pbtxt", Slurp(kScenario));
   const PipelineConfig d = LoadPipelineFile(File("d.pbtxt", "scenario: \"s.pbtxt\"\n"));

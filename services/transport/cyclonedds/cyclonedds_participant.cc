@@ -354,7 +354,8 @@ class CycloneReader final : public RawReader {
 
 class CycloneParticipant final : public Participant {
  public:
-  explicit CycloneParticipant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
+  explicit CycloneParticipant(const ParticipantOptions& options)
+      : Participant(options.ros_namespace), domain_id_(options.domain_id) {
     DomainRegistry::Get().Acquire(domain_id_, options.cyclonedds_config);
     QosHandle qos;
     dds_qset_entity_name(qos.qos, options.name.c_str());

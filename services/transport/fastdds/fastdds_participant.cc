@@ -346,7 +346,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
 
 class FastParticipant final : public Participant {
  public:
-  explicit FastParticipant(const ParticipantOptions& options) {
+  explicit FastParticipant(const ParticipantOptions& options) : Participant(options.ros_namespace) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // Reads FASTRTPS_DEFAULT_PROFILES_FILE now: it is otherwise read lazily
     // and silently skipped (docs/DDS.md).

@@ -138,6 +138,36 @@ TEST(TransportNames, WireNamesFollowRos2) {
   EXPECT_EQ(RosTopic("odom"), "rt/odom");
 }
 
+// As rcl resolves a node's topic names: relative ones in its namespace,
+// absolute ones as they are.
+TEST(TransportNames, NamespacesResolveRelativeTopicNames) {
+  EXPECT_EQ(ResolveRosName("/", "cmd_vel"), "/cmd_vel");
+  EXPECT_EQ(ResolveRosName("/robot1", "cmd_vel"), "/robot1/cmd_vel");
+  EXPECT_EQ(ResolveRosName("/fleet/robot1", "sigmaplan/beliefs"),
+            "/fleet/robot1/sigmaplan/beliefs");
+  EXPECT_EQ(ResolveRosName("/robot1", "/clock"), "/clock");
+  for (const char* good : {"/", "/robot1", "/fleet/robot_1", "/_a/b2"}) {
+    EXPECT_TRUE(IsRosNamespace(good)) << good;
+  }
+  for (const char* bad : {"", "robot1", "/robot1/", "//", "/a//b", "/1robot", "/a/2b", "/ro-bot"}) {
+    EXPECT_FALSE(IsRosNamespace(bad)) << bad;
+  }
+  ParticipantOptions o = Options(kDefaultBackend, "transport_test_namespace");
+  o.ros_namespace = "/robot1";
+  auto p = CreateParticipant(o);
+  EXPECT_EQ(p->ros_namespace(), "/robot1");
+  EXPECT_EQ(p->Topic("cmd_vel"), "rt/robot1/cmd_vel");
+  EXPECT_EQ(p->Topic("/clock"), "rt/clock");
+  o.ros_namespace = "/robot1/";
+  try {
+    CreateParticipant(o);
+    ADD_FAILURE() << "a participant in the namespace /robot1/";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/robot1/' is not a ROS 2 namespace"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_P(Transport, TwistAndOdometry) {
   msgs::Twist t{{0.5, -0.25, 0.0}, {0.0, 0.0, 1.5}};
   const msgs::Twist t2 = RoundTrip("rt/test_cmd_vel", t);
