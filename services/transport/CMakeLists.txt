@@ -14,6 +14,7 @@ target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   sigmaplan_add_library(sigmaplan_transport_cyclonedds
     SOURCES cyclonedds/cyclonedds_participant.cc cyclonedds/cyclonedds_convert.cc
+            cyclonedds/cyclonedds_decode.cc
     DEPS sigmaplan_transport_base sigmaplan_msgs_cyclonedds Eigen3::Eigen Threads::Threads)
   target_link_libraries(sigmaplan_transport PRIVATE sigmaplan_transport_cyclonedds)
 endif()
@@ -40,6 +41,12 @@ if(SIGMAPLAN_BUILD_TESTS)
   # serialiser (no DDS).
   sigmaplan_add_test(cdr_bounds_test SOURCES fastdds/test/cdr_bounds_test.cc
                      DEPS sigmaplan_transport_fastdds)
+
+  if(SIGMAPLAN_WITH_CYCLONEDDS)
+    # Cyclone DDS's reader path on Fast DDS's bytes, without a network.
+    sigmaplan_add_test(cyclonedds_decode_test SOURCES test/cyclonedds_decode_test.cc
+                       DEPS sigmaplan_transport_cyclonedds sigmaplan_transport_fastdds)
+  endif()
 
   # Raw bytes from a Fast DDS writer to the readers of both backends (with
   # the backend: it uses the Fast DDS API itself).

@@ -7,14 +7,19 @@
 set(SIGMAPLAN_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz test fuzzes (SIGMAPLAN_FUZZ)")
 set(corpus_root ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
-# sigmaplan_fuzz(NAME SOURCE DEPS... ): the two builds of one harness.
+# sigmaplan_fuzz(NAME SOURCE DEPS... ): the two builds of one harness. Its
+# corpus is corpus/NAME, or corpus/${corpus_of_NAME} where that is set.
 function(sigmaplan_fuzz name source)
   set(deps ${ARGN})
+  set(corpus ${name})
+  if(DEFINED corpus_of_${name})
+    set(corpus ${corpus_of_${name}})
+  endif()
   add_executable(fuzz_${name}_corpus ${source} corpus_main.cc)
   target_compile_options(fuzz_${name}_corpus PRIVATE ${SIGMAPLAN_WARNINGS})
   target_link_libraries(fuzz_${name}_corpus PRIVATE ${deps})
   add_test(NAME fuzz_${name}_corpus
-    COMMAND fuzz_${name}_corpus ${corpus_root}/${name})
+    COMMAND fuzz_${name}_corpus ${corpus_root}/${corpus})
   set_tests_properties(fuzz_${name}_corpus PROPERTIES TIMEOUT 120 LABELS fuzz)
   if(SIGMAPLAN_FUZZ)
     add_executable(fuzz_${name} ${source})
@@ -25,7 +30,7 @@ function(sigmaplan_fuzz name source)
     add_test(NAME fuzz_${name}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
               $<TARGET_FILE:fuzz_${name}> -max_total_time=${SIGMAPLAN_FUZZ_SECONDS} -timeout=10
-              -rss_limit_mb=2048 -print_final_stats=1 ${work} ${corpus_root}/${name})
+              -rss_limit_mb=2048 -print_final_stats=1 ${work} ${corpus_root}/${corpus})
     set_tests_properties(fuzz_${name} PROPERTIES
       TIMEOUT 600 LABELS fuzz FIXTURES_REQUIRED fuzz_${name}_dir)
     add_test(NAME fuzz_${name}_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${work})
@@ -34,6 +39,11 @@ function(sigmaplan_fuzz name source)
 endfunction()
 
 sigmaplan_fuzz(wire fuzz_wire.cc sigmaplan_transport_fastdds)
+if(SIGMAPLAN_WITH_CYCLONEDDS)
+  # The same samples through Cyclone DDS's reader path.
+  set(corpus_of_wire_cyclonedds wire)
+  sigmaplan_fuzz(wire_cyclonedds fuzz_wire_cyclonedds.cc sigmaplan_transport_cyclonedds)
+endif()
 sigmaplan_fuzz(scenario fuzz_scenario.cc sigmaplan_config)
 sigmaplan_fuzz(pipeline fuzz_pipeline.cc sigmaplan_config)
 sigmaplan_fuzz(bag_metadata fuzz_bag_metadata.cc sigmaplan_bag)
