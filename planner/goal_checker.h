@@ -98,8 +98,6 @@ class GoalChecker {
   bool giving_way_{false};
 };
 
-
-
 /// a - b wrapped into [-pi, pi).
 double AngleDifference(double a, double b);
 

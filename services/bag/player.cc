@@ -92,7 +92,7 @@ PlayReport Play(BagReader* reader, const PlayOptions& options, const std::atomic
   const auto& topics = reader->topics();
   std::unique_ptr<transport::Participant> participant =
       transport::CreateParticipant(options.participant);
-  participant->AnnounceRosNode("/", "sigmaplan_player");
+  participant->AnnounceRosNode("sigmaplan_player");
   std::vector<std::unique_ptr<AnyWriter>> writers(topics.size());
   std::vector<msgs::MessageType> types(topics.size(), msgs::MessageType::kTwist);
   for (std::size_t i = 0; i < topics.size(); ++i) {

@@ -62,7 +62,7 @@ Recorder::Recorder(const RecorderOptions& options) : options_(options) {
   writer_ = std::thread([this] { WriterLoop(); });
   try {
     participant_ = transport::CreateParticipant(options.participant);
-    participant_->AnnounceRosNode("/", "sigmaplan_recorder");
+    participant_->AnnounceRosNode("sigmaplan_recorder");
     for (std::size_t i = 0; i < options.topics.size(); ++i) {
       const msgs::MessageType type = options.topics[i].type;
       readers_.push_back(Subscribe(

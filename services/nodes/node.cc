@@ -287,8 +287,8 @@ std::unique_ptr<transport::Participant> MakeParticipant(const PipelineConfig& co
   std::string node = " ros_node=off";
   if (config.ros_graph) {
     const std::string name = RosNodeName(config.node_prefix, role);
-    participant->AnnounceRosNode(options.ros_namespace, name);
-    node = " ros_node=" + transport::ResolveRosName(options.ros_namespace, name);
+    participant->AnnounceRosNode(name);
+    node = " ros_node=" + transport::ResolveRosName(participant->ros_namespace(), name);
   }
   Log(role, "participant",
       "backend=" + options.backend + " domain=" + std::to_string(options.domain_id) + node +

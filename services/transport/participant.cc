@@ -96,7 +96,7 @@ Participant::Participant(const std::string& ros_namespace) : ros_namespace_(ros_
   }
 }
 
-void Participant::AnnounceRosNode(const std::string& node_namespace, const std::string& node_name) {
+void Participant::AnnounceRosNode(const std::string& node_name) {
   // Outside the lock: making it must not list it (rmw does not list its own
   // discovery writer among a node's entities).
   auto writer = CreateRawWriter(kRosDiscoveryTopic, msgs::MessageType::kParticipantEntitiesInfo,
@@ -104,7 +104,7 @@ void Participant::AnnounceRosNode(const std::string& node_namespace, const std::
   std::lock_guard<std::mutex> lock(ros_node_mutex_);
   if (ros_discovery_writer_ != nullptr) throw std::logic_error("AnnounceRosNode called twice");
   ros_discovery_writer_ = std::move(writer);
-  ros_node_.node_namespace = node_namespace;
+  ros_node_.node_namespace = ros_namespace_;
   ros_node_.node_name = node_name;
   PublishRosNode();
 }

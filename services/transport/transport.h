@@ -212,13 +212,13 @@ class Participant {
     return RosTopic(ResolveRosName(ros_namespace_, ros_name));
   }
 
-  /// Announces this participant as the ROS 2 node `node_namespace` +
-  /// `node_name`, as ROS 2 Humble's rmw implementations do: a
+  /// Announces this participant as the ROS 2 node `node_name` in its
+  /// namespace (ros_namespace()), as ROS 2 Humble's rmw implementations do: a
   /// rmw_dds_common/ParticipantEntitiesInfo on kRosDiscoveryTopic (reliable,
   /// transient local, keep last 1) listing every reader and writer made
   /// through this participant, republished whenever one is made. Then
   /// `ros2 node list` and `ros2 node info` show the node. Call once.
-  void AnnounceRosNode(const std::string& node_namespace, const std::string& node_name);
+  void AnnounceRosNode(const std::string& node_name);
 
   /// `topic` is the wire name (use RosTopic for ROS 2 topics).
   template <class T>

@@ -15,12 +15,7 @@
 source "$(dirname "$0")/lib.sh"
 seconds="${SECONDS_RUN:-20}"
 steps=$(awk -v s="${seconds}" 'BEGIN { printf "%d", s * 20 }')
-sed -e 's/^goal { .*/goal { x: 400.0 y: 0.0 }/' -e "s/^episode_steps: .*/episode_steps: ${steps}/" \
-  "${SOURCE_DIR}/deploy/config/case1_pipeline.pbtxt" > "${PIPELINE_LOGS}/scenario.pbtxt"
-sed -e "s#^scenario: .*#scenario: \"${PIPELINE_LOGS}/scenario.pbtxt\"#" \
-  -e "s#profiles_file: \"\.\./#profiles_file: \"${SOURCE_DIR}/deploy/#" \
-  -e "s#cyclonedds_config: \"\.\./#cyclonedds_config: \"${SOURCE_DIR}/deploy/#" \
-  "${CONFIG_RT}" > "${PIPELINE_LOGS}/pipeline.pbtxt"
+(cd "${SOURCE_DIR}" && pipeline_long_run "${PIPELINE_LOGS}" "${steps}")
 cfg="${PIPELINE_LOGS}/pipeline.pbtxt"
 out="${PIPELINE_LOGS}/run"
 mkdir -p "${out}"

@@ -729,7 +729,7 @@ TEST_P(Transport, ParticipantEntitiesInfo) {
 TEST_P(Transport, AnnouncesTheRosNodeWithItsEntities) {
   auto node = CreateParticipant(Options(GetParam().writer, "transport_test_node"));
   auto before = node->CreateWriter<msgs::Twist>("rt/test_graph_cmd", kRos2Default);
-  node->AnnounceRosNode("/", "graph_test_node");
+  node->AnnounceRosNode("graph_test_node");
   auto after = node->CreateReader<msgs::Odometry>("rt/test_graph_odom", kRos2Default,
                                                   [](const msgs::Odometry&) {});
   const msgs::Gid gid = GidOf(node->guid());
