@@ -113,14 +113,49 @@ std::string CheckInput(const Eigen::Vector3d& robot, const std::vector<AgentBeli
 
 MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& model,
                          std::vector<Circle> obstacles)
-    : params_(params), worker_(params, model, std::move(obstacles)), goal_(params.cost.goal) {
+    : params_(params),
+      worker_(params, model, std::move(obstacles)),
+      goal_(params.cost.goal),
+      model_nominal_(model.u_nominal),
+      model_influence_(model.influence_radius) {
   costs_.resize(params_.mppi.samples);
   weighted_.resize(params_.mppi.horizon);
+  if (params_.cost.standoff.time > 0.0) {
+    trail_.resize(
+        static_cast<std::size_t>(std::lround(params_.cost.standoff.time / params_.mppi.dt)) + 1);
+  }
   Reset();
+}
+
+void MppiPlanner::UpdateStandoff(const Eigen::Vector2d& robot) {
+  input_.obstruction_scale = 1.0;
+  if (trail_.empty()) return;
+  trail_[trail_next_] = robot;
+  trail_next_ = (trail_next_ + 1) % trail_.size();
+  trail_size_ = std::min(trail_size_ + 1, trail_.size());
+  // Once full, trail_next_ is the oldest position, `time` seconds ago. A
+  // standoff: the robot has not moved, and someone near it is held back.
+  const StandoffParams& so = params_.cost.standoff;
+  const double speed = model_nominal_.norm();
+  const auto held_back = [&](const AgentBelief& b) {
+    return (b.mean - robot).norm() < model_influence_ &&
+           b.velocity.dot(model_nominal_) < so.held_back * speed * speed;
+  };
+  if (trail_size_ == trail_.size() && (robot - trail_[trail_next_]).norm() < so.distance &&
+      !params_.prediction.nominal_from_belief && speed > 0.0 &&
+      std::any_of(input_.agents.begin(), input_.agents.end(), held_back)) {
+    standoff_left_ = static_cast<int>(trail_.size()) - 1;
+    input_.obstruction_scale = params_.cost.standoff.obstruction_gain;
+  } else if (standoff_left_ > 0) {
+    --standoff_left_;
+    input_.obstruction_scale = params_.cost.standoff.obstruction_gain;
+  }
 }
 
 void MppiPlanner::Reset() {
   nominal_ = params_.mppi.initial_control.replicate(1, params_.mppi.horizon);
+  trail_size_ = 0;
+  standoff_left_ = 0;
 }
 
 void MppiPlanner::ContinueFrom(const MppiPlanner& from) {
@@ -132,12 +167,21 @@ void MppiPlanner::ContinueFrom(const MppiPlanner& from) {
   goal_ = from.goal_;
   path_ = from.path_;
   iteration_ = from.iteration_;
+  if (from.trail_.size() == trail_.size()) {  // the same standoff parameters
+    trail_ = from.trail_;
+    trail_next_ = from.trail_next_;
+    trail_size_ = from.trail_size_;
+    standoff_left_ = from.standoff_left_;
+  }
 }
 
 bool MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBelief>& agents,
                          const std::function<bool()>& cancelled) {
   const std::uint32_t iteration = iteration_;
   const Eigen::Matrix2Xd nominal = nominal_;
+  const std::size_t trail_next = trail_next_, trail_size = trail_size_;
+  const int standoff_left = standoff_left_;
+  const Eigen::Vector2d overwritten = trail_.empty() ? Eigen::Vector2d::Zero() : trail_[trail_next];
   PlanResult scratch;
   bool done = true;
   if (Begin(robot, agents, &scratch)) {
@@ -150,6 +194,10 @@ bool MppiPlanner::WarmUp(const Eigen::Vector3d& robot, const std::vector<AgentBe
   }
   iteration_ = iteration;
   nominal_ = nominal;
+  if (!trail_.empty()) trail_[trail_next] = overwritten;
+  trail_next_ = trail_next;
+  trail_size_ = trail_size;
+  standoff_left_ = standoff_left;
   return done;
 }
 
@@ -188,6 +236,7 @@ bool MppiPlanner::Begin(const Eigen::Vector3d& robot, const std::vector<AgentBel
   // Assigned in place: the vectors keep their storage.
   input_.robot = robot;
   input_.agents = agents;
+  UpdateStandoff(robot.head<2>());
   input_.nominal = nominal_;
   input_.goal = RolloutGoal();
   input_.path = path_;

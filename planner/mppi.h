@@ -86,10 +86,12 @@ class MppiPlanner {
               const std::function<bool()>& cancelled = {});
   static constexpr int kWarmUpChunk = 64;
 
-  /// Back to the initial guess; the iteration counter keeps counting.
+  /// Back to the initial guess, and no standoff (cost.standoff) until the
+  /// robot has again stood still for its time; the iteration counter keeps
+  /// counting.
   void Reset();
-  /// Carries on where `from` is: its warm start, goal, local path and
-  /// iteration count. For a planner made with other walls (a new map,
+  /// Carries on where `from` is: its warm start, goal, local path,
+  /// iteration count and standoff state. For a planner made with other walls (a new map,
   /// cost.map) that takes over from `from`; the horizons must agree.
   /// Throws std::invalid_argument if they do not.
   void ContinueFrom(const MppiPlanner& from);
@@ -125,6 +127,17 @@ class MppiPlanner {
   Eigen::Vector2d goal_;
   Eigen::Matrix2Xd path_;  ///< 2 x 0: none
   std::uint32_t iteration_{0};
+  /// Standoffs (cost.standoff): the robot's positions of the last
+  /// standoff.time / dt iterations (a ring; empty when off), and how many
+  /// more iterations the gain stays on.
+  std::vector<Eigen::Vector2d> trail_;
+  std::size_t trail_next_{0};
+  std::size_t trail_size_{0};
+  int standoff_left_{0};
+  Eigen::Vector2d model_nominal_;  ///< the model's u_nominal, for held-back people
+  double model_influence_;         ///< [m] the model's influence radius
+  /// Records the robot at `robot` and sets input_.obstruction_scale.
+  void UpdateStandoff(const Eigen::Vector2d& robot);
 };
 
 /// Smallest and largest finite value of `values` (+inf, -inf if none).

@@ -94,6 +94,14 @@ void ValidatePlannerParams(const PlannerParams& p) {
                "cost.risk_discount", "in (0, 1]", c.risk_discount);
   RequireParam(NonNegative(c.obstruction_weight), "cost.obstruction_weight", ">= 0",
                c.obstruction_weight);
+  RequireParam(NonNegative(c.standoff.time) && c.standoff.time / m.dt <= kMaxStandoffSteps,
+               "cost.standoff.time", ">= 0 and at most 100000 mppi.dt", c.standoff.time);
+  RequireParam(Positive(c.standoff.distance), "cost.standoff.distance", "> 0", c.standoff.distance);
+  RequireParam(std::isfinite(c.standoff.obstruction_gain) && c.standoff.obstruction_gain >= 1.0,
+               "cost.standoff.obstruction_gain", "finite and >= 1", c.standoff.obstruction_gain);
+  RequireParam(std::isfinite(c.standoff.held_back) && c.standoff.held_back > 0.0 &&
+                   c.standoff.held_back <= 1.0,
+               "cost.standoff.held_back", "in (0, 1]", c.standoff.held_back);
   RequireParam(Positive(c.geodesic_resolution), "cost.geodesic_resolution", "> 0", c.geodesic_resolution);
   RequireParam(NonNegative(c.geodesic_clearance), "cost.geodesic_clearance", ">= 0", c.geodesic_clearance);
   ValidatePathFollowingParams(p.path_following);

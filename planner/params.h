@@ -54,6 +54,24 @@ enum class RiskForm {
   kSum,  ///< reference code: sum_p (gamma2 / N) / max(LCB_p, floor)
 };
 
+/// Standoffs (docs/ALGORITHM.md, "Beyond the paper"): once the robot has moved
+/// less than `distance` over the last `time` seconds while someone within
+/// the model's influence radius is held back (walks on along the model's
+/// u_nominal at less than `held_back` of its speed), the obstruction term
+/// (cost.obstruction_weight) weighs `obstruction_gain` times as much, until
+/// `time` seconds after the last such iteration: the robot gets out of the
+/// way of people who wait for it while it waits for them. Never with
+/// prediction.nominal_from_belief. time 0: off (the paper).
+struct StandoffParams {
+  double time{0.0};               ///< [s] >= 0
+  double distance{0.3};           ///< [m] > 0
+  double obstruction_gain{25.0};  ///< >= 1
+  double held_back{0.2};          ///< in (0, 1]
+};
+/// Upper bound of StandoffParams::time / mppi.dt: the planner keeps that many
+/// positions.
+inline constexpr double kMaxStandoffSteps = 100000.0;
+
 struct CostParams {
   Eigen::Vector2d goal{Eigen::Vector2d::Zero()};  ///< [m]
   double goal_weight{0.2};       ///< gamma1, stage and terminal
@@ -80,6 +98,7 @@ struct CostParams {
   /// robot stands in their way, so that it waits beside a door rather than
   /// in front of it. 0: the paper.
   double obstruction_weight{0.0};
+  StandoffParams standoff{};  ///< raises obstruction_weight in a standoff
   /// The goal cost on the distance around the obstacles (planner/goal_field.h)
   /// instead of the straight one. false: the paper.
   bool geodesic_goal{false};

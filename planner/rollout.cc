@@ -380,7 +380,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
     const double qc = GoalAndPathCost(cost, goal_field_.get(), path_weight, path, p_next);
     double qh =
         SafetyCost(cost, lcbs, ObstacleClearance(cost, obstacles_, p_next), AgentWeightAt(cost, k));
-    if (cost.obstruction_weight > 0.0) {
+    if (cost.obstruction_weight * input_.obstruction_scale > 0.0) {
       double obstruction = 0.0;
       for (int a = 0; a < agents; ++a) {
         const Eigen::Vector2d mean =
@@ -389,7 +389,7 @@ double RolloutEvaluator::EvaluateSample(const ControlSamples& samples, int m, Ro
         const Eigen::Vector2d& way = Context(a).model->u_nominal;
         obstruction += Obstruction(t.x(), t.y(), way.x(), way.y(), model_.influence_radius);
       }
-      qh += ObstructionWeightAt(cost, k) * obstruction;
+      qh += input_.obstruction_scale * ObstructionWeightAt(cost, k) * obstruction;
     }
     const double qu = cost.control_weight * input_.nominal.col(k).dot(noise_inverse_ * u);
     total += qc + qh + qu;

@@ -205,6 +205,9 @@ struct RolloutInput {
   /// way to the goal along the path (GoalAndPathCost; no geodesic field:
   /// the path goes around the obstacles).
   Eigen::Matrix2Xd path{2, 0};
+  /// >= 0, finite: cost.obstruction_weight is multiplied by it in this
+  /// iteration (a standoff's gain, CostParams::standoff; 1 otherwise).
+  double obstruction_scale{1.0};
 };
 
 /// Per agent of `input` into *predicted: 1 if it is predicted, 0 if it

@@ -698,7 +698,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
   LaneT rt = Broadcast(static_cast<T>(input_.robot.z()));
   LaneT total = Broadcast(T(0));
   LaneT obstruct;  // Obstruction summed over the agents, each step
-  const T obstruction_weight = static_cast<T>(cost.obstruction_weight);
+  const T obstruction_weight = static_cast<T>(cost.obstruction_weight * input_.obstruction_scale);
   const T obstruction_range = static_cast<T>(model_.influence_radius);
   const double inv_noise = 1.0 / params_.mppi.noise_variance;
   for (int k = 0; k < horizon; ++k) {
@@ -904,7 +904,7 @@ void BatchRolloutEvaluator::EvaluateBlock(const ControlSamples& samples, int m0,
       }
     }
     if (obstruction_weight > T(0)) {
-      const T w = static_cast<T>(ObstructionWeightAt(cost, k));
+      const T w = static_cast<T>(input_.obstruction_scale * ObstructionWeightAt(cost, k));
       for (int l = 0; l < N; ++l) qh[l] += w * obstruct[l];
     }
     if (!obstacles_.empty() || cost.map) {

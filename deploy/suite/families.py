@@ -58,6 +58,10 @@ class Profile:
     # docs/PLANNING.md, "The tracker's uncertainty").
     belief_variance: float = 0.05
     obstruction_weight: float = 0.0  # cost.obstruction_weight
+    # [s] cost.standoff.time (its other fields their defaults): a robot that has
+    # stood still that long beside someone held back gets out of people's way
+    # (docs/PLANNING.md, "Standoffs"). 0: none.
+    standoff_time: float = 0.0
 
 
 PROFILES = {
@@ -321,6 +325,8 @@ def scenario_text(family, profile, seed, precision="FLOAT"):
         options += "\n  linear_goal: true"
     if profile.barrier_range > 0:
         options += f"\n  barrier_range: {profile.barrier_range}"
+    if profile.standoff_time > 0:
+        options += f"\n  standoff {{ time: {profile.standoff_time} }}"
     prediction = ("prediction { nominal_from_belief: true }\n" if profile.nominal_from_belief
                   else "")
     sampler = (f" noise_correlation: {profile.noise_correlation}"

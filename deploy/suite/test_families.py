@@ -91,6 +91,10 @@ class FamiliesTest(unittest.TestCase):
         self.assertNotIn("geodesic_goal", paper)
         self.assertNotIn("barrier_range", paper)
         self.assertNotIn("linear_goal", paper)
+        self.assertNotIn("standoff", text)  # off unless asked for
+        standoff = families.override(families.PROFILES["realistic"], ["standoff_time=1"])
+        self.assertIn("standoff { time: 1.0 }",
+                      families.scenario_text("crowd20", standoff, 3))
 
     def test_realistic_people_have_radii_of_their_own(self):
         realistic = families.PROFILES["realistic"]

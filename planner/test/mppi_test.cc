@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "planner/robot_model.h"
 #include "planner/test/test_problems.h"
@@ -439,6 +440,86 @@ TEST(MppiPlanner, RejectsBadParameters) {
   p = PlannerParams{};
   p.mppi.threads = 100'000;
   EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument);
+  // Standoffs: the ring of time / dt positions is bounded, the gain raises.
+  for (const StandoffParams& standoff :
+       {StandoffParams{-1.0, 0.3, 25.0, 0.2}, StandoffParams{5001.0, 0.3, 25.0, 0.2},  // > 1e5 dt
+        StandoffParams{1.0, 0.0, 25.0, 0.2}, StandoffParams{1.0, 0.3, 0.5, 0.2},
+        StandoffParams{1.0, 0.3, NAN, 0.2}, StandoffParams{1.0, 0.3, 25.0, 0.0},
+        StandoffParams{1.0, 0.3, 25.0, 1.5}}) {
+    p = PlannerParams{};
+    p.cost.standoff = standoff;
+    EXPECT_THROW(MppiPlanner(p, AgentModelParams{}, {}), std::invalid_argument)
+        << standoff.time << " " << standoff.distance << " " << standoff.obstruction_gain << " "
+        << standoff.held_back;
+  }
+}
+
+// Standoffs (cost.standoff): once the robot has moved less than `distance`
+// over `time` with someone held back near it, the iteration's obstruction
+// scale is the gain, and stays so for `time` after the last such
+// iteration; Reset starts over; a warm-up changes nothing.
+TEST(MppiPlanner, StandoffRaisesTheObstructionScaleAfterStandingStill) {
+  PlannerParams p = EmptyMapParams(16, 1);
+  p.cost.standoff = {0.25, 0.3, 25.0, 0.2};  // 5 periods of 0.05 s: a ring of 6 positions
+  const AgentModelParams model;              // u_nominal (3, 0), influence radius 2 m
+  // A person 1 m ahead of the robot, walking its way at `speed` [m/s].
+  auto scale_at = [&](MppiPlanner* planner, double x, double speed = 0.0, double ahead = 1.0) {
+    AgentBelief person;
+    person.mean = {x + ahead, 0.0};
+    person.velocity = {speed, 0.0};
+    PlanResult r;
+    EXPECT_TRUE(planner->Begin(Eigen::Vector3d(x, 0.0, 0.0), {person}, &r));
+    return planner->input().obstruction_scale;
+  };
+  MppiPlanner planner(p, model, {});
+  // Creeping at 0.29 m per 0.25 s: below the distance.
+  std::vector<double> scales;
+  for (int i = 0; i < 6; ++i) scales.push_back(scale_at(&planner, 0.058 * i));
+  EXPECT_EQ(scales, (std::vector<double>{1, 1, 1, 1, 1, 25}));
+  EXPECT_TRUE(planner.WarmUp(Eigen::Vector3d(9.0, 9.0, 0.0), {}));  // a jump: would end it
+  // Moving on, 0.5 m a period: 5 more periods at the gain, then 1.
+  scales.clear();
+  for (int i = 0; i < 7; ++i) scales.push_back(scale_at(&planner, 1.0 + 0.5 * i));
+  EXPECT_EQ(scales, (std::vector<double>{25, 25, 25, 25, 25, 1, 1}));
+  // Standing still again, then Reset: the ring must fill again first.
+  for (int i = 0; i < 6; ++i) scale_at(&planner, 5.0);
+  EXPECT_EQ(scale_at(&planner, 5.0), 25.0);
+  planner.Reset();
+  scales.clear();
+  for (int i = 0; i < 6; ++i) scales.push_back(scale_at(&planner, 5.0));
+  EXPECT_EQ(scales, (std::vector<double>{1, 1, 1, 1, 1, 25}));
+  // Not a standoff: moved exactly the distance (binary-exact values); the
+  // person walking at more than 0.2 of the nominal speed (0.6 m/s), or 2 m
+  // away (the influence radius), or nobody; or the planner takes each
+  // person's velocity as their nominal one.
+  auto never = [&](const PlannerParams& q, double step, double speed, double ahead,
+                   bool anybody = true) {
+    MppiPlanner fresh(q, model, {});
+    for (int i = 0; i < 8; ++i) {
+      if (anybody) {
+        EXPECT_EQ(scale_at(&fresh, step * i, speed, ahead), 1.0) << i;
+      } else {
+        PlanResult r;
+        fresh.Begin(Eigen::Vector3d::Zero(), {}, &r);
+        EXPECT_EQ(fresh.input().obstruction_scale, 1.0) << i;
+      }
+    }
+  };
+  PlannerParams exact = p;
+  exact.cost.standoff.distance = 0.3125;
+  never(exact, 0.0625, 0.0, 1.0);
+  never(p, 0.0, 0.61, 1.0);
+  never(p, 0.0, 0.0, 2.0);
+  never(p, 0.0, 0.0, 1.0, false);
+  PlannerParams own_ways = p;
+  own_ways.prediction.nominal_from_belief = true;
+  never(own_ways, 0.0, 0.0, 1.0);
+  // Off (time 0, the default): always 1.
+  never(EmptyMapParams(16, 1), 0.0, 0.0, 1.0);
+  // Just below 0.2 of the nominal speed: held back.
+  MppiPlanner slow(p, model, {});
+  for (int i = 0; i < 5; ++i) scale_at(&slow, 0.0, 0.599);
+  EXPECT_EQ(scale_at(&slow, 0.0, 0.599), 25.0);
 }
 
 }  // namespace

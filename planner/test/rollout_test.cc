@@ -172,10 +172,11 @@ TEST(RolloutEvaluator, ObstructionCostsStandingInAPersonsWay) {
   ControlSamples still;
   still.ux = Eigen::MatrixXd::Zero(1, problem.params.mppi.horizon);
   still.uy = still.ux;
-  auto cost_at = [&](double weight, double x, double y) {
+  auto cost_at = [&](double weight, double x, double y, double scale = 1.0) {
     problem.params.cost.obstruction_weight = weight;
     RolloutInput input = problem.Input(1, 1);
     input.agents = {person};
+    input.obstruction_scale = scale;
     input.robot = {x, y, 0.0};
     RolloutEvaluator evaluator(problem.params, problem.model, problem.obstacles);
     evaluator.SetInput(input);
@@ -184,6 +185,8 @@ TEST(RolloutEvaluator, ObstructionCostsStandingInAPersonsWay) {
   double want = 0.0;
   for (int k = 0; k < problem.params.mppi.horizon; ++k) want += 5.0 * std::tanh(1.0 / (0.95 - 0.05 * k));
   EXPECT_NEAR(cost_at(5.0, 1.0, 0.0), want, kTol * want);
+  EXPECT_NEAR(cost_at(5.0, 1.0, 0.0, 25.0), 25.0 * want, kTol * 25.0 * want);  // a standoff
+  EXPECT_EQ(cost_at(0.0, 1.0, 0.0, 25.0), 0.0);
   EXPECT_EQ(cost_at(5.0, 2.0, 1.5), 0.0);
   EXPECT_EQ(cost_at(0.0, 1.0, 0.0), 0.0);
 }
@@ -452,6 +455,29 @@ INSTANTIATE_TEST_SUITE_P(
       const bool single = std::get<1>(p.param) == RolloutPrecision::kFloat;
       return std::string(std::get<0>(p.param).name) + (single ? "_float" : "_double");
     });
+
+// A standoff's obstruction scale (RolloutInput::obstruction_scale) reaches
+// both paths alike, and changes the costs.
+TEST(BatchRolloutEvaluator, TakesTheStandoffsObstructionScaleAsTheReference) {
+  for (const RolloutPrecision precision : {RolloutPrecision::kDouble, RolloutPrecision::kFloat}) {
+    Case1Problem problem;
+    problem.params.mppi.samples = 203;
+    problem.params.mppi.precision = precision;
+    Courteous(&problem.params, &problem.model);
+    RolloutInput in = problem.Input(99, 2);
+    const BothEvaluators plain = EvaluateBoth(problem, in);
+    in.obstruction_scale = 25.0;
+    const BothEvaluators standoff = EvaluateBoth(problem, in);
+    int changed = 0;
+    for (size_t i = 0; i < standoff.got.size(); ++i) {
+      EXPECT_NEAR(standoff.got[i], standoff.want[i],
+                  ToleranceOf(precision) * std::abs(standoff.want[i]))
+          << "sample " << i;
+      changed += standoff.want[i] > plain.want[i] ? 1 : 0;
+    }
+    EXPECT_GT(changed, 0);
+  }
+}
 
 // The batched path lets agents that no sample's robot comes near follow one
 // trajectory shared by all samples, and switches a block of samples to its

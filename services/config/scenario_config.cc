@@ -502,7 +502,7 @@ void ReadMppi(const Node& node, const cfg::Mppi& m, MppiParams* out) {
   }
 }
 
-void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
+void ReadCost(const Node& node, const cfg::Cost& c, double dt, CostParams* out) {
   SP_DOUBLE(node, c, goal_weight, Rule::kNonNegative, out->goal_weight);
   SP_DOUBLE(node, c, agent_weight, Rule::kNonNegative, out->agent_weight);
   SP_DOUBLE(node, c, obstacle_weight, Rule::kNonNegative, out->obstacle_weight);
@@ -530,6 +530,25 @@ void ReadCost(const Node& node, const cfg::Cost& c, CostParams* out) {
     out->geodesic_goal = true;
     SP_DOUBLE(gn, g, resolution, Rule::kPositive, out->geodesic_resolution);
     SP_DOUBLE(gn, g, clearance, Rule::kNonNegative, out->geodesic_clearance);
+  }
+  if (c.has_standoff()) {
+    const Node sn = node.Child(c.standoff(), "standoff");
+    const cfg::Standoff& so = c.standoff();
+    out->standoff.time = 1.0;  // present: on, with its own default
+    SP_DOUBLE(sn, so, time, Rule::kPositive, out->standoff.time);
+    if (out->standoff.time > kMaxStandoffSteps * dt) {
+      sn.Fail("time", "must be at most 100000 dt (" + Show(kMaxStandoffSteps * dt) + " s), got " +
+                          Show(out->standoff.time));
+    }
+    SP_DOUBLE(sn, so, distance, Rule::kPositive, out->standoff.distance);
+    SP_DOUBLE(sn, so, obstruction_gain, Rule::kFinite, out->standoff.obstruction_gain);
+    if (out->standoff.obstruction_gain < 1.0) {
+      sn.Fail("obstruction_gain", "must be >= 1, got " + Show(out->standoff.obstruction_gain));
+    }
+    SP_DOUBLE(sn, so, held_back, Rule::kPositive, out->standoff.held_back);
+    if (out->standoff.held_back > 1.0) {
+      sn.Fail("held_back", "must be <= 1, got " + Show(out->standoff.held_back));
+    }
   }
 }
 
@@ -619,7 +638,7 @@ Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& so
     ReadMppi(root.Child(m.mppi(), "mppi"), m.mppi(), &s.planner.mppi);
   }
   if (m.has_cost()) {
-    ReadCost(root.Child(m.cost(), "cost"), m.cost(), &s.planner.cost);
+    ReadCost(root.Child(m.cost(), "cost"), m.cost(), s.planner.mppi.dt, &s.planner.cost);
   }
   if (m.has_prediction()) {
     ReadPrediction(root.Child(m.prediction(), "prediction"), m.prediction(), &s.planner.prediction);

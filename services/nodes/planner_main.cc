@@ -838,6 +838,7 @@ class PlannerNode {
       request.robot_state = in.robot;
       request.goal = in.goal;
       request.path = in.path;
+      request.obstruction_scale = in.obstruction_scale;
       request.nominal = in.nominal;
       request.agents = beliefs.agents;
       request_->Write(request);

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "planner/mppi.h"
@@ -251,7 +252,18 @@ class WorkerNode {
                                           std::to_string(kMaxLocalPathPoints) + ", finite)");
       return;
     }
+    // 1, or the standoff's gain of the same parameters (the hash matched).
+    const double gain = worker_->params().cost.standoff.obstruction_gain;
+    if (r.obstruction_scale != 1.0 &&
+        !(worker_->params().cost.standoff.time > 0.0 && r.obstruction_scale == gain)) {
+      std::ostringstream what;
+      what << "obstruction scale " << r.obstruction_scale << " (1 or the standoff's " << gain
+           << ")";
+      Reject("rejected_request_obstruction_scale", what.str());
+      return;
+    }
     RolloutInput input{r.robot_state, {}, r.nominal, r.goal, r.seed, r.iteration, r.path};
+    input.obstruction_scale = r.obstruction_scale;
     for (const msgs::AgentBeliefMsg& b : r.agents) {
       input.agents.push_back({b.position, b.covariance, b.velocity});
     }

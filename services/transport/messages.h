@@ -215,6 +215,8 @@ struct RolloutRequest {
   std::vector<AgentBeliefMsg> agents;
   std::vector<RolloutShard> shards;
   Eigen::Matrix2Xd path;  ///< 2 x n local path to follow (goal its last point); n = 0: none
+  /// RolloutInput::obstruction_scale: 1, or cost.standoff.obstruction_gain.
+  double obstruction_scale{1.0};
 };
 
 struct RolloutCosts {

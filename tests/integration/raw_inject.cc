@@ -1190,6 +1190,13 @@ int main(int argc, char** argv) {
          r.robot_state = Eigen::Vector3d(kNan, kInf, 1e308);
          request->Write(r);
        }},
+      {"request of a forged obstruction scale", "workers", "rejected_request_obstruction_scale",
+       [&] {
+         msgs::RolloutRequest r = Spec<msgs::RolloutRequest>::Base(d);
+         r.params_hash = d.params_hash;  // the right parameters, without a standoff
+         r.obstruction_scale = 1e6;
+         request->Write(r);
+       }},
       {"costs NaN of other parameters", "planner", "",
        [&] { costs->Write(Spec<msgs::RolloutCosts>::Base(d)); }},
       {"plan of no controls", "workers", "rejected_malformed",

@@ -472,6 +472,36 @@ TEST(ScenarioConfigErrors, OtherRanges) {
   EXPECT_EQ(ParseScenarioText("cost { obstruction_weight: 250 }", "t.pbtxt")
                 .planner.cost.obstruction_weight,
             250.0);
+  // Standoffs: off unless present; present, each field its own default.
+  EXPECT_EQ(ParseScenarioText("name: \"t\"", "t.pbtxt").planner.cost.standoff.time, 0.0);
+  const StandoffParams on =
+      ParseScenarioText("cost { standoff {} }", "t.pbtxt").planner.cost.standoff;
+  EXPECT_EQ(on.time, 1.0);
+  EXPECT_EQ(on.distance, 0.3);
+  EXPECT_EQ(on.obstruction_gain, 25.0);
+  EXPECT_EQ(on.held_back, 0.2);
+  const StandoffParams set =
+      ParseScenarioText(
+          "cost { standoff { time: 2 distance: 0.5 obstruction_gain: 4 held_back: 1 } }", "t.pbtxt")
+          .planner.cost.standoff;
+  EXPECT_EQ(set.time, 2.0);
+  EXPECT_EQ(set.distance, 0.5);
+  EXPECT_EQ(set.obstruction_gain, 4.0);
+  EXPECT_EQ(set.held_back, 1.0);
+  EXPECT_EQ(ErrorOf("cost { standoff { held_back: 0 } }"),
+            "t.pbtxt:1:19: cost.standoff.held_back: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("cost { standoff { held_back: 1.5 } }"),
+            "t.pbtxt:1:19: cost.standoff.held_back: must be <= 1, got 1.5");
+  EXPECT_EQ(ErrorOf("cost { standoff { time: 0 } }"),
+            "t.pbtxt:1:19: cost.standoff.time: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("dt: 0.01\ncost { standoff { time: 1001 } }"),
+            "t.pbtxt:2:19: cost.standoff.time: must be at most 100000 dt (1000 s), got 1001");
+  EXPECT_EQ(ErrorOf("cost { standoff { distance: -1 } }"),
+            "t.pbtxt:1:19: cost.standoff.distance: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf("cost { standoff { obstruction_gain: 0.5 } }"),
+            "t.pbtxt:1:19: cost.standoff.obstruction_gain: must be >= 1, got 0.5");
+  EXPECT_EQ(ErrorOf("cost { standoff { obstruction_gain: inf } }"),
+            "t.pbtxt:1:19: cost.standoff.obstruction_gain: must be finite, got inf");
   EXPECT_EQ(ErrorOf("predictor_model { noise { state_dependent { beta: 0 } } }"),
             "t.pbtxt:1:45: predictor_model.noise.state_dependent.beta: must be > 0, got 0");
   EXPECT_EQ(ErrorOf("predictor_model { noise {} }"),

@@ -373,6 +373,7 @@ void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* ou
     shards[i].end = in.shards[i].end;
   }
   MatrixToWire<2>(in.path, &out->path, arena);
+  out->obstruction_scale = in.obstruction_scale;
 }
 bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* out,
               std::string* error) {
@@ -395,6 +396,7 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
       return false;
     }
   }
+  out->obstruction_scale = in.obstruction_scale;
   return MatrixFromWire<2>(in.path, "path", &out->path, error);
 }
 

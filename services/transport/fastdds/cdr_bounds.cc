@@ -62,7 +62,7 @@ class Layouts {
     Set(msgs::MessageType::kAgentBeliefs, Struct({header, u64, Sequence(belief)}));
     Set(msgs::MessageType::kRolloutRequest,
         Struct({header, u32, u64, u64, u64, u32, Array(u64, 3), Array(u64, 2), doubles,
-                Sequence(belief), Sequence(Struct({str, u32, u32})), doubles}));
+                Sequence(belief), Sequence(Struct({str, u32, u32})), doubles, u64}));
     Set(msgs::MessageType::kRolloutCosts,
         Struct({header, u32, str, u64, u32, u32, doubles, u32, u32, u64}));
     const Layout* step = Struct({Array(u64, 2), Array(u64, 4), doubles, u64});

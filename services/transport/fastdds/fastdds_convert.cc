@@ -347,6 +347,7 @@ void ToWire(const msgs::RolloutRequest& in, Wire<msgs::RolloutRequest>::Type* ou
     out->shards()[i].end(in.shards[i].end);
   }
   out->path(MatrixToSequence<2>(in.path));
+  out->obstruction_scale(in.obstruction_scale);
 }
 bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* out,
               std::string* error) {
@@ -368,6 +369,7 @@ bool FromWire(const Wire<msgs::RolloutRequest>::Type& in, msgs::RolloutRequest* 
     }
     out->shards.push_back({s.worker_id(), s.begin(), s.end()});
   }
+  out->obstruction_scale = in.obstruction_scale();
   return MatrixFromSequence<2>(in.path(), "path", &out->path, error);
 }
 

@@ -208,6 +208,7 @@ TEST_P(Transport, RolloutRequestAndCosts) {
   r.agents = {b, b};
   r.shards = {{"w1", 0, 248}, {"w2", 248, 496}};
   r.path = Eigen::Matrix2Xd::Random(2, 8);
+  r.obstruction_scale = 25.0;
   const msgs::RolloutRequest r2 = RoundTrip("rt/test_request", r);
   ASSERT_EQ(r2.nominal.cols(), r.nominal.cols());
   EXPECT_EQ(r2.seed, r.seed);
@@ -219,6 +220,7 @@ TEST_P(Transport, RolloutRequestAndCosts) {
   EXPECT_EQ(r2.shards[1].worker_id, "w2");
   EXPECT_EQ(r2.shards[1].end, 496u);
   EXPECT_EQ(r2.path, r.path);
+  EXPECT_EQ(r2.obstruction_scale, 25.0);
 
   msgs::RolloutCosts c;
   c.iteration = 7;

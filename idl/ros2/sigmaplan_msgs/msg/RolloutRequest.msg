@@ -11,3 +11,4 @@ float64[] nominal       # 2 x H nominal controls v, column-major (u_x0, u_y0, u_
 AgentBelief[] agents    # the snapshot planned against
 RolloutShard[] shards
 float64[] path          # 2 x n local path to follow, column-major (x0, y0, x1, ...); empty: none
+float64 obstruction_scale  # cost.obstruction_weight times this in the iteration: 1, or in a standoff cost.standoff.obstruction_gain
