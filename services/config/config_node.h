@@ -19,6 +19,11 @@
 
 namespace sigmaplan::config_detail {
 
+/// [m] Positions in a scenario (goal, starts, routes, walls, obstacles,
+/// family regions) must lie within this of the origin, as the services'
+/// positions on the wire: a goal at 1e200 m made every sampled cost infinite.
+inline constexpr double kMaxPosition = 1e6;
+
 namespace pb = google::protobuf;
 using ParseInfoTree = pb::TextFormat::ParseInfoTree;
 using ParseLocation = pb::TextFormat::ParseLocation;

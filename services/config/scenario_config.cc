@@ -44,10 +44,11 @@ constexpr int kMaxWallPoints = 100000;  ///< per wall
 /// the people's influence radius and the barriers' range of the profiles.
 constexpr double kWallGridMargin = 3.0;
 
+using config_detail::kMaxPosition;
 using config_detail::Node;
 using config_detail::Show;
 
-enum class Rule { kFinite, kPositive, kNonNegative };
+enum class Rule { kFinite, kPositive, kNonNegative, kPosition };
 
 double CheckDouble(const Node& node, const char* name, double value, Rule rule) {
   if (!std::isfinite(value)) {
@@ -58,6 +59,9 @@ double CheckDouble(const Node& node, const char* name, double value, Rule rule) 
   }
   if (rule == Rule::kNonNegative && !(value >= 0.0)) {
     node.Fail(name, "must be >= 0, got " + Show(value));
+  }
+  if (rule == Rule::kPosition && std::abs(value) > kMaxPosition) {
+    node.Fail(name, "must be within 1e6 m of the origin, got " + Show(value));
   }
   return value;
 }
@@ -178,7 +182,7 @@ Wall ReadWall(const Node& node, const cfg::Wall& m) {
   }
   for (int i = 0; i < m.points_size(); ++i) {
     wall.points.push_back(
-        ReadVec2(node.Child(m.points(i), "points", i), m.points(i), Rule::kFinite));
+        ReadVec2(node.Child(m.points(i), "points", i), m.points(i), Rule::kPosition));
   }
   return wall;
 }
@@ -243,7 +247,7 @@ void ReadWorld(const Node& node, const cfg::World& w, const std::string& source_
     if (!c.has_center()) {
       on.Fail("center", "must be set");
     }
-    circle.center = ReadVec2(on.Child(c.center(), "center"), c.center(), Rule::kFinite);
+    circle.center = ReadVec2(on.Child(c.center(), "center"), c.center(), Rule::kPosition);
     SP_DOUBLE(on, c, radius, Rule::kPositive, circle.radius);
     obstacles->push_back(circle);
   }
@@ -265,8 +269,8 @@ void ReadRobot(const Node& node, const cfg::Robot& r, Scenario* s) {
     if (!p.has_y()) {
       sn.Fail("y", "must be set");
     }
-    s->robot_start.x() = CheckDouble(sn, "x", p.x(), Rule::kFinite);
-    s->robot_start.y() = CheckDouble(sn, "y", p.y(), Rule::kFinite);
+    s->robot_start.x() = CheckDouble(sn, "x", p.x(), Rule::kPosition);
+    s->robot_start.y() = CheckDouble(sn, "y", p.y(), Rule::kPosition);
     s->robot_start.z() = p.has_theta() ? CheckDouble(sn, "theta", p.theta(), Rule::kFinite) : 0.0;
   }
   if (r.has_u_max()) {
@@ -287,13 +291,14 @@ void ReadModes(const Node& node, const pb::RepeatedPtrField<cfg::Mode>& m,
 AgentStart ReadPerson(const Node& node, const cfg::Person& m) {
   if (!m.has_start()) node.Fail("start", "must be set");
   AgentStart person;
-  person.position = ReadVec2(node.Child(m.start(), "start"), m.start(), Rule::kFinite);
+  person.position = ReadVec2(node.Child(m.start(), "start"), m.start(), Rule::kPosition);
   if (m.route_size() > kMaxRoutePoints) {
     node.Fail("route", "has " + std::to_string(m.route_size()) + " waypoints, at most " +
                            std::to_string(kMaxRoutePoints));
   }
   for (int i = 0; i < m.route_size(); ++i) {
-    person.route.push_back(ReadVec2(node.Child(m.route(i), "route", i), m.route(i), Rule::kFinite));
+    person.route.push_back(
+        ReadVec2(node.Child(m.route(i), "route", i), m.route(i), Rule::kPosition));
   }
   SP_BOOL(m, loop, person.loop);
   if (person.loop && person.route.empty()) node.Fail("loop", "needs a route");
@@ -312,7 +317,7 @@ void ReadAgents(const Node& node, const cfg::Agents& a, Scenario* s) {
     s->agents.clear();
     for (int i = 0; i < a.start_size(); ++i) {
       AgentStart start;
-      start.position = ReadVec2(node.Child(a.start(i), "start", i), a.start(i), Rule::kFinite);
+      start.position = ReadVec2(node.Child(a.start(i), "start", i), a.start(i), Rule::kPosition);
       s->agents.push_back(start);
     }
     for (int i = 0; i < a.person_size(); ++i) {
@@ -597,7 +602,7 @@ Scenario Convert(const Node& root, const cfg::Scenario& m, const std::string& so
   s.planner.mppi.dt = s.dt;  // one step for simulation and planning
   SP_INT(root, m, episode_steps, 1, s.episode_steps);
   if (m.has_goal()) {
-    s.planner.cost.goal = ReadVec2(root.Child(m.goal(), "goal"), m.goal(), Rule::kFinite);
+    s.planner.cost.goal = ReadVec2(root.Child(m.goal(), "goal"), m.goal(), Rule::kPosition);
   }
   SP_DOUBLE(root, m, goal_tolerance, Rule::kPositive, s.goal_checker.xy_tolerance);
   SP_DOUBLE(root, m, goal_yaw_tolerance, Rule::kPositive, s.goal_checker.yaw_tolerance);

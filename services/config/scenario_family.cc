@@ -78,6 +78,16 @@ double Finite(const Node& place, const char* name, double value) {
   return value;
 }
 
+/// A coordinate [m]: finite and within kMaxPosition of the origin, as a
+/// scenario's positions.
+double Coordinate(const Node& place, const char* name, double value) {
+  Finite(place, name, value);
+  if (std::abs(value) > config_detail::kMaxPosition) {
+    place.Fail(name, "must be within 1e6 m of the origin, got " + Show(value));
+  }
+  return value;
+}
+
 /// Box `name` of `parent`; `area`: min < max on both axes (a region to draw in).
 Rect ReadBox(const Node& parent, const char* name, const cfg::Box& b, bool area) {
   const Node place = parent.Child(b, name);
@@ -85,8 +95,8 @@ Rect ReadBox(const Node& parent, const char* name, const cfg::Box& b, bool area)
   if (!b.has_x_max()) place.Fail("x_max", "must be set");
   if (!b.has_y_min()) place.Fail("y_min", "must be set");
   if (!b.has_y_max()) place.Fail("y_max", "must be set");
-  const Rect r{Finite(place, "x_min", b.x_min()), Finite(place, "x_max", b.x_max()),
-               Finite(place, "y_min", b.y_min()), Finite(place, "y_max", b.y_max())};
+  const Rect r{Coordinate(place, "x_min", b.x_min()), Coordinate(place, "x_max", b.x_max()),
+               Coordinate(place, "y_min", b.y_min()), Coordinate(place, "y_max", b.y_max())};
   const char* relation = area ? "<" : "<=";
   if (area ? !(r.x_min < r.x_max) : !(r.x_min <= r.x_max)) {
     place.Fail("x_max", std::string("must be > x_min") + (area ? "" : " or equal to it") +

@@ -349,6 +349,19 @@ TEST(ScenarioConfigErrors, NanAndInfinity) {
             "t.pbtxt:1:8: cost.agent_weight: must be finite, got nan");
   EXPECT_EQ(ErrorOf("dt: inf"), "t.pbtxt:1:1: dt: must be finite, got inf");
   EXPECT_EQ(ErrorOf("goal { x: 1 y: -inf }"), "t.pbtxt:1:13: goal.y: must be finite, got -inf");
+  // Positions beyond 1e6 m (every sampled cost would be infinite).
+  EXPECT_EQ(ErrorOf("goal { x: 1e200 y: 0 }"),
+            "t.pbtxt:1:8: goal.x: must be within 1e6 m of the origin, got 1e+200");
+  EXPECT_EQ(ErrorOf("robot { start { x: 0 y: -2e6 } }"),
+            "t.pbtxt:1:22: robot.start.y: must be within 1e6 m of the origin, got -2000000");
+  EXPECT_EQ(ErrorOf("agents { person { start { x: 0 y: 0 } route { x: 1e7 y: 0 } } }"),
+            "t.pbtxt:1:47: agents.person[0].route[0].x: must be within 1e6 m of the origin, got "
+            "10000000");
+  EXPECT_EQ(ErrorOf("world { obstacles { center { x: 0 y: 1e9 } radius: 1 } }"),
+            "t.pbtxt:1:35: world.obstacles[0].center.y: must be within 1e6 m of the origin, got "
+            "1000000000");
+  EXPECT_EQ(ParseScenarioText("goal { x: 1e6 y: -1e6 }", "t.pbtxt").planner.cost.goal,
+            Eigen::Vector2d(1e6, -1e6));  // the bound itself is allowed
 }
 
 TEST(ScenarioConfigErrors, UnknownField) {

@@ -319,6 +319,9 @@ TEST(ScenarioFamilyErrors, EveryCheckHasItsPlace) {
        "1, y_max 1: the region is empty"},
       {crowd(count + " region { x_min: nan x_max: 1 y_min: 0 y_max: 1 }"),
        "t.pbtxt:2:44: agents.crowd[0].region.x_min: must be finite, got nan"},
+      {crowd(count + " region { x_min: -1e300 x_max: 1 y_min: 0 y_max: 1 }"),
+       "t.pbtxt:2:44: agents.crowd[0].region.x_min: must be within 1e6 m of the origin, got "
+       "-1e+300"},
       {crowd(count + " " + region + " spacing: -0.1"),
        "t.pbtxt:2:82: agents.crowd[0].spacing: must be >= 0, got -0.1"},
       {crowd(count + " " + region + " speed { min: -1 max: 1 }"),
