@@ -29,15 +29,12 @@ NUMBER = r"([-+0-9.eE]+)"
 
 def scenario_facts(text):
     """(start, goal, goal_tolerance, dt, episode_seconds) of a scenario file's text:
-    the top-level dt, episode_steps, goal and goal_tolerance, and the robot's start.
-    Raises ValueError naming what is missing."""
-    def top(field, default=None):
+    the top-level dt, episode_steps and goal_tolerance (the schema's defaults, 0.05 s,
+    70 and 0.2 m, where absent), the goal and the robot's start. Raises ValueError
+    naming what is missing."""
+    def top(field, default):
         m = re.search(rf"^{field}:\s*{NUMBER}", text, re.M)
-        if m is None:
-            if default is None:
-                raise ValueError(f"the scenario has no top-level {field}")
-            return default
-        return float(m.group(1))
+        return default if m is None else float(m.group(1))
 
     goal = re.search(rf"^goal\s*{{\s*x:\s*{NUMBER}\s+y:\s*{NUMBER}", text, re.M)
     if goal is None:
@@ -48,8 +45,8 @@ def scenario_facts(text):
         raise ValueError("the scenario's robot block has no start { x: .. y: .. }")
     dt = top("dt", 0.05)
     return ((float(start.group(1)), float(start.group(2))),
-            (float(goal.group(1)), float(goal.group(2))), top("goal_tolerance"), dt,
-            top("episode_steps") * dt)
+            (float(goal.group(1)), float(goal.group(2))), top("goal_tolerance", 0.2), dt,
+            top("episode_steps", 70) * dt)
 
 
 def episode_rows(steps_files, facts):

@@ -37,14 +37,15 @@ class ScenarioFactsTest(unittest.TestCase):
         self.assertEqual(scenario_report.scenario_facts(SCENARIO),
                          ((-1.5, 2.0), (1.0, -2.5), 0.5, 0.25, 2.0))
 
-    def test_dt_defaults_to_the_schemas(self):
-        text = SCENARIO.replace("dt: 0.25\n", "")
-        self.assertEqual(scenario_report.scenario_facts(text)[3], 0.05)
+    def test_absent_fields_take_the_schemas_defaults(self):
+        text = SCENARIO
+        for line in ("dt: 0.25\n", "episode_steps: 8\n", "goal_tolerance: 0.5\n"):
+            text = text.replace(line, "")
+        # dt 0.05 s, 70 steps, tolerance 0.2 m.
+        self.assertEqual(scenario_report.scenario_facts(text)[2:], (0.2, 0.05, 70 * 0.05))
 
     def test_names_what_is_missing(self):
-        for field, text in (("goal_tolerance", SCENARIO.replace("goal_tolerance: 0.5\n", "")),
-                            ("episode_steps", SCENARIO.replace("episode_steps: 8\n", "")),
-                            ("goal", SCENARIO.replace("goal { x: 1.0 y: -2.5 }\n", "")),
+        for field, text in (("goal", SCENARIO.replace("goal { x: 1.0 y: -2.5 }\n", "")),
                             ("start", SCENARIO.replace("  start { x: -1.5 y: 2.0 theta: 0.5 }\n",
                                                        ""))):
             with self.assertRaisesRegex(ValueError, field):
