@@ -120,7 +120,10 @@ MppiPlanner::MppiPlanner(const PlannerParams& params, const AgentModelParams& mo
       model_influence_(model.influence_radius) {
   costs_.resize(params_.mppi.samples);
   weighted_.resize(params_.mppi.horizon);
-  if (params_.cost.standoff.time > 0.0) {
+  // Off, or nobody's way known (each person's nominal velocity their own):
+  // no ring, never a standoff.
+  if (params_.cost.standoff.time > 0.0 && !params_.prediction.nominal_from_belief &&
+      model_nominal_.norm() > 0.0) {
     trail_.resize(
         static_cast<std::size_t>(std::lround(params_.cost.standoff.time / params_.mppi.dt)) + 1);
   }
@@ -142,7 +145,6 @@ void MppiPlanner::UpdateStandoff(const Eigen::Vector2d& robot) {
            b.velocity.dot(model_nominal_) < so.held_back * speed * speed;
   };
   if (trail_size_ == trail_.size() && (robot - trail_[trail_next_]).norm() < so.distance &&
-      !params_.prediction.nominal_from_belief && speed > 0.0 &&
       std::any_of(input_.agents.begin(), input_.agents.end(), held_back)) {
     standoff_left_ = static_cast<int>(trail_.size()) - 1;
     input_.obstruction_scale = params_.cost.standoff.obstruction_gain;

@@ -128,8 +128,9 @@ class MppiPlanner {
   Eigen::Matrix2Xd path_;  ///< 2 x 0: none
   std::uint32_t iteration_{0};
   /// Standoffs (cost.standoff): the robot's positions of the last
-  /// standoff.time / dt iterations (a ring; empty when off), and how many
-  /// more iterations the gain stays on.
+  /// standoff.time / dt iterations (a ring; empty when off or with
+  /// prediction.nominal_from_belief), and how many more iterations the gain
+  /// stays on.
   std::vector<Eigen::Vector2d> trail_;
   std::size_t trail_next_{0};
   std::size_t trail_size_{0};

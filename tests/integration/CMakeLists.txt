@@ -37,6 +37,24 @@ add_executable(lying_worker lying_worker.cc)
 target_compile_options(lying_worker PRIVATE ${SIGMAPLAN_WARNINGS})
 target_link_libraries(lying_worker PRIVATE sigmaplan_node sigmaplan_planner sigmaplan_simulator)
 
+# pipeline_test(NAME SCRIPT DOMAIN VENDORS [PROPERTY VALUE...]): an
+# integration test running SCRIPT (build dir, source dir, DDS domain,
+# vendors), 300 s, 2 processors, and any further properties.
+function(pipeline_test name script domain vendors)
+  add_test(NAME ${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
+  set_tests_properties(${name} PROPERTIES
+    TIMEOUT 300 PROCESSORS 2 LABELS integration ${ARGN})
+endfunction()
+# pipeline_tests_per_vendor(PREFIX SCRIPT FIRST_DOMAIN VENDORS...):
+# PREFIX_<vendors> for each vendor configuration, on consecutive domains.
+function(pipeline_tests_per_vendor prefix script domain)
+  foreach(vendors ${ARGN})
+    pipeline_test(${prefix}_${vendors} ${script} ${domain} ${vendors})
+    math(EXPR domain "${domain} + 1")
+  endforeach()
+endfunction()
 set(loopback_tests lockstep worker_kill estimator_kill planner_kill malformed_detections goal
     lying_worker second_planner flood estimator_pause)
 set(vendor_configs fastdds)
@@ -49,11 +67,7 @@ set(first_domain_mixed 141)
 foreach(vendors ${vendor_configs})
   set(domain ${first_domain_${vendors}})
   foreach(test ${loopback_tests})
-    add_test(NAME pipeline_${vendors}_${test}
-      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.sh ${PROJECT_BINARY_DIR}
-              ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
-    set_tests_properties(pipeline_${vendors}_${test} PROPERTIES
-      TIMEOUT 300 PROCESSORS 2 LABELS integration)
+    pipeline_test(pipeline_${vendors}_${test} ${test}_test.sh ${domain} ${vendors})
     math(EXPR domain "${domain} + 1")
   endforeach()
 endforeach()
@@ -81,39 +95,19 @@ if(SIGMAPLAN_WITH_CYCLONEDDS)
   set(two_hosts_vendors mixed)
   set(worker_id_vendors cyclonedds)
 endif()
-add_test(NAME pipeline_two_hosts
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 129 ${two_hosts_vendors})
-set_tests_properties(pipeline_two_hosts PROPERTIES
-  TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+pipeline_test(pipeline_two_hosts two_hosts_test.sh 129 ${two_hosts_vendors} SKIP_RETURN_CODE 77)
 # A lossy, delaying link (tests/integration/lossy_link.cc) between the
 # perception host and the planning host; skipped (77) like the above.
-add_test(NAME pipeline_lossy_link
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lossy_link_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 178 fastdds)
-set_tests_properties(pipeline_lossy_link PROPERTIES
-  TIMEOUT 300 PROCESSORS 2 LABELS integration SKIP_RETURN_CODE 77)
+pipeline_test(pipeline_lossy_link lossy_link_test.sh 178 fastdds SKIP_RETURN_CODE 77)
 # Large, well-formed global plans flooding the planner while it plans: the
 # control path keeps its rate and latency (Fast DDS, domain 186).
-add_test(NAME pipeline_large_samples
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/large_samples_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 186 fastdds)
-set_tests_properties(pipeline_large_samples PROPERTIES
-  TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_large_samples large_samples_test.sh 186 fastdds)
 # Two pipelines in two ROS 2 namespaces on one domain (domains 188, 189).
 set(namespace_vendors fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND namespace_vendors cyclonedds)
 endif()
-set(domain 188)
-foreach(vendors ${namespace_vendors})
-  add_test(NAME pipeline_namespace_${vendors}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/namespace_test.sh ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
-  set_tests_properties(pipeline_namespace_${vendors} PROPERTIES
-    TIMEOUT 300 PROCESSORS 2 LABELS integration)
-  math(EXPR domain "${domain} + 1")
-endforeach()
+pipeline_tests_per_vendor(pipeline_namespace namespace_test.sh 188 ${namespace_vendors})
 # Malformed and adversarial samples on every topic while the pipeline runs
 # (raw_inject): Fast DDS only, and with Cyclone DDS built also mixed (the
 # simulator and the estimator read on Cyclone DDS the raw bytes a Fast DDS
@@ -122,59 +116,28 @@ set(raw_bytes_vendors fastdds)
 if(SIGMAPLAN_WITH_CYCLONEDDS)
   list(APPEND raw_bytes_vendors mixed)
 endif()
-set(domain 176)
-foreach(vendors ${raw_bytes_vendors})
-  add_test(NAME pipeline_raw_bytes_${vendors}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/raw_bytes_test.sh ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
-  set_tests_properties(pipeline_raw_bytes_${vendors} PROPERTIES
-    TIMEOUT 300 PROCESSORS 2 LABELS integration)
-  math(EXPR domain "${domain} + 1")
-endforeach()
+pipeline_tests_per_vendor(pipeline_raw_bytes raw_bytes_test.sh 176 ${raw_bytes_vendors})
 # tf: odometry in an odom frame offset from the world, taken back through
 # /tf_static by the planner (the simulator on one vendor, the planner on the
 # other where both are built).
-add_test(NAME pipeline_tf
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tf_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 127 ${two_hosts_vendors})
-set_tests_properties(pipeline_tf PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_tf tf_test.sh 127 ${two_hosts_vendors})
 # A worker id taken by a second, live worker: refused.
-add_test(NAME pipeline_worker_id
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_id_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 128 ${worker_id_vendors})
-set_tests_properties(pipeline_worker_id PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_worker_id worker_id_test.sh 128 ${worker_id_vendors})
 # Path following: the planner's own grid path, then a stand-in global
 # planner's path on `plan` (both vendors where built).
-add_test(NAME pipeline_path
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 130 ${two_hosts_vendors})
-set_tests_properties(pipeline_path PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_path path_test.sh 130 ${two_hosts_vendors})
 # The map on `map`: a stand-in map server's map with a wall the planner's
 # scenario does not have, taken by the planner (map_from_topic) and its
 # worker; the simulator, whose world has the wall, then publishes its own
 # map, which a late reader gets. Fast DDS, and mixed vendors where Cyclone
 # DDS is built (domains 179 and 180).
-set(domain 179)
-foreach(vendors ${raw_bytes_vendors})
-  add_test(NAME pipeline_map_${vendors}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/map_test.sh ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR} ${domain} ${vendors})
-  set_tests_properties(pipeline_map_${vendors} PROPERTIES
-    TIMEOUT 300 PROCESSORS 2 LABELS integration)
-  math(EXPR domain "${domain} + 1")
-endforeach()
+pipeline_tests_per_vendor(pipeline_map map_test.sh 179 ${raw_bytes_vendors})
 # map_from_topic met by the simulator's map, which the scenario has already
 # (domain 181).
-add_test(NAME pipeline_map_same
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/map_same_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 181 fastdds)
-set_tests_properties(pipeline_map_same PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_map_same map_same_test.sh 181 fastdds)
 # At the goal the planner gives way to a person walking into the robot
 # (domain 185).
-add_test(NAME pipeline_give_way
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/give_way_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR} 185 fastdds)
-set_tests_properties(pipeline_give_way PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS integration)
+pipeline_test(pipeline_give_way give_way_test.sh 185 fastdds)
 # Recording (services/bag): sigmaplan-bag play -> sigmaplan-record of known
 # messages on each backend and across the two; and the real-time pipeline
 # recorded for 3 s.
